@@ -1,0 +1,2 @@
+//! (work in progress) Transform benches.
+fn main() {}
