@@ -1,0 +1,295 @@
+//! Simplification with the course's identities ("LES COMPOSITIONS SIMPLES / PLUS COMPLEXES").
+//!
+//! `simplify` applies, until nothing changes, only rewrites that are exact identities:
+//! - `Tr(a)·Tr(b) = Tr(a+b)`, `Scale(a,b,c)·Scale(d,e,f) = Scale(ad,be,cf)`,
+//!   `Rot(α,u)·Rot(β,u) = Rot(α+β,u)` (and `Rot(α,u)·Rot(β,-u) = Rot(α-β,u)`),
+//!   `Reflect(n)·Reflect(n) = I`;
+//! - identity factors disappear (`Tr(0,0,0)`, `Scale(1,1,1)`, `Rot(360k,u)`, `Shear(0,…)`);
+//! - a uniform scale commutes with every linear factor (`Scale(a,a,a)·Rot = Rot·Scale(a,a,a)`),
+//!   so within a run of linear factors the uniform scales are folded into one scale of that run.
+//!
+//! The identities that change the *shape* of an expression without shortening it are rewrites
+//! the caller asks for by name ([`Rewrite`]), e.g. the course's
+//! `Tr(x,y,z)·Scale(a,b,c) = Scale(a,b,c)·Tr(x/a,y/b,z/c)`.
+
+use super::{Transform, TransformError, rotation_dmat3};
+use glam::DVec3;
+
+/// A shape-changing identity, applied on request by [`Transform::rewrite`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rewrite {
+    /// `Tr(x,y,z)·Scale(a,b,c) → Scale(a,b,c)·Tr(x/a,y/b,z/c)` (the course's identity; needs
+    /// non-zero factors).
+    ScaleBeforeTranslation,
+    /// `Scale(a,b,c)·Tr(x,y,z) → Tr(ax,by,cz)·Scale(a,b,c)` and `Rot·Tr(t) → Tr(Rot·t)·Rot`:
+    /// moves translations to the left, towards the canonical affine form `Tr(t)·L`.
+    TranslationFirst,
+}
+
+impl Transform {
+    /// Applies the course's identities until the expression stops shrinking (see module docs).
+    /// The result evaluates to the same matrix up to the rounding of the merged parameters.
+    pub fn simplify(&self) -> Transform {
+        let mut factors: Vec<Transform> = self.factors().into_iter().cloned().collect();
+        loop {
+            let before = factors.len();
+            factors.retain(|f| !is_identity(f));
+            merge_neighbours(&mut factors);
+            fold_uniform_scales(&mut factors);
+            if factors.len() == before {
+                break;
+            }
+        }
+        factors.retain(|f| !is_identity(f));
+        Transform::product(factors)
+    }
+
+    /// Applies one shape-changing identity wherever it matches, left to right, until it no
+    /// longer matches.
+    ///
+    /// # Errors
+    /// [`TransformError::ZeroScale`] when `ScaleBeforeTranslation` meets a zero scale factor
+    /// (`x/0` has no value: the identity does not hold there).
+    pub fn rewrite(&self, rule: Rewrite) -> Result<Transform, TransformError> {
+        let mut f: Vec<Transform> = self.factors().into_iter().cloned().collect();
+        // Each swap moves a Scale (resp. Tr) one place left, so the loops end in ≤ n² steps.
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for i in 0..f.len().saturating_sub(1) {
+                let swapped = match (rule, &f[i], &f[i + 1]) {
+                    (Rewrite::ScaleBeforeTranslation, Transform::Tr(t), Transform::Scale(s)) => {
+                        for (axis, v) in ['x', 'y', 'z'].into_iter().zip(s.to_array()) {
+                            if v == 0.0 {
+                                return Err(TransformError::ZeroScale { axis });
+                            }
+                        }
+                        Some((Transform::Scale(*s), Transform::Tr(*t / *s)))
+                    }
+                    (Rewrite::TranslationFirst, Transform::Scale(s), Transform::Tr(t)) => {
+                        Some((Transform::Tr(*s * *t), Transform::Scale(*s)))
+                    }
+                    (
+                        Rewrite::TranslationFirst,
+                        r @ Transform::Rot { deg, axis },
+                        Transform::Tr(t),
+                    ) => Some((Transform::Tr(rotation_dmat3(*deg, *axis) * *t), r.clone())),
+                    _ => None,
+                };
+                if let Some((a, b)) = swapped {
+                    f[i] = a;
+                    f[i + 1] = b;
+                    changed = true;
+                }
+            }
+        }
+        Ok(Transform::product(f))
+    }
+}
+
+/// True for factors that are exactly the identity.
+fn is_identity(t: &Transform) -> bool {
+    match t {
+        Transform::Identity => true,
+        Transform::Tr(v) => *v == DVec3::ZERO,
+        Transform::Scale(s) => *s == DVec3::ONE,
+        Transform::Rot { deg, .. } => deg % 360.0 == 0.0,
+        Transform::Shear(s) => s.coefficients().iter().all(|&c| c == 0.0),
+        Transform::Matrix(m) => *m == glam::DMat4::IDENTITY,
+        Transform::Reflect(_) | Transform::Product(_) => false,
+    }
+}
+
+/// Whether two axes lie on the same line through the origin, and if so whether they point the
+/// same way. The test is `|u × v| ≤ 4ε·|u|·|v|`: exact for the coordinate axes and for axes
+/// written as multiples of each other, and it does not merge nearly-parallel axes.
+pub(crate) fn same_line(u: DVec3, v: DVec3) -> Option<bool> {
+    let cross = u.cross(v).length();
+    (cross <= 4.0 * f64::EPSILON * u.length() * v.length()).then(|| u.dot(v) > 0.0)
+}
+
+/// Merges adjacent factors of the same kind; returns after one left-to-right pass.
+fn merge_neighbours(f: &mut Vec<Transform>) {
+    let mut out: Vec<Transform> = Vec::with_capacity(f.len());
+    for t in f.drain(..) {
+        let merged = match (out.last(), &t) {
+            (Some(Transform::Tr(a)), Transform::Tr(b)) => Some(Transform::Tr(*a + *b)),
+            (Some(Transform::Scale(a)), Transform::Scale(b)) => Some(Transform::Scale(*a * *b)),
+            (Some(Transform::Rot { deg: a, axis: u }), Transform::Rot { deg: b, axis: v }) => {
+                same_line(*u, *v).map(|same| Transform::Rot {
+                    deg: if same { a + b } else { a - b },
+                    axis: *u,
+                })
+            }
+            (Some(Transform::Reflect(n)), Transform::Reflect(m)) if same_line(*n, *m).is_some() => {
+                Some(Transform::Identity)
+            }
+            _ => None,
+        };
+        match merged {
+            Some(m) => {
+                out.pop();
+                out.push(m);
+            }
+            None => out.push(t),
+        }
+    }
+    *f = out;
+}
+
+fn is_linear(t: &Transform) -> bool {
+    match t {
+        Transform::Scale(_)
+        | Transform::Rot { .. }
+        | Transform::Shear(_)
+        | Transform::Reflect(_) => true,
+        Transform::Matrix(m) => {
+            let c = m.col(3);
+            c.x == 0.0 && c.y == 0.0 && c.z == 0.0 && m.row(3) == glam::DVec4::W
+        }
+        _ => false,
+    }
+}
+
+fn uniform(t: &Transform) -> Option<f64> {
+    match t {
+        Transform::Scale(s) if s.x == s.y && s.y == s.z => Some(s.x),
+        _ => None,
+    }
+}
+
+/// Within each maximal run of linear factors holding two or more scales, at least one of them
+/// uniform, multiplies every uniform scale into one scale of the run (the non-uniform one if
+/// there is exactly one, the last one otherwise) — legal because `s·I` commutes with any
+/// linear map.
+fn fold_uniform_scales(f: &mut Vec<Transform>) {
+    let mut start = 0;
+    while start < f.len() {
+        if !is_linear(&f[start]) {
+            start += 1;
+            continue;
+        }
+        let end = (start..f.len())
+            .find(|&i| !is_linear(&f[i]))
+            .unwrap_or(f.len());
+        let scales: Vec<usize> = (start..end)
+            .filter(|&i| matches!(f[i], Transform::Scale(_)))
+            .collect();
+        let uniforms: Vec<usize> = scales
+            .iter()
+            .copied()
+            .filter(|&i| uniform(&f[i]).is_some())
+            .collect();
+        let non_uniform: Vec<usize> = scales
+            .iter()
+            .copied()
+            .filter(|&i| uniform(&f[i]).is_none())
+            .collect();
+        if scales.len() >= 2 && !uniforms.is_empty() && non_uniform.len() <= 1 {
+            let target = non_uniform
+                .first()
+                .copied()
+                .unwrap_or(*uniforms.last().unwrap_or(&start));
+            let factor: f64 = uniforms
+                .iter()
+                .filter(|&&i| i != target)
+                .map(|&i| uniform(&f[i]).unwrap_or(1.0))
+                .product();
+            if let Transform::Scale(s) = &mut f[target] {
+                *s *= factor;
+            }
+            for &i in uniforms.iter().filter(|&&i| i != target) {
+                f[i] = Transform::Identity;
+            }
+        }
+        start = end;
+    }
+    f.retain(|t| *t != Transform::Identity);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(input: &str, simplified: &str) {
+        let t: Transform = input.parse().unwrap();
+        let s = t.simplify();
+        assert_eq!(s.to_string(), simplified, "simplify {input}");
+        // Merged parameters are rounded once; entries here are small: a few ulps.
+        let tol = 64.0
+            * f64::EPSILON
+            * (1.0
+                + t.to_dmat4()
+                    .abs()
+                    .to_cols_array()
+                    .iter()
+                    .fold(0.0f64, |a, &b| a.max(b)));
+        assert!(
+            t.to_dmat4().abs_diff_eq(s.to_dmat4(), tol),
+            "{input} vs {simplified}"
+        );
+    }
+
+    #[test]
+    fn simplify_applies_the_simple_compositions() {
+        check("Tr(1,2,3)·Tr(4,5,6)", "Tr(5,7,9)");
+        check("Scale(1,2,3)·Scale(4,5,6)", "Scale(4,10,18)");
+        check("Rot(30,0,0,1)·Rot(15,0,0,1)", "Rot(45,0,0,1)");
+        check("Rot(30,0,0,2)·Rot(15,0,0,-1)", "Rot(15,0,0,2)");
+        check("Rot(10,0,1,0)·Rot(20,0,0,1)", "Rot(10,0,1,0)·Rot(20,0,0,1)");
+        check("Reflect(1,1,0)·Reflect(2,2,0)", "I");
+        check("Rot(180,0,0,1)·Rot(180,0,0,1)", "I");
+        check("Tr(1,0,0)·Tr(-1,0,0)·Scale(2,2,2)", "Scale(2,2,2)");
+    }
+
+    #[test]
+    fn simplify_folds_uniform_scales_across_rotations() {
+        check(
+            "Scale(2,2,2)·Rot(30,0,0,1)·Scale(3,3,3)",
+            "Rot(30,0,0,1)·Scale(6,6,6)",
+        );
+        check(
+            "Scale(2,2,2)·Rot(30,0,0,1)·Scale(1,4,1)",
+            "Rot(30,0,0,1)·Scale(2,8,2)",
+        );
+        // Two non-uniform scales around a rotation do not commute: nothing to fold.
+        check(
+            "Scale(1,2,1)·Rot(30,0,0,1)·Scale(1,4,1)",
+            "Scale(1,2,1)·Rot(30,0,0,1)·Scale(1,4,1)",
+        );
+        // A translation ends the run: the scales do not cross it.
+        check(
+            "Scale(2,2,2)·Tr(1,0,0)·Scale(3,3,3)",
+            "Scale(2,2,2)·Tr(1,0,0)·Scale(3,3,3)",
+        );
+    }
+
+    #[test]
+    fn simplify_keeps_the_course_example_as_written() {
+        check(
+            "Tr(1,2,3)·Rot(45,0,0,1)·Scale(2,2,2)",
+            "Tr(1,2,3)·Rot(45,0,0,1)·Scale(2,2,2)",
+        );
+    }
+
+    #[test]
+    fn rewrite_scale_before_translation_is_the_course_identity() {
+        let t: Transform = "Tr(1,2,3)·Scale(2,4,8)".parse().unwrap();
+        let r = t.rewrite(Rewrite::ScaleBeforeTranslation).unwrap();
+        assert_eq!(r.to_string(), "Scale(2,4,8)·Tr(0.5,0.5,0.375)");
+        assert_eq!(r.to_dmat4(), t.to_dmat4());
+        let zero: Transform = "Tr(1,2,3)·Scale(2,0,8)".parse().unwrap();
+        assert_eq!(
+            zero.rewrite(Rewrite::ScaleBeforeTranslation),
+            Err(TransformError::ZeroScale { axis: 'y' })
+        );
+    }
+
+    #[test]
+    fn rewrite_translation_first_gives_the_affine_form() {
+        let t: Transform = "Rot(90,0,0,1)·Scale(2,2,2)·Tr(1,0,0)".parse().unwrap();
+        let r = t.rewrite(Rewrite::TranslationFirst).unwrap();
+        assert_eq!(r.to_string(), "Tr(0,2,0)·Rot(90,0,0,1)·Scale(2,2,2)");
+        assert_eq!(r.to_dmat4(), t.to_dmat4());
+    }
+}
