@@ -1,0 +1,267 @@
+//! Cubic Hermite interpolation, "LA BASE CUBIQUE HERMITE": on each piece two positions and two
+//! tangents, `C(t) = P₀h₀₀(t) + P₁h₀₁(t) + T₀h₁₀(t) + T₁h₁₁(t)` with the course's basis
+//!
+//! ```text
+//! h₀₀(t) = t²(2t − 3) + 1    h₀₁(t) = −t²(2t − 3)
+//! h₁₀(t) = t(t − 1)²         h₁₁(t) = t²(t − 1)
+//! ```
+//!
+//! On a piece `[xᵢ, xᵢ₊₁]` of width `h`, `t = (x − xᵢ)/h` and the tangents (derivatives with
+//! respect to x) are multiplied by `h`. Tangents are given ([`CubicHermite::new`], scipy's
+//! `CubicHermiteSpline`) or chosen: Catmull–Rom, finite differences, monotone (scipy's PCHIP
+//! or the original Fritsch–Carlson algorithm).
+
+use crate::interp::{Interpolant, piece, validate};
+use crate::{CurveError, Result, Vector};
+
+/// The four Hermite basis functions `[h₀₀, h₀₁, h₁₀, h₁₁]` at `t`.
+pub fn hermite_basis(t: f64) -> [f64; 4] {
+    let t2 = t * t;
+    let a = t2 * (2.0 * t - 3.0);
+    [a + 1.0, -a, t * (t - 1.0) * (t - 1.0), t2 * (t - 1.0)]
+}
+
+/// The derivatives `d/dt` of the four basis functions at `t`.
+pub fn hermite_basis_deriv(t: f64) -> [f64; 4] {
+    let a = 6.0 * t * (t - 1.0);
+    [a, -a, (t - 1.0) * (3.0 * t - 1.0), t * (3.0 * t - 2.0)]
+}
+
+/// The second derivatives `d²/dt²` of the four basis functions at `t`.
+pub fn hermite_basis_deriv2(t: f64) -> [f64; 4] {
+    let a = 12.0 * t - 6.0;
+    [a, -a, 6.0 * t - 4.0, 6.0 * t - 2.0]
+}
+
+/// A piecewise cubic Hermite interpolant: C¹, through every `(xᵢ, yᵢ)` with slope `mᵢ`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CubicHermite<V> {
+    xs: Vec<f64>,
+    ys: Vec<V>,
+    slopes: Vec<V>,
+}
+
+impl<V: Vector> CubicHermite<V> {
+    /// The interpolant with the given slopes `dy/dx` at the nodes (scipy's
+    /// `CubicHermiteSpline`). Needs at least two points.
+    pub fn new(xs: &[f64], ys: &[V], slopes: &[V]) -> Result<Self> {
+        validate(xs, ys, "cubic Hermite interpolation", 2)?;
+        if slopes.len() != xs.len() {
+            return Err(CurveError::LengthMismatch {
+                xs: xs.len(),
+                ys: slopes.len(),
+            });
+        }
+        if let Some(index) = slopes.iter().position(|m| !m.is_finite_value()) {
+            return Err(CurveError::NonFiniteValue { index });
+        }
+        Ok(Self::from_parts(xs.to_vec(), ys.to_vec(), slopes.to_vec()))
+    }
+
+    /// Builds from validated parts (used by the tangent rules and the splines).
+    pub(crate) fn from_parts(xs: Vec<f64>, ys: Vec<V>, slopes: Vec<V>) -> Self {
+        Self { xs, ys, slopes }
+    }
+
+    /// Catmull–Rom tangents: `mᵢ = (yᵢ₊₁ − yᵢ₋₁)/(xᵢ₊₁ − xᵢ₋₁)` inside (the classic
+    /// `(Pᵢ₊₁ − Pᵢ₋₁)/2` for unit spacing), and at each end the slope of the parabola through
+    /// the three end points. Both are second-order accurate on uniform grids, so the interpolant
+    /// is O(h³); one-sided end slopes `δ₀` would make the end pieces O(h²). Two points: a line.
+    pub fn catmull_rom(xs: &[f64], ys: &[V]) -> Result<Self> {
+        validate(xs, ys, "Catmull-Rom interpolation", 2)?;
+        let n = xs.len();
+        let delta = secants(xs, ys);
+        let mut m = vec![V::zero(); n];
+        if n == 2 {
+            m = vec![delta[0]; 2];
+        } else {
+            for i in 1..n - 1 {
+                m[i] = ys[i + 1]
+                    .minus(ys[i - 1])
+                    .scaled(1.0 / (xs[i + 1] - xs[i - 1]));
+            }
+            // Newton form of the end parabolas: p'(x₀) = δ₀ − c·h₀, p'(xₙ) = δₙ₋₁ + c·hₙ₋₁ with
+            // c the second divided difference.
+            let (h0, h1) = (xs[1] - xs[0], xs[2] - xs[1]);
+            let c0 = delta[1].minus(delta[0]).scaled(1.0 / (h0 + h1));
+            m[0] = delta[0].plus_scaled(c0, -h0);
+            let (ha, hb) = (xs[n - 2] - xs[n - 3], xs[n - 1] - xs[n - 2]);
+            let c1 = delta[n - 2].minus(delta[n - 3]).scaled(1.0 / (ha + hb));
+            m[n - 1] = delta[n - 2].plus_scaled(c1, hb);
+        }
+        Ok(Self::from_parts(xs.to_vec(), ys.to_vec(), m))
+    }
+
+    /// Finite-difference tangents: the mean of the two adjacent secant slopes inside,
+    /// `mᵢ = (δᵢ₋₁ + δᵢ)/2`, and the one-sided secant at the ends.
+    pub fn finite_difference(xs: &[f64], ys: &[V]) -> Result<Self> {
+        validate(xs, ys, "finite-difference Hermite interpolation", 2)?;
+        let n = xs.len();
+        let delta = secants(xs, ys);
+        let mut m = vec![V::zero(); n];
+        m[0] = delta[0];
+        m[n - 1] = delta[n - 2];
+        for i in 1..n - 1 {
+            m[i] = delta[i - 1].lerp(delta[i], 0.5);
+        }
+        Ok(Self::from_parts(xs.to_vec(), ys.to_vec(), m))
+    }
+
+    /// The nodes.
+    pub fn nodes(&self) -> &[f64] {
+        &self.xs
+    }
+
+    /// The slopes `dy/dx` at the nodes.
+    pub fn slopes(&self) -> &[V] {
+        &self.slopes
+    }
+
+    /// The second derivative at `x` (discontinuous at the nodes in general; the right piece's).
+    pub fn deriv2(&self, x: f64) -> V {
+        let i = piece(&self.xs, x);
+        let h = self.xs[i + 1] - self.xs[i];
+        let b = hermite_basis_deriv2((x - self.xs[i]) / h);
+        self.combine(i, b, h).scaled(1.0 / (h * h))
+    }
+
+    fn combine(&self, i: usize, b: [f64; 4], h: f64) -> V {
+        self.ys[i]
+            .scaled(b[0])
+            .plus_scaled(self.ys[i + 1], b[1])
+            .plus_scaled(self.slopes[i], b[2] * h)
+            .plus_scaled(self.slopes[i + 1], b[3] * h)
+    }
+}
+
+impl CubicHermite<f64> {
+    /// Monotone piecewise cubic interpolation exactly as scipy's `PchipInterpolator`
+    /// (Fritsch & Butland 1984, the SLATEC PCHIM family): interior slopes are the weighted
+    /// harmonic mean of the adjacent secants, `0` where they differ in sign or vanish; end
+    /// slopes from a one-sided three-point formula, limited to preserve shape (Moler,
+    /// *Numerical Computing with MATLAB* §3.6). Monotone data give a monotone interpolant.
+    pub fn pchip(xs: &[f64], ys: &[f64]) -> Result<Self> {
+        validate(xs, ys, "PCHIP interpolation", 2)?;
+        let n = xs.len();
+        let h: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
+        let delta = secants(xs, ys);
+        if n == 2 {
+            return Ok(Self::from_parts(
+                xs.to_vec(),
+                ys.to_vec(),
+                vec![delta[0]; 2],
+            ));
+        }
+        let mut m = vec![0.0; n];
+        for k in 1..n - 1 {
+            let (d0, d1) = (delta[k - 1], delta[k]);
+            if sign(d0) != sign(d1) || d0 == 0.0 || d1 == 0.0 {
+                m[k] = 0.0;
+            } else {
+                let w1 = 2.0 * h[k] + h[k - 1];
+                let w2 = h[k] + 2.0 * h[k - 1];
+                m[k] = 1.0 / ((w1 / d0 + w2 / d1) / (w1 + w2));
+            }
+        }
+        m[0] = pchip_end(h[0], h[1], delta[0], delta[1]);
+        m[n - 1] = pchip_end(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
+        Ok(Self::from_parts(xs.to_vec(), ys.to_vec(), m))
+    }
+
+    /// Monotone interpolation by the original Fritsch & Carlson (1980) algorithm: start from
+    /// finite-difference tangents, zero them at local extrema and flat pieces, then scale each
+    /// piece's pair `(α, β) = (mᵢ, mᵢ₊₁)/δᵢ` back onto the circle α² + β² ≤ 9, a sufficient
+    /// condition for monotonicity.
+    pub fn fritsch_carlson(xs: &[f64], ys: &[f64]) -> Result<Self> {
+        validate(xs, ys, "Fritsch-Carlson interpolation", 2)?;
+        let n = xs.len();
+        let delta = secants(xs, ys);
+        let mut m = vec![0.0; n];
+        m[0] = delta[0];
+        m[n - 1] = delta[n - 2];
+        for i in 1..n - 1 {
+            m[i] = if delta[i - 1] * delta[i] <= 0.0 {
+                0.0
+            } else {
+                0.5 * (delta[i - 1] + delta[i])
+            };
+        }
+        for i in 0..n - 1 {
+            if delta[i] == 0.0 {
+                m[i] = 0.0;
+                m[i + 1] = 0.0;
+                continue;
+            }
+            let (a, b) = (m[i] / delta[i], m[i + 1] / delta[i]);
+            // A tangent against the secant's direction cannot stay monotone: flatten it.
+            if a < 0.0 {
+                m[i] = 0.0;
+            }
+            if b < 0.0 {
+                m[i + 1] = 0.0;
+            }
+            let (a, b) = (a.max(0.0), b.max(0.0));
+            let r2 = a * a + b * b;
+            if r2 > 9.0 {
+                let tau = 3.0 / r2.sqrt();
+                m[i] = tau * a * delta[i];
+                m[i + 1] = tau * b * delta[i];
+            }
+        }
+        Ok(Self::from_parts(xs.to_vec(), ys.to_vec(), m))
+    }
+}
+
+/// scipy's `PchipInterpolator._edge_case`: the one-sided three-point slope, zeroed when it
+/// points against the first secant, limited to 3δ when the secants change sign.
+fn pchip_end(h0: f64, h1: f64, m0: f64, m1: f64) -> f64 {
+    let d = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1);
+    if sign(d) != sign(m0) {
+        0.0
+    } else if sign(m0) != sign(m1) && d.abs() > 3.0 * m0.abs() {
+        3.0 * m0
+    } else {
+        d
+    }
+}
+
+/// numpy's `sign`: −1, 0 or 1 (`f64::signum` maps ±0 to ±1, which would break the PCHIP
+/// tests that compare signs).
+fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// The secant slopes `δᵢ = (yᵢ₊₁ − yᵢ)/(xᵢ₊₁ − xᵢ)`.
+pub(crate) fn secants<V: Vector>(xs: &[f64], ys: &[V]) -> Vec<V> {
+    (0..xs.len() - 1)
+        .map(|i| ys[i + 1].minus(ys[i]).scaled(1.0 / (xs[i + 1] - xs[i])))
+        .collect()
+}
+
+impl<V: Vector> Interpolant<V> for CubicHermite<V> {
+    fn eval(&self, x: f64) -> V {
+        let i = piece(&self.xs, x);
+        let h = self.xs[i + 1] - self.xs[i];
+        let t = (x - self.xs[i]) / h;
+        // At a node t is exactly 0 (or 1 at the last node) and the basis is exactly (1,0,0,0)
+        // (or (0,1,0,0)), so the data are reproduced bit for bit.
+        self.combine(i, hermite_basis(t), h)
+    }
+
+    fn deriv(&self, x: f64) -> V {
+        let i = piece(&self.xs, x);
+        let h = self.xs[i + 1] - self.xs[i];
+        let b = hermite_basis_deriv((x - self.xs[i]) / h);
+        self.combine(i, b, h).scaled(1.0 / h)
+    }
+
+    fn domain(&self) -> (f64, f64) {
+        (self.xs[0], self.xs[self.xs.len() - 1])
+    }
+}

@@ -1,0 +1,144 @@
+//! A small antialiased canvas for plots of curves (the Runge picture of the xtask): it draws
+//! polylines in linear light and returns sRGB-encoded pixel buffers; writing files is the
+//! caller's business.
+//!
+//! Coverage of a line of width `w` at a pixel whose centre is at distance `d` from the
+//! polyline is approximated by `clamp(w/2 + ½ − d, 0, 1)`, the exact box-filter coverage of
+//! an infinitely long edge crossing the pixel straight; each polyline's coverage is the maximum
+//! over its segments (so joints are not blended twice) and is composited once with `over`.
+
+use crate::flatten::distance_to_segment;
+use glam::DVec2;
+
+/// An RGB canvas in linear light, row 0 at the top, pixel centres at half-integers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Canvas {
+    width: usize,
+    height: usize,
+    pixels: Vec<[f32; 3]>,
+}
+
+impl Canvas {
+    /// A canvas filled with `background` (linear RGB).
+    pub fn new(width: usize, height: usize, background: [f32; 3]) -> Self {
+        Self {
+            width,
+            height,
+            pixels: vec![background; width * height],
+        }
+    }
+
+    /// Width in pixels.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Height in pixels.
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// The linear-light pixel at column `x`, row `y`.
+    pub fn pixel(&self, x: usize, y: usize) -> [f32; 3] {
+        self.pixels[y * self.width + x]
+    }
+
+    /// Draws the polyline `points` (pixel coordinates) with the given linear colour and width
+    /// in pixels, antialiased.
+    pub fn draw_polyline(&mut self, points: &[DVec2], colour: [f32; 3], width: f64) {
+        if points.is_empty() || self.width == 0 || self.height == 0 {
+            return;
+        }
+        let r = 0.5 * width.max(0.0) + 0.5;
+        let mut coverage: Vec<(usize, f32)> = Vec::new();
+        let mut cov = vec![0.0f32; self.width * self.height];
+        let single = [points[0], points[0]];
+        let segments: Box<dyn Iterator<Item = &[DVec2]>> = if points.len() == 1 {
+            Box::new(core::iter::once(&single[..]))
+        } else {
+            Box::new(points.windows(2))
+        };
+        for seg in segments {
+            let (a, b) = (seg[0], seg[1]);
+            if !(a.is_finite() && b.is_finite()) {
+                continue;
+            }
+            let lo = a.min(b) - DVec2::splat(r + 1.0);
+            let hi = a.max(b) + DVec2::splat(r + 1.0);
+            let x0 = lo.x.max(0.0).floor() as usize;
+            let y0 = lo.y.max(0.0).floor() as usize;
+            let x1 = (hi.x.min(self.width as f64).ceil().max(0.0) as usize).min(self.width);
+            let y1 = (hi.y.min(self.height as f64).ceil().max(0.0) as usize).min(self.height);
+            for y in y0..y1 {
+                for x in x0..x1 {
+                    let c = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
+                    let d = distance_to_segment(c, a, b);
+                    let k = ((r - d).clamp(0.0, 1.0)) as f32;
+                    if k > 0.0 {
+                        let i = y * self.width + x;
+                        if cov[i] == 0.0 {
+                            coverage.push((i, 0.0));
+                        }
+                        cov[i] = cov[i].max(k);
+                    }
+                }
+            }
+        }
+        for (i, _) in coverage {
+            let k = cov[i];
+            let p = &mut self.pixels[i];
+            for ch in 0..3 {
+                p[ch] = p[ch] * (1.0 - k) + colour[ch] * k;
+            }
+        }
+    }
+
+    /// Fills the axis-aligned rectangle `[x0, x1) × [y0, y1)` (pixels, clipped).
+    pub fn fill_rect(&mut self, x0: usize, y0: usize, x1: usize, y1: usize, colour: [f32; 3]) {
+        for y in y0.min(self.height)..y1.min(self.height) {
+            for x in x0.min(self.width)..x1.min(self.width) {
+                self.pixels[y * self.width + x] = colour;
+            }
+        }
+    }
+
+    /// The pixels as 8-bit sRGB, row-major RGB triples (what an image encoder wants).
+    pub fn to_srgb8(&self) -> Vec<u8> {
+        self.pixels
+            .iter()
+            .flat_map(|p| p.map(|c| (srgb_encode(c) * 255.0 + 0.5) as u8))
+            .collect()
+    }
+}
+
+/// The sRGB transfer function (IEC 61966-2-1), linear [0, 1] → encoded [0, 1].
+pub fn srgb_encode(c: f32) -> f32 {
+    let c = c.clamp(0.0, 1.0);
+    if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// A linear map from a data rectangle to pixel coordinates (y up in data, down in pixels).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct View {
+    /// Data x range.
+    pub x: (f64, f64),
+    /// Data y range.
+    pub y: (f64, f64),
+    /// Pixel rectangle `(left, top, right, bottom)`.
+    pub pixels: (f64, f64, f64, f64),
+}
+
+impl View {
+    /// The pixel position of a data point.
+    pub fn to_pixel(&self, p: DVec2) -> DVec2 {
+        let (l, t, r, b) = self.pixels;
+        DVec2::new(
+            l + (p.x - self.x.0) / (self.x.1 - self.x.0) * (r - l),
+            b - (p.y - self.y.0) / (self.y.1 - self.y.0) * (b - t),
+        )
+    }
+}

@@ -1,0 +1,489 @@
+//! Polynomial interpolation through n+1 points ("L'INTERPOLATION POLYNOMIALE"), the Runge
+//! phenomenon ("PHÉNOMÈNE DE RUNGE") and its Chebyshev fix.
+//!
+//! - [`Vandermonde`]: the course's method, solve `Σ aₖ xᵢᵏ = yᵢ` for the monomial coefficients.
+//!   Kept as the naive reference: the Vandermonde matrix's condition number grows
+//!   exponentially with the degree, so do not use it past degree ~15.
+//! - [`Barycentric`]: the second (true) barycentric formula of Berrut & Trefethen (SIAM Review
+//!   46(3), 2004), `p(x) = Σ wⱼyⱼ/(x−xⱼ) / Σ wⱼ/(x−xⱼ)`, backward stable on good nodes, O(n)
+//!   per evaluation after O(n²) (O(n) for Chebyshev points) set-up.
+//! - Nodes: [`equispaced`], [`chebyshev_points`] (second kind, the extrema, with the closed
+//!   form weights (−1)ʲδⱼ), [`chebyshev_roots`] (first kind).
+//! - [`lebesgue_constant`]: Λ = max Σ|ℓⱼ(x)|, the factor by which interpolation can amplify
+//!   data errors; Chebyshev Λₙ ≤ (2/π)log(n+1)+1, equispaced Λₙ > 2ⁿ⁻²/n².
+//!
+//! # Conditioning policy: refuse, with an explicit opt-in
+//!
+//! High-degree interpolation on badly placed nodes (equispaced, random) is useless: degree-50
+//! equispaced interpolation of Runge's function reaches 1e5 and beyond. Building either
+//! interpolant therefore checks the certified lower bound
+//! `Λₙ ≥ (max|wⱼ| / min|wⱼ|) / (2n²)` (Berrut & Trefethen 2004, §3) and, under the default
+//! [`Conditioning::Refuse`] with `max_lebesgue = ` [`DEFAULT_MAX_LEBESGUE`] (1e3), returns
+//! [`CurveError::IllConditioned`] when the bound exceeds the limit. The check is cheap (the
+//! weights are needed anyway) and never refuses a node set whose Lebesgue constant is below
+//! the limit; it can accept node sets whose constant is above it (the bound is loose by ~50×
+//! for equispaced nodes, where refusal starts at degree 23, Λ₂₃ ≈ 7e4). Callers who want the
+//! Runge phenomenon (demonstrations, benches) pass [`Conditioning::Allow`].
+
+use crate::interp::{Interpolant, validate, validate_nodes};
+use crate::{CurveError, Result, Vector};
+
+/// The default largest accepted lower bound on the Lebesgue constant.
+pub const DEFAULT_MAX_LEBESGUE: f64 = 1e3;
+
+/// What to do when the nodes make interpolation ill-conditioned.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Conditioning {
+    /// Refuse with [`CurveError::IllConditioned`] when the certified lower bound on the
+    /// Lebesgue constant exceeds `max_lebesgue`.
+    Refuse {
+        /// The largest accepted lower bound.
+        max_lebesgue: f64,
+    },
+    /// Build the interpolant whatever the nodes (demonstrations of the Runge phenomenon).
+    Allow,
+}
+
+impl Default for Conditioning {
+    fn default() -> Self {
+        Self::Refuse {
+            max_lebesgue: DEFAULT_MAX_LEBESGUE,
+        }
+    }
+}
+
+/// Runge's function `1/(1 + 25x²)` on [−1, 1], the course's example.
+pub fn runge(x: f64) -> f64 {
+    1.0 / (1.0 + 25.0 * x * x)
+}
+
+/// The derivative of [`runge`], `−50x/(1 + 25x²)²`.
+pub fn runge_deriv(x: f64) -> f64 {
+    let d = 1.0 + 25.0 * x * x;
+    -50.0 * x / (d * d)
+}
+
+/// `n + 1` equispaced nodes on `[a, b]`, endpoints exact.
+pub fn equispaced(n: usize, a: f64, b: f64) -> Vec<f64> {
+    if n == 0 {
+        return vec![0.5 * (a + b)];
+    }
+    (0..=n)
+        .map(|j| {
+            let t = j as f64 / n as f64;
+            a * (1.0 - t) + b * t
+        })
+        .collect()
+}
+
+/// The `n + 1` Chebyshev points of the second kind (the extrema of Tₙ) on `[a, b]`,
+/// increasing, endpoints included. Computed as `sin(π(2j−n)/(2n))` so that the set is exactly
+/// symmetric (Trefethen, ATAP ch. 2).
+pub fn chebyshev_points(n: usize, a: f64, b: f64) -> Vec<f64> {
+    if n == 0 {
+        return vec![0.5 * (a + b)];
+    }
+    let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+    (0..=n)
+        .map(|j| {
+            if j == 0 {
+                a
+            } else if j == n {
+                b
+            } else {
+                let s =
+                    (core::f64::consts::PI * (2.0 * j as f64 - n as f64) / (2.0 * n as f64)).sin();
+                mid + half * s
+            }
+        })
+        .collect()
+}
+
+/// The `n + 1` Chebyshev points of the first kind (the roots of Tₙ₊₁) on `[a, b]`, increasing,
+/// endpoints excluded.
+pub fn chebyshev_roots(n: usize, a: f64, b: f64) -> Vec<f64> {
+    let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+    let m = (n + 1) as f64;
+    (0..=n)
+        .map(|j| {
+            let s = (core::f64::consts::PI * (2.0 * j as f64 + 1.0 - m) / (2.0 * m)).sin();
+            mid + half * s
+        })
+        .collect()
+}
+
+/// Barycentric weights `wⱼ = 1/Πₖ≠ⱼ (xⱼ − xₖ)` for arbitrary distinct nodes, each factor
+/// scaled by `4/(b − a)` (the inverse logarithmic capacity of the interval) so that the
+/// products neither overflow nor underflow for well-spread nodes; a common scale factor does
+/// not change the interpolant.
+pub fn barycentric_weights(xs: &[f64]) -> Vec<f64> {
+    let n = xs.len();
+    if n < 2 {
+        return vec![1.0; n];
+    }
+    let c = 4.0 / (xs[n - 1] - xs[0]);
+    (0..n)
+        .map(|j| {
+            let p: f64 = (0..n)
+                .filter(|&k| k != j)
+                .map(|k| (xs[j] - xs[k]) * c)
+                .product();
+            1.0 / p
+        })
+        .collect()
+}
+
+/// The certified lower bound `(max|wⱼ|/min|wⱼ|)/(2n²)` on the Lebesgue constant of the nodes
+/// with barycentric weights `w` (n = `w.len() − 1`); 1 for a single node, ∞ when the weights
+/// overflowed or underflowed.
+pub fn lebesgue_lower_bound(weights: &[f64]) -> f64 {
+    if weights.len() < 2 {
+        return 1.0;
+    }
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for w in weights {
+        let a = w.abs();
+        lo = lo.min(a);
+        hi = hi.max(a);
+    }
+    if !(lo > 0.0 && hi.is_finite()) {
+        return f64::INFINITY;
+    }
+    let n = (weights.len() - 1) as f64;
+    hi / lo / (2.0 * n * n)
+}
+
+fn check_conditioning(weights: &[f64], conditioning: Conditioning) -> Result<f64> {
+    let bound = lebesgue_lower_bound(weights);
+    let degree = weights.len().saturating_sub(1);
+    match conditioning {
+        // NaN limits or bounds refuse as well.
+        Conditioning::Refuse { max_lebesgue }
+            if !matches!(
+                bound.partial_cmp(&max_lebesgue),
+                Some(core::cmp::Ordering::Less | core::cmp::Ordering::Equal)
+            ) =>
+        {
+            Err(CurveError::IllConditioned {
+                degree,
+                lebesgue_lower_bound: bound,
+                limit: max_lebesgue,
+            })
+        }
+        // Even when allowed, weights that overflowed cannot be evaluated.
+        _ if bound.is_infinite() => Err(CurveError::IllConditioned {
+            degree,
+            lebesgue_lower_bound: bound,
+            limit: f64::INFINITY,
+        }),
+        _ => Ok(bound),
+    }
+}
+
+/// The Lebesgue function `L(x) = Σ|ℓⱼ(x)| = Σ|wⱼ/(x−xⱼ)| / |Σ wⱼ/(x−xⱼ)|`.
+fn lebesgue_function(xs: &[f64], w: &[f64], x: f64) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for (xj, wj) in xs.iter().zip(w) {
+        let d = x - xj;
+        if d == 0.0 {
+            return 1.0;
+        }
+        let c = wj / d;
+        num += c.abs();
+        den += c;
+    }
+    num / den.abs()
+}
+
+/// The Lebesgue constant `Λ = max over [x₀, xₙ] of Σ|ℓⱼ(x)|` of the nodes `xs`.
+///
+/// Each gap between consecutive nodes is sampled at 8 interior points and the best sample is
+/// refined by 40 golden-section steps (the bracket shrinks to 0.618⁴⁰ ≈ 4e-9 of the gap;
+/// near a smooth maximum the value is then correct to ~1e-17 relative, far below rounding). The
+/// result is a lower bound on the true maximum up to rounding. Cost O(n²·48).
+pub fn lebesgue_constant(xs: &[f64]) -> Result<f64> {
+    validate_nodes(xs, "Lebesgue constant", 1)?;
+    if xs.len() == 1 {
+        return Ok(1.0);
+    }
+    let w = barycentric_weights(xs);
+    if lebesgue_lower_bound(&w).is_infinite() {
+        return Err(CurveError::IllConditioned {
+            degree: xs.len() - 1,
+            lebesgue_lower_bound: f64::INFINITY,
+            limit: f64::INFINITY,
+        });
+    }
+    let l = |x: f64| lebesgue_function(xs, &w, x);
+    let mut best = 1.0f64;
+    const SAMPLES: usize = 8;
+    const INV_PHI: f64 = 0.618_033_988_749_894_8;
+    for g in xs.windows(2) {
+        let (a, b) = (g[0], g[1]);
+        let h = (b - a) / (SAMPLES + 1) as f64;
+        let mut k_best = 1;
+        let mut v_best = f64::NEG_INFINITY;
+        for k in 1..=SAMPLES {
+            let v = l(a + k as f64 * h);
+            if v > v_best {
+                v_best = v;
+                k_best = k;
+            }
+        }
+        // Golden-section search on the bracket around the best sample.
+        let (mut lo, mut hi) = (a + (k_best - 1) as f64 * h, a + (k_best + 1) as f64 * h);
+        let mut x1 = hi - INV_PHI * (hi - lo);
+        let mut x2 = lo + INV_PHI * (hi - lo);
+        let (mut f1, mut f2) = (l(x1), l(x2));
+        for _ in 0..40 {
+            if f1 < f2 {
+                lo = x1;
+                x1 = x2;
+                f1 = f2;
+                x2 = lo + INV_PHI * (hi - lo);
+                f2 = l(x2);
+            } else {
+                hi = x2;
+                x2 = x1;
+                f2 = f1;
+                x1 = hi - INV_PHI * (hi - lo);
+                f1 = l(x1);
+            }
+        }
+        best = best.max(v_best).max(f1).max(f2);
+    }
+    Ok(best)
+}
+
+/// Polynomial interpolation by the second barycentric formula (Berrut & Trefethen 2004).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Barycentric<V> {
+    xs: Vec<f64>,
+    ys: Vec<V>,
+    weights: Vec<f64>,
+    lebesgue_lower_bound: f64,
+}
+
+impl<V: Vector> Barycentric<V> {
+    /// The interpolating polynomial of degree ≤ n through the n+1 points, under the default
+    /// [`Conditioning`] policy (refuses ill-conditioned node sets, see the module docs).
+    pub fn new(xs: &[f64], ys: &[V]) -> Result<Self> {
+        Self::with_conditioning(xs, ys, Conditioning::default())
+    }
+
+    /// As [`Barycentric::new`] with an explicit conditioning policy.
+    pub fn with_conditioning(xs: &[f64], ys: &[V], conditioning: Conditioning) -> Result<Self> {
+        validate(xs, ys, "polynomial interpolation", 1)?;
+        let weights = barycentric_weights(xs);
+        let lebesgue_lower_bound = check_conditioning(&weights, conditioning)?;
+        Ok(Self {
+            xs: xs.to_vec(),
+            ys: ys.to_vec(),
+            weights,
+            lebesgue_lower_bound,
+        })
+    }
+
+    /// Interpolates `f` at the n+1 Chebyshev points of the second kind on `[a, b]`, with the
+    /// closed-form weights `(−1)ʲδⱼ` (δ = ½ at the ends, 1 inside), O(n) set-up. Always well
+    /// conditioned (Λₙ ≤ (2/π)log(n+1)+1).
+    pub fn chebyshev(n: usize, a: f64, b: f64, f: impl Fn(f64) -> V) -> Result<Self> {
+        if !(a.is_finite() && b.is_finite() && a < b) {
+            return Err(CurveError::InvalidArgument(
+                "Chebyshev interval must be finite with a < b",
+            ));
+        }
+        let xs = chebyshev_points(n, a, b);
+        let ys: Vec<V> = xs.iter().map(|&x| f(x)).collect();
+        validate(&xs, &ys, "Chebyshev interpolation", 1)?;
+        let weights: Vec<f64> = (0..=n)
+            .map(|j| {
+                let s = if j % 2 == 0 { 1.0 } else { -1.0 };
+                if n > 0 && (j == 0 || j == n) {
+                    0.5 * s
+                } else {
+                    s
+                }
+            })
+            .collect();
+        let lebesgue_lower_bound = lebesgue_lower_bound(&weights);
+        Ok(Self {
+            xs,
+            ys,
+            weights,
+            lebesgue_lower_bound,
+        })
+    }
+
+    /// The nodes.
+    pub fn nodes(&self) -> &[f64] {
+        &self.xs
+    }
+
+    /// The barycentric weights (up to a common factor).
+    pub fn weights(&self) -> &[f64] {
+        &self.weights
+    }
+
+    /// The certified lower bound on the nodes' Lebesgue constant (see the module docs); a
+    /// caller who chose [`Conditioning::Allow`] can warn with it.
+    pub fn lebesgue_lower_bound(&self) -> f64 {
+        self.lebesgue_lower_bound
+    }
+
+    /// The polynomial degree bound n.
+    pub fn degree(&self) -> usize {
+        self.xs.len() - 1
+    }
+}
+
+impl<V: Vector> Interpolant<V> for Barycentric<V> {
+    fn eval(&self, x: f64) -> V {
+        let mut num = V::zero();
+        let mut den = 0.0;
+        for ((xj, yj), wj) in self.xs.iter().zip(&self.ys).zip(&self.weights) {
+            let d = x - xj;
+            // At a node the formula is 0/0: return the datum, which also makes the
+            // interpolant reproduce the data exactly.
+            if d == 0.0 {
+                return *yj;
+            }
+            let c = wj / d;
+            if !c.is_finite() {
+                return *yj;
+            }
+            num = num.plus_scaled(*yj, c);
+            den += c;
+        }
+        num.scaled(1.0 / den)
+    }
+
+    fn deriv(&self, x: f64) -> V {
+        let n = self.xs.len();
+        if n == 1 {
+            return V::zero();
+        }
+        if let Some(i) = self.xs.iter().position(|&xi| xi == x) {
+            // p'(xᵢ) = Σⱼ≠ᵢ (wⱼ/wᵢ)(yⱼ − yᵢ)/(xᵢ − xⱼ), the differentiation-matrix row.
+            let mut acc = V::zero();
+            for j in (0..n).filter(|&j| j != i) {
+                let dij = self.weights[j] / self.weights[i] / (x - self.xs[j]);
+                acc = acc.plus_scaled(self.ys[j].minus(self.ys[i]), dij);
+            }
+            return acc;
+        }
+        // p'(x) = Σ wⱼ(p(x) − yⱼ)/(x − xⱼ)² / Σ wⱼ/(x − xⱼ), from differentiating N/D.
+        let p = self.eval(x);
+        let mut num = V::zero();
+        let mut den = 0.0;
+        for ((xj, yj), wj) in self.xs.iter().zip(&self.ys).zip(&self.weights) {
+            let d = x - xj;
+            let c = wj / d;
+            num = num.plus_scaled(p.minus(*yj), c / d);
+            den += c;
+        }
+        num.scaled(1.0 / den)
+    }
+
+    fn domain(&self) -> (f64, f64) {
+        (self.xs[0], self.xs[self.xs.len() - 1])
+    }
+}
+
+/// The course's polynomial interpolation: solve the Vandermonde system `Σₖ aₖ xᵢᵏ = yᵢ` for the
+/// monomial coefficients `a₀ … aₙ` (Gaussian elimination with partial pivoting), evaluate by
+/// Horner. Exponentially ill-conditioned; kept as the naive reference for [`Barycentric`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vandermonde<V> {
+    coefficients: Vec<V>,
+    domain: (f64, f64),
+}
+
+impl<V: Vector> Vandermonde<V> {
+    /// Solves for the coefficients under the default [`Conditioning`] policy.
+    pub fn new(xs: &[f64], ys: &[V]) -> Result<Self> {
+        Self::with_conditioning(xs, ys, Conditioning::default())
+    }
+
+    /// As [`Vandermonde::new`] with an explicit conditioning policy (the check is on the
+    /// nodes, as for [`Barycentric`]; the Vandermonde matrix adds its own ill-conditioning).
+    pub fn with_conditioning(xs: &[f64], ys: &[V], conditioning: Conditioning) -> Result<Self> {
+        validate(xs, ys, "polynomial interpolation", 1)?;
+        check_conditioning(&barycentric_weights(xs), conditioning)?;
+        let n = xs.len();
+        // Row-major n×n matrix of powers; the right-hand side carries the vector values.
+        let mut m: Vec<f64> = Vec::with_capacity(n * n);
+        for &x in xs {
+            let mut p = 1.0;
+            for _ in 0..n {
+                m.push(p);
+                p *= x;
+            }
+        }
+        let mut rhs = ys.to_vec();
+        for col in 0..n {
+            let pivot = (col..n)
+                .max_by(|&a, &b| m[a * n + col].abs().total_cmp(&m[b * n + col].abs()))
+                .unwrap_or(col);
+            if m[pivot * n + col] == 0.0 || !m[pivot * n + col].is_finite() {
+                return Err(CurveError::Singular);
+            }
+            if pivot != col {
+                for k in 0..n {
+                    m.swap(pivot * n + k, col * n + k);
+                }
+                rhs.swap(pivot, col);
+            }
+            let d = m[col * n + col];
+            for row in col + 1..n {
+                let f = m[row * n + col] / d;
+                if f != 0.0 {
+                    for k in col..n {
+                        m[row * n + k] -= f * m[col * n + k];
+                    }
+                    rhs[row] = rhs[row].plus_scaled(rhs[col], -f);
+                }
+            }
+        }
+        let mut coefficients = vec![V::zero(); n];
+        for row in (0..n).rev() {
+            let mut acc = rhs[row];
+            for k in row + 1..n {
+                acc = acc.plus_scaled(coefficients[k], -m[row * n + k]);
+            }
+            coefficients[row] = acc.scaled(1.0 / m[row * n + row]);
+        }
+        if coefficients.iter().any(|c| !c.is_finite_value()) {
+            return Err(CurveError::Singular);
+        }
+        Ok(Self {
+            coefficients,
+            domain: (xs[0], xs[n - 1]),
+        })
+    }
+
+    /// The monomial coefficients `a₀ … aₙ` of `a₀ + a₁x + … + aₙxⁿ`.
+    pub fn coefficients(&self) -> &[V] {
+        &self.coefficients
+    }
+}
+
+impl<V: Vector> Interpolant<V> for Vandermonde<V> {
+    fn eval(&self, x: f64) -> V {
+        self.coefficients
+            .iter()
+            .rev()
+            .fold(V::zero(), |acc, c| acc.scaled(x).plus(*c))
+    }
+
+    fn deriv(&self, x: f64) -> V {
+        let n = self.coefficients.len();
+        (1..n).rev().fold(V::zero(), |acc, k| {
+            acc.scaled(x).plus_scaled(self.coefficients[k], k as f64)
+        })
+    }
+
+    fn domain(&self) -> (f64, f64) {
+        self.domain
+    }
+}
