@@ -1,0 +1,491 @@
+//! Sampled spectral distributions on the common 360–830 nm, 1 nm grid (the CIE 015 range),
+//! their arithmetic, Planck's blackbody, and the named bands of the electromagnetic spectrum.
+
+use std::ops::{Add, Mul, Sub};
+
+use crate::ColorError;
+
+/// First wavelength of the common grid, in nm.
+pub const GRID_START_NM: f64 = 360.0;
+/// Last wavelength of the common grid, in nm.
+pub const GRID_END_NM: f64 = 830.0;
+/// Grid spacing, in nm.
+pub const GRID_STEP_NM: f64 = 1.0;
+/// Number of samples on the grid (360, 361, …, 830).
+pub const GRID_LEN: usize = 471;
+
+/// Planck's first radiation constant c₁ = 2πhc² in W·m², the value CIE 015:2004 and
+/// colour-science use.
+pub const PLANCK_C1: f64 = 3.741771e-16;
+/// Planck's second radiation constant c₂ = hc/k in m·K, the ITS-90 value CIE 015:2004
+/// recommends for colorimetry.
+pub const PLANCK_C2: f64 = 1.4388e-2;
+
+/// The wavelength (nm) of grid sample `i`.
+pub fn grid_wavelength(i: usize) -> f64 {
+    GRID_START_NM + i as f64 * GRID_STEP_NM
+}
+
+/// How a spectrum given on an arbitrary wavelength list is continued outside that list.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Extrapolation {
+    /// Repeat the first / last sample (CIE 015:2004 §7.2.2; colour-science's default).
+    Constant,
+    /// Zero outside the samples (narrow-band lights, filters known to be opaque there).
+    Zero,
+}
+
+/// A spectral distribution sampled on the common grid ([`GRID_LEN`] values, 360–830 nm,
+/// 1 nm apart). Values are in whatever unit the caller uses (radiance per nm, relative
+/// power, reflectance); they are finite but may be negative (differences, metameric blacks).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spectrum {
+    values: Vec<f64>,
+}
+
+impl Spectrum {
+    /// The zero spectrum.
+    pub fn zero() -> Self {
+        Self {
+            values: vec![0.0; GRID_LEN],
+        }
+    }
+
+    /// A flat spectrum (illuminant E when `v = 1`, a perfect white reflector, ...).
+    pub fn constant(v: f64) -> Result<Self, ColorError> {
+        if !v.is_finite() {
+            return Err(ColorError::NonFinite { index: 0 });
+        }
+        Ok(Self {
+            values: vec![v; GRID_LEN],
+        })
+    }
+
+    /// Evaluates `f(wavelength_nm)` at every grid wavelength.
+    pub fn from_fn(f: impl Fn(f64) -> f64) -> Result<Self, ColorError> {
+        Self::from_grid_values((0..GRID_LEN).map(|i| f(grid_wavelength(i))).collect())
+    }
+
+    /// Takes [`GRID_LEN`] values already on the grid.
+    pub fn from_grid_values(values: Vec<f64>) -> Result<Self, ColorError> {
+        if values.len() != GRID_LEN {
+            return Err(ColorError::GridLength {
+                expected: GRID_LEN,
+                got: values.len(),
+            });
+        }
+        if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+            return Err(ColorError::NonFinite { index });
+        }
+        Ok(Self { values })
+    }
+
+    /// Resamples `(wavelengths, values)` onto the grid by linear interpolation, extending
+    /// with the end values outside the given range (CIE 015:2004 §7.2.2). This is what
+    /// colour-science does with its CIE illuminants (linear interpolator, constant
+    /// extrapolator), so embedded 5 nm tables land on the same 1 nm values.
+    ///
+    /// Wavelengths are in nm, strictly increasing and finite; values finite. One sample
+    /// gives a flat spectrum.
+    pub fn from_samples(wavelengths: &[f64], values: &[f64]) -> Result<Self, ColorError> {
+        Self::from_samples_with(wavelengths, values, Extrapolation::Constant)
+    }
+
+    /// [`Spectrum::from_samples`] with a chosen extrapolation.
+    pub fn from_samples_with(
+        wavelengths: &[f64],
+        values: &[f64],
+        extrapolation: Extrapolation,
+    ) -> Result<Self, ColorError> {
+        if wavelengths.is_empty() {
+            return Err(ColorError::Empty);
+        }
+        if wavelengths.len() != values.len() {
+            return Err(ColorError::LengthMismatch {
+                wavelengths: wavelengths.len(),
+                values: values.len(),
+            });
+        }
+        if let Some(index) = wavelengths.iter().position(|w| !w.is_finite()) {
+            return Err(ColorError::NonFinite { index });
+        }
+        if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+            return Err(ColorError::NonFinite { index });
+        }
+        if let Some(i) = wavelengths.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(ColorError::NonMonotonic { index: i + 1 });
+        }
+        let n = wavelengths.len();
+        let mut out = Vec::with_capacity(GRID_LEN);
+        // Walk the grid and the samples together: both are sorted.
+        let mut k = 0;
+        for i in 0..GRID_LEN {
+            let wl = grid_wavelength(i);
+            let v = if wl <= wavelengths[0] {
+                if wl == wavelengths[0] || extrapolation == Extrapolation::Constant {
+                    values[0]
+                } else {
+                    0.0
+                }
+            } else if wl >= wavelengths[n - 1] {
+                if wl == wavelengths[n - 1] || extrapolation == Extrapolation::Constant {
+                    values[n - 1]
+                } else {
+                    0.0
+                }
+            } else {
+                while wavelengths[k + 1] < wl {
+                    k += 1;
+                }
+                let (w0, w1) = (wavelengths[k], wavelengths[k + 1]);
+                let t = (wl - w0) / (w1 - w0);
+                values[k] + t * (values[k + 1] - values[k])
+            };
+            out.push(v);
+        }
+        Ok(Self { values: out })
+    }
+
+    /// A monochromatic stimulus of total power `power` at `wavelength_nm`, spread over the
+    /// two neighbouring grid bins in proportion (so that integrating it against a table
+    /// gives the table's linear interpolation at `wavelength_nm`, times `power`).
+    pub fn monochromatic(wavelength_nm: f64, power: f64) -> Result<Self, ColorError> {
+        if !power.is_finite() {
+            return Err(ColorError::NonFinite { index: 0 });
+        }
+        if !(GRID_START_NM..=GRID_END_NM).contains(&wavelength_nm) {
+            return Err(ColorError::WavelengthOutOfRange(wavelength_nm));
+        }
+        let mut s = Self::zero();
+        let x = (wavelength_nm - GRID_START_NM) / GRID_STEP_NM;
+        let i = (x.floor() as usize).min(GRID_LEN - 2);
+        let t = x - i as f64;
+        // Bins carry power per nm, and the grid integrates with Δλ = 1 nm.
+        s.values[i] = power * (1.0 - t) / GRID_STEP_NM;
+        s.values[i + 1] += power * t / GRID_STEP_NM;
+        Ok(s)
+    }
+
+    /// Planck's law: spectral radiance of a blackbody at `temperature_k`, in
+    /// W·sr⁻¹·m⁻²·nm⁻¹, `L(λ) = c₁ / (π λ⁵ (exp(c₂/(λT)) − 1))` with [`PLANCK_C1`] and
+    /// [`PLANCK_C2`] (refractive index 1). Any positive finite temperature works: at very
+    /// low temperatures the visible radiance underflows to 0 (still a valid spectrum).
+    pub fn blackbody(temperature_k: f64) -> Result<Self, ColorError> {
+        if !(temperature_k.is_finite() && temperature_k > 0.0) {
+            return Err(ColorError::InvalidTemperature(temperature_k));
+        }
+        Self::from_fn(|wl| planck_radiance(wl * 1e-9, temperature_k) * 1e-9)
+    }
+
+    /// The grid values, 360 nm first.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// The value at a grid wavelength, or linearly interpolated between grid samples;
+    /// `None` outside 360–830 nm or for NaN.
+    pub fn at(&self, wavelength_nm: f64) -> Option<f64> {
+        if !(GRID_START_NM..=GRID_END_NM).contains(&wavelength_nm) {
+            return None;
+        }
+        let x = (wavelength_nm - GRID_START_NM) / GRID_STEP_NM;
+        let i = (x.floor() as usize).min(GRID_LEN - 2);
+        let t = x - i as f64;
+        Some(self.values[i] + t * (self.values[i + 1] - self.values[i]))
+    }
+
+    /// Applies `f` to every sample (the result must stay finite).
+    pub fn map(&self, f: impl Fn(f64) -> f64) -> Result<Self, ColorError> {
+        Self::from_grid_values(self.values.iter().map(|&v| f(v)).collect())
+    }
+
+    /// The smallest sample.
+    pub fn min(&self) -> f64 {
+        self.values.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+
+    /// The largest sample.
+    pub fn max(&self) -> f64 {
+        self.values
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// The largest |self − other| over the grid.
+    pub fn max_abs_difference(&self, other: &Spectrum) -> f64 {
+        self.values
+            .iter()
+            .zip(&other.values)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// `Ok` if every sample is ≥ 0 (an emission spectrum, an illuminant).
+    pub fn check_emission(&self) -> Result<(), ColorError> {
+        match self.values.iter().position(|&v| v < 0.0) {
+            Some(index) => Err(ColorError::Negative {
+                index,
+                value: self.values[index],
+            }),
+            None => Ok(()),
+        }
+    }
+
+    /// `Ok` if every sample is in [0, 1] (a reflectance or transmittance).
+    pub fn check_reflectance(&self) -> Result<(), ColorError> {
+        match self.values.iter().position(|&v| !(0.0..=1.0).contains(&v)) {
+            Some(index) => Err(ColorError::OutsideUnitInterval {
+                index,
+                value: self.values[index],
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Planck's law in SI units: spectral radiance in W·sr⁻¹·m⁻³ at `wavelength_m`.
+pub fn planck_radiance(wavelength_m: f64, temperature_k: f64) -> f64 {
+    // expm1 keeps the Rayleigh–Jeans end (c₂/λT small) accurate.
+    PLANCK_C1
+        / (std::f64::consts::PI
+            * wavelength_m.powi(5)
+            * (PLANCK_C2 / (wavelength_m * temperature_k)).exp_m1())
+}
+
+macro_rules! binary_op {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl $trait<&Spectrum> for &Spectrum {
+            type Output = Spectrum;
+            fn $method(self, rhs: &Spectrum) -> Spectrum {
+                Spectrum { values: self.values.iter().zip(&rhs.values).map(|(a, b)| a $op b).collect() }
+            }
+        }
+        impl $trait for Spectrum {
+            type Output = Spectrum;
+            fn $method(self, rhs: Spectrum) -> Spectrum {
+                &self $op &rhs
+            }
+        }
+    };
+}
+binary_op!(Add, add, +);
+binary_op!(Sub, sub, -);
+// The product of two spectra is the component-wise one: light × reflectance.
+binary_op!(Mul, mul, *);
+
+impl Mul<f64> for &Spectrum {
+    type Output = Spectrum;
+    fn mul(self, k: f64) -> Spectrum {
+        Spectrum {
+            values: self.values.iter().map(|v| v * k).collect(),
+        }
+    }
+}
+
+impl Mul<f64> for Spectrum {
+    type Output = Spectrum;
+    fn mul(self, k: f64) -> Spectrum {
+        &self * k
+    }
+}
+
+/// The visible range, 380–780 nm (CIE 015's conventional limits; the grid's 360–830 nm is
+/// the CIE tables' full extent, where the eye's sensitivity is below 1e-4 of its peak).
+pub const VISIBLE_NM: (f64, f64) = (380.0, 780.0);
+
+/// The bands of the electromagnetic spectrum shown in the course's "The electromagnetic
+/// spectrum" slide, shortest wavelengths first. The boundaries are conventions (ISO 20473
+/// for UV/IR splits, ITU for radio), not physics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum EmBand {
+    /// Gamma rays, below 10 pm.
+    Gamma,
+    /// X-rays, 10 pm – 10 nm.
+    XRay,
+    /// Ultraviolet, 10 nm – 380 nm.
+    Ultraviolet,
+    /// Visible light, 380 nm – 780 nm.
+    Visible,
+    /// Infrared, 780 nm – 1 mm.
+    Infrared,
+    /// Microwaves, 1 mm – 1 m.
+    Microwave,
+    /// Radio waves, above 1 m.
+    Radio,
+}
+
+impl EmBand {
+    /// All bands, shortest wavelengths first.
+    pub const ALL: [EmBand; 7] = [
+        EmBand::Gamma,
+        EmBand::XRay,
+        EmBand::Ultraviolet,
+        EmBand::Visible,
+        EmBand::Infrared,
+        EmBand::Microwave,
+        EmBand::Radio,
+    ];
+
+    /// The band's wavelength interval `[low, high)` in metres.
+    pub fn range_m(self) -> (f64, f64) {
+        match self {
+            EmBand::Gamma => (0.0, 1e-11),
+            EmBand::XRay => (1e-11, 1e-8),
+            EmBand::Ultraviolet => (1e-8, VISIBLE_NM.0 * 1e-9),
+            EmBand::Visible => (VISIBLE_NM.0 * 1e-9, VISIBLE_NM.1 * 1e-9),
+            EmBand::Infrared => (VISIBLE_NM.1 * 1e-9, 1e-3),
+            EmBand::Microwave => (1e-3, 1.0),
+            EmBand::Radio => (1.0, f64::INFINITY),
+        }
+    }
+
+    /// The band containing `wavelength_m` (metres); `None` for non-positive or NaN input.
+    pub fn of_wavelength(wavelength_m: f64) -> Option<EmBand> {
+        if wavelength_m.is_nan() || wavelength_m <= 0.0 {
+            return None;
+        }
+        EmBand::ALL.into_iter().find(|b| {
+            let (lo, hi) = b.range_m();
+            wavelength_m >= lo && wavelength_m < hi
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn from_samples_interpolates_linearly_and_extends_constant() {
+        let s = Spectrum::from_samples(&[400.0, 500.0], &[1.0, 3.0]).unwrap();
+        assert_eq!(s.at(360.0), Some(1.0));
+        assert_eq!(s.at(450.0), Some(2.0));
+        assert_eq!(s.at(830.0), Some(3.0));
+        let z =
+            Spectrum::from_samples_with(&[400.0, 500.0], &[1.0, 3.0], Extrapolation::Zero).unwrap();
+        assert_eq!(z.at(399.0), Some(0.0));
+        assert_eq!(z.at(400.0), Some(1.0));
+        assert_eq!(z.at(500.0), Some(3.0));
+        assert_eq!(z.at(501.0), Some(0.0));
+    }
+
+    #[test]
+    fn from_samples_bad_input_is_error() {
+        assert_eq!(Spectrum::from_samples(&[], &[]), Err(ColorError::Empty));
+        assert_eq!(
+            Spectrum::from_samples(&[400.0, 500.0], &[1.0]),
+            Err(ColorError::LengthMismatch {
+                wavelengths: 2,
+                values: 1
+            })
+        );
+        assert_eq!(
+            Spectrum::from_samples(&[400.0, 500.0, 500.0], &[1.0, 2.0, 3.0]),
+            Err(ColorError::NonMonotonic { index: 2 })
+        );
+        assert_eq!(
+            Spectrum::from_samples(&[500.0, 400.0], &[1.0, 2.0]),
+            Err(ColorError::NonMonotonic { index: 1 })
+        );
+        assert_eq!(
+            Spectrum::from_samples(&[400.0, 500.0], &[1.0, f64::NAN]),
+            Err(ColorError::NonFinite { index: 1 })
+        );
+        assert_eq!(
+            Spectrum::from_samples(&[f64::NAN, 500.0], &[1.0, 1.0]),
+            Err(ColorError::NonFinite { index: 0 })
+        );
+        assert!(Spectrum::from_grid_values(vec![0.0; 3]).is_err());
+        assert!(Spectrum::blackbody(0.0).is_err());
+        assert!(Spectrum::blackbody(f64::NAN).is_err());
+        assert!(Spectrum::blackbody(-5.0).is_err());
+    }
+
+    #[test]
+    fn from_samples_single_sample_is_flat() {
+        let s = Spectrum::from_samples(&[550.0], &[0.25]).unwrap();
+        assert_eq!(s.min(), 0.25);
+        assert_eq!(s.max(), 0.25);
+    }
+
+    #[test]
+    fn check_emission_and_reflectance_flag_bad_samples() {
+        let s = Spectrum::from_samples(&[400.0, 500.0], &[-0.5, 1.5]).unwrap();
+        assert!(matches!(
+            s.check_emission(),
+            Err(ColorError::Negative { index: 0, .. })
+        ));
+        assert!(matches!(
+            s.check_reflectance(),
+            Err(ColorError::OutsideUnitInterval { index: 0, .. })
+        ));
+        let ok = Spectrum::constant(0.5).unwrap();
+        assert_eq!(ok.check_reflectance(), Ok(()));
+        assert_eq!(ok.check_emission(), Ok(()));
+    }
+
+    #[test]
+    fn arithmetic_is_componentwise() {
+        let a = Spectrum::from_fn(|w| w).unwrap();
+        let b = Spectrum::constant(2.0).unwrap();
+        assert_eq!((&a * &b).at(500.0), Some(1000.0));
+        assert_eq!((&a + &b).at(500.0), Some(502.0));
+        assert_eq!((&a - &b).at(500.0), Some(498.0));
+        assert_eq!((&a * 0.5).at(500.0), Some(250.0));
+    }
+
+    #[test]
+    fn blackbody_matches_wien_displacement() {
+        // Wien: λ_max = b/T with b = c₂/4.965114231744276 (root of x = 5(1 − e^{−x})); at
+        // 5000 K that is 579.5 nm, and the 1 nm grid can only locate it to ±0.5 nm.
+        let t = 5000.0;
+        let s = Spectrum::blackbody(t).unwrap();
+        let imax = (0..GRID_LEN)
+            .max_by(|&i, &j| s.values()[i].total_cmp(&s.values()[j]))
+            .unwrap();
+        let expected = PLANCK_C2 / 4.965114231744276 / t * 1e9;
+        assert!(
+            (grid_wavelength(imax) - expected).abs() <= 0.5,
+            "{imax} vs {expected}"
+        );
+    }
+
+    #[test]
+    fn blackbody_extreme_temperatures_stay_finite() {
+        // 1 K underflows to zero in the visible; 1e9 K is deep in Rayleigh–Jeans.
+        let cold = Spectrum::blackbody(1.0).unwrap();
+        assert_eq!(cold.max(), 0.0);
+        let hot = Spectrum::blackbody(1e9).unwrap();
+        // Rayleigh–Jeans L ≈ c₁T/(π c₂ λ⁴) is within c₂/(2λT) ≈ 2e-5 relative at 360 nm.
+        let rj = PLANCK_C1 * 1e9 / (std::f64::consts::PI * PLANCK_C2 * (360e-9f64).powi(4)) * 1e-9;
+        assert!((hot.values()[0] / rj - 1.0).abs() < 3e-5);
+    }
+
+    #[test]
+    fn monochromatic_splits_between_bins() {
+        let s = Spectrum::monochromatic(500.25, 2.0).unwrap();
+        assert_eq!(s.at(500.0), Some(1.5));
+        assert_eq!(s.at(501.0), Some(0.5));
+        assert!(Spectrum::monochromatic(300.0, 1.0).is_err());
+        let end = Spectrum::monochromatic(830.0, 1.0).unwrap();
+        assert_eq!(end.at(830.0), Some(1.0));
+    }
+
+    #[test]
+    fn em_band_classifies_wavelengths() {
+        assert_eq!(EmBand::of_wavelength(550e-9), Some(EmBand::Visible));
+        assert_eq!(EmBand::of_wavelength(300e-9), Some(EmBand::Ultraviolet));
+        assert_eq!(EmBand::of_wavelength(1e-6), Some(EmBand::Infrared));
+        assert_eq!(EmBand::of_wavelength(1e-12), Some(EmBand::Gamma));
+        assert_eq!(EmBand::of_wavelength(1e-9), Some(EmBand::XRay));
+        assert_eq!(EmBand::of_wavelength(0.1), Some(EmBand::Microwave));
+        assert_eq!(EmBand::of_wavelength(100.0), Some(EmBand::Radio));
+        assert_eq!(EmBand::of_wavelength(-1.0), None);
+        assert_eq!(EmBand::of_wavelength(f64::NAN), None);
+        // The bands tile (0, ∞) without gaps.
+        for w in EmBand::ALL.windows(2) {
+            assert_eq!(w[0].range_m().1, w[1].range_m().0);
+        }
+    }
+}
