@@ -35,6 +35,8 @@ pub mod interp;
 pub mod param;
 pub mod plot;
 pub mod poly;
+#[cfg(test)]
+mod reference;
 pub mod scattered;
 pub mod spline;
 pub mod vector;

@@ -261,6 +261,10 @@ pub struct Barycentric<V> {
     xs: Vec<f64>,
     ys: Vec<V>,
     weights: Vec<f64>,
+    /// p'(xⱼ), from the differentiation matrix: p' has degree n − 1, so interpolating these
+    /// values with the same weights *is* p', and stays stable next to the nodes where the
+    /// direct formula Σwⱼ(p − yⱼ)/(x − xⱼ)² cancels catastrophically.
+    dys: Vec<V>,
     lebesgue_lower_bound: f64,
 }
 
@@ -276,10 +280,12 @@ impl<V: Vector> Barycentric<V> {
         validate(xs, ys, "polynomial interpolation", 1)?;
         let weights = barycentric_weights(xs);
         let lebesgue_lower_bound = check_conditioning(&weights, conditioning)?;
+        let dys = node_derivatives(xs, ys, &weights);
         Ok(Self {
             xs: xs.to_vec(),
             ys: ys.to_vec(),
             weights,
+            dys,
             lebesgue_lower_bound,
         })
     }
@@ -307,10 +313,12 @@ impl<V: Vector> Barycentric<V> {
             })
             .collect();
         let lebesgue_lower_bound = lebesgue_lower_bound(&weights);
+        let dys = node_derivatives(&xs, &ys, &weights);
         Ok(Self {
             xs,
             ys,
             weights,
+            dys,
             lebesgue_lower_bound,
         })
     }
@@ -337,52 +345,49 @@ impl<V: Vector> Barycentric<V> {
     }
 }
 
+/// p'(xᵢ) = Σⱼ≠ᵢ (wⱼ/wᵢ)(yⱼ − yᵢ)/(xᵢ − xⱼ), the rows of the differentiation matrix
+/// (Berrut & Trefethen 2004, §9), O(n²).
+fn node_derivatives<V: Vector>(xs: &[f64], ys: &[V], w: &[f64]) -> Vec<V> {
+    let n = xs.len();
+    (0..n)
+        .map(|i| {
+            (0..n).filter(|&j| j != i).fold(V::zero(), |acc, j| {
+                let dij = w[j] / w[i] / (xs[i] - xs[j]);
+                acc.plus_scaled(ys[j].minus(ys[i]), dij)
+            })
+        })
+        .collect()
+}
+
+/// The second barycentric formula on values `ys`.
+fn barycentric_eval<V: Vector>(xs: &[f64], ys: &[V], w: &[f64], x: f64) -> V {
+    let mut num = V::zero();
+    let mut den = 0.0;
+    for ((xj, yj), wj) in xs.iter().zip(ys).zip(w) {
+        let d = x - xj;
+        // At a node the formula is 0/0: return the datum, which also makes the interpolant
+        // reproduce the data exactly. A weight/distance overflow means x is a node to
+        // working precision.
+        if d == 0.0 {
+            return *yj;
+        }
+        let c = wj / d;
+        if !c.is_finite() {
+            return *yj;
+        }
+        num = num.plus_scaled(*yj, c);
+        den += c;
+    }
+    num.scaled(1.0 / den)
+}
+
 impl<V: Vector> Interpolant<V> for Barycentric<V> {
     fn eval(&self, x: f64) -> V {
-        let mut num = V::zero();
-        let mut den = 0.0;
-        for ((xj, yj), wj) in self.xs.iter().zip(&self.ys).zip(&self.weights) {
-            let d = x - xj;
-            // At a node the formula is 0/0: return the datum, which also makes the
-            // interpolant reproduce the data exactly.
-            if d == 0.0 {
-                return *yj;
-            }
-            let c = wj / d;
-            if !c.is_finite() {
-                return *yj;
-            }
-            num = num.plus_scaled(*yj, c);
-            den += c;
-        }
-        num.scaled(1.0 / den)
+        barycentric_eval(&self.xs, &self.ys, &self.weights, x)
     }
 
     fn deriv(&self, x: f64) -> V {
-        let n = self.xs.len();
-        if n == 1 {
-            return V::zero();
-        }
-        if let Some(i) = self.xs.iter().position(|&xi| xi == x) {
-            // p'(xᵢ) = Σⱼ≠ᵢ (wⱼ/wᵢ)(yⱼ − yᵢ)/(xᵢ − xⱼ), the differentiation-matrix row.
-            let mut acc = V::zero();
-            for j in (0..n).filter(|&j| j != i) {
-                let dij = self.weights[j] / self.weights[i] / (x - self.xs[j]);
-                acc = acc.plus_scaled(self.ys[j].minus(self.ys[i]), dij);
-            }
-            return acc;
-        }
-        // p'(x) = Σ wⱼ(p(x) − yⱼ)/(x − xⱼ)² / Σ wⱼ/(x − xⱼ), from differentiating N/D.
-        let p = self.eval(x);
-        let mut num = V::zero();
-        let mut den = 0.0;
-        for ((xj, yj), wj) in self.xs.iter().zip(&self.ys).zip(&self.weights) {
-            let d = x - xj;
-            let c = wj / d;
-            num = num.plus_scaled(p.minus(*yj), c / d);
-            den += c;
-        }
-        num.scaled(1.0 / den)
+        barycentric_eval(&self.xs, &self.dys, &self.weights, x)
     }
 
     fn domain(&self) -> (f64, f64) {
@@ -485,5 +490,290 @@ impl<V: Vector> Interpolant<V> for Vandermonde<V> {
 
     fn domain(&self) -> (f64, f64) {
         self.domain
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::{assert_close, load};
+
+    fn max_error(p: &impl Interpolant<f64>, f: impl Fn(f64) -> f64, samples: usize) -> f64 {
+        (0..=samples)
+            .map(|k| {
+                let x = -1.0 + 2.0 * k as f64 / samples as f64;
+                (p.eval(x) - f(x)).abs()
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn barycentric_matches_scipy() {
+        let r = load();
+        for set in ["A", "C"] {
+            let (xs, ys) = (r.data(set, "x"), r.data(set, "y"));
+            let p = Barycentric::new(xs, ys).unwrap();
+            let case = format!("barycentric_{set}");
+            for &(x, y, _) in r.evals(&case) {
+                assert_close(&case, x, p.eval(x), y);
+            }
+        }
+    }
+
+    #[test]
+    fn chebyshev_constructor_matches_general_weights() {
+        // The closed-form weights (−1)ʲδⱼ and the O(n²) products describe the same polynomial;
+        // both evaluations are backward stable on these nodes (Λ₂₀ ≈ 2.9), so they agree to a
+        // few ulp of the values (≤ 1): 1e-14.
+        let p = Barycentric::chebyshev(20, -1.0, 1.0, runge).unwrap();
+        let q = Barycentric::new(
+            p.nodes(),
+            &p.nodes().iter().map(|&x| runge(x)).collect::<Vec<_>>(),
+        )
+        .unwrap();
+        for k in 0..=100 {
+            let x = -1.0 + 0.02 * k as f64 + 1e-3;
+            assert!((p.eval(x) - q.eval(x)).abs() < 1e-14, "{x}");
+        }
+    }
+
+    #[test]
+    fn polynomials_reproduce_data_at_nodes() {
+        let xs = chebyshev_points(12, -2.0, 3.0);
+        let ys: Vec<f64> = xs.iter().map(|x| (x * 1.3).sin() + 2.0).collect();
+        let b = Barycentric::new(&xs, &ys).unwrap();
+        let v = Vandermonde::new(&xs, &ys).unwrap();
+        for (x, y) in xs.iter().zip(&ys) {
+            // The barycentric form returns the datum itself at a node.
+            assert_eq!(b.eval(*x), *y);
+            // Vandermonde: cond(V) for 13 Chebyshev nodes on [−2, 3] is ~1e6 (measured: the
+            // node residuals are ≤ 3e-13), so 1e-10 leaves a 300× margin.
+            assert!((v.eval(*x) - y).abs() < 1e-10, "{x}");
+        }
+    }
+
+    #[test]
+    fn polynomials_interpolate_vector_values() {
+        // Points (DVec2) interpolate componentwise: bit-identical to two scalar interpolants.
+        let xs = [0.0, 0.5, 1.5, 2.0];
+        let pts = [
+            glam::DVec2::new(0.0, 1.0),
+            glam::DVec2::new(1.0, -1.0),
+            glam::DVec2::new(2.0, 0.5),
+            glam::DVec2::new(3.0, 3.0),
+        ];
+        let p = Barycentric::new(&xs, &pts).unwrap();
+        let px = Barycentric::new(&xs, &pts.map(|p| p.x)).unwrap();
+        let py = Barycentric::new(&xs, &pts.map(|p| p.y)).unwrap();
+        for x in [0.1, 0.7, 1.9, 2.5] {
+            assert_eq!(p.eval(x), glam::DVec2::new(px.eval(x), py.eval(x)));
+        }
+    }
+
+    #[test]
+    fn vandermonde_is_exponentially_worse_than_barycentric() {
+        // Runge's function on 101 Chebyshev points: the barycentric error is the
+        // interpolation error ≈ ρ⁻¹⁰⁰ ≈ 2.4e-9 (ρ ≈ 1.22, see the convergence test), while the
+        // monomial coefficients grow like 5ᵏ and cancel: the Vandermonde solve stalls near 1e-3.
+        let p = Barycentric::chebyshev(100, -1.0, 1.0, runge).unwrap();
+        let ys: Vec<f64> = p.nodes().iter().map(|&x| runge(x)).collect();
+        let v = Vandermonde::with_conditioning(p.nodes(), &ys, Conditioning::Allow).unwrap();
+        let eb = max_error(&p, runge, 2000);
+        let ev = max_error(&v, runge, 2000);
+        // Measured: eb ≈ 2.3e-9, ev ≈ 2.3e-3 (a million times worse).
+        assert!(eb < 1e-8, "barycentric {eb:e}");
+        assert!(ev > 1e4 * eb, "vandermonde {ev:e} vs barycentric {eb:e}");
+    }
+
+    #[test]
+    fn derivative_matches_analytic() {
+        // d/dx of the degree-30 Chebyshev interpolant of sin(3x): the interpolation error of
+        // sin(3x) at degree 30 is ~3³¹/(2³⁰·31!) ≈ 1e-25, so the derivative error is rounding
+        // amplified by the differentiation (≈ n² ε ≈ 2e-13): 1e-11.
+        let f = |x: f64| (3.0 * x).sin();
+        let p = Barycentric::chebyshev(30, -1.0, 1.0, f).unwrap();
+        for k in 0..=40 {
+            let x = -1.0 + 0.05 * k as f64;
+            let d = p.deriv(x);
+            assert!((d - 3.0 * (3.0 * x).cos()).abs() < 1e-11, "{x}: {d}");
+        }
+        let v = Vandermonde::new(&[0.0, 1.0, 2.0], &[1.0f64, 2.0, 5.0]).unwrap();
+        // x² + 1 exactly: coefficients are small integers recovered to rounding.
+        assert!((v.deriv(1.5) - 3.0).abs() < 1e-13);
+    }
+
+    #[test]
+    fn lebesgue_constant_small_cases_are_exact() {
+        // Two nodes: linear interpolation, Λ = 1. Three nodes −1, 0, 1: Λ = 5/4 at x = ±1/2.
+        // The golden-section refinement locates the maximum within 4e-9 of the gap, where
+        // the quadratic loss is ~1e-17: 1e-12 is generous.
+        assert!((lebesgue_constant(&[-1.0, 1.0]).unwrap() - 1.0).abs() < 1e-12);
+        assert!((lebesgue_constant(&[-1.0, 0.0, 1.0]).unwrap() - 1.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn lebesgue_constant_chebyshev_bound_holds_to_degree_1000() {
+        let mut ns: Vec<usize> = (1..=64).collect();
+        ns.extend([100, 128, 200, 256, 500, 1000]);
+        for n in ns {
+            let l = lebesgue_constant(&chebyshev_points(n, -1.0, 1.0)).unwrap();
+            let bound = 2.0 / core::f64::consts::PI * ((n + 1) as f64).ln() + 1.0;
+            assert!(l <= bound, "n = {n}: Λ = {l} > {bound}");
+            // The estimate is not trivially small: Λₙ ≥ (2/π)log(n+1) + 0.5 holds for these
+            // nodes (measured gap to the upper bound: 0.03–0.06, see the report).
+            assert!(l >= bound - 0.5, "n = {n}: Λ = {l} suspiciously small");
+        }
+    }
+
+    #[test]
+    fn lebesgue_constant_equispaced_grows_like_2_to_the_n() {
+        for n in 1..=30 {
+            let l = lebesgue_constant(&equispaced(n, -1.0, 1.0)).unwrap();
+            let lower = 2f64.powi(n as i32 - 2) / (n * n) as f64;
+            assert!(l > lower, "n = {n}: Λ = {l} ≤ {lower}");
+        }
+    }
+
+    #[test]
+    fn lebesgue_lower_bound_is_certified() {
+        // The weight-ratio bound used by the conditioning policy never exceeds the measured
+        // constant, on equispaced, Chebyshev and clustered random nodes.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in [1, 2, 3, 5, 8, 13, 21, 30] {
+            let mut random: Vec<f64> = (0..=n).map(|_| 2.0 * uniform() - 1.0).collect();
+            random.sort_by(f64::total_cmp);
+            for xs in [
+                equispaced(n, -1.0, 1.0),
+                chebyshev_points(n, -1.0, 1.0),
+                random,
+            ] {
+                let lb = lebesgue_lower_bound(&barycentric_weights(&xs));
+                let l = lebesgue_constant(&xs).unwrap();
+                assert!(lb <= l, "n = {n}: bound {lb} > Λ {l}");
+            }
+        }
+    }
+
+    #[test]
+    fn runge_equispaced_degree_50_explodes_and_is_refused_by_default() {
+        let xs = equispaced(50, -1.0, 1.0);
+        let ys: Vec<f64> = xs.iter().map(|&x| runge(x)).collect();
+        match Barycentric::new(&xs, &ys) {
+            Err(CurveError::IllConditioned {
+                degree,
+                lebesgue_lower_bound,
+                limit,
+            }) => {
+                assert_eq!(degree, 50);
+                assert!(lebesgue_lower_bound > limit);
+            }
+            other => panic!("expected a refusal, got {other:?}"),
+        }
+        assert!(matches!(
+            Vandermonde::new(&xs, &ys),
+            Err(CurveError::IllConditioned { .. })
+        ));
+        let p = Barycentric::with_conditioning(&xs, &ys, Conditioning::Allow).unwrap();
+        let worst = max_error(&p, runge, 4000);
+        assert!(worst > 1e5, "max error {worst:e}");
+    }
+
+    #[test]
+    fn conditioning_policy_thresholds_are_as_documented() {
+        // The module docs promise: equispaced accepted up to degree 22, refused from 23;
+        // Chebyshev accepted at degree 1000.
+        let eq = |n: usize| {
+            let xs = equispaced(n, -1.0, 1.0);
+            Barycentric::new(&xs, &xs.clone())
+        };
+        assert!(eq(22).is_ok());
+        assert!(matches!(
+            eq(23),
+            Err(CurveError::IllConditioned { degree: 23, .. })
+        ));
+        let xs = chebyshev_points(1000, -1.0, 1.0);
+        let p = Barycentric::new(&xs, &xs).unwrap();
+        assert!(p.lebesgue_lower_bound() < 1.0);
+        // A user limit applies too.
+        let strict = Conditioning::Refuse { max_lebesgue: 1.0 };
+        let xs = equispaced(10, -1.0, 1.0);
+        assert!(Barycentric::with_conditioning(&xs, &xs, strict).is_err());
+    }
+
+    #[test]
+    fn chebyshev_interpolation_of_runge_converges_geometrically() {
+        // Runge's function is analytic inside the Bernstein ellipse through its poles ±i/5,
+        // ρ = 1/5 + √(1 + 1/25) ≈ 1.2198, so the error decays like ρ⁻ⁿ: from n = 40 to 80 by
+        // ρ⁻⁴⁰ ≈ 3.5e-4. Allow a factor 10 for the constant.
+        let rho = 0.2 + (1.0f64 + 0.04).sqrt();
+        let err = |n| {
+            max_error(
+                &Barycentric::chebyshev(n, -1.0, 1.0, runge).unwrap(),
+                runge,
+                2000,
+            )
+        };
+        let (e40, e80) = (err(40), err(80));
+        assert!(e80 < 10.0 * e40 * rho.powi(-40), "{e40:e} → {e80:e}");
+        assert!(e80 < 1e-6);
+        // The course's picture: at degree 9 the Chebyshev fix beats equispaced nodes.
+        let xs = equispaced(9, -1.0, 1.0);
+        let ys: Vec<f64> = xs.iter().map(|&x| runge(x)).collect();
+        let eq9 = max_error(&Barycentric::new(&xs, &ys).unwrap(), runge, 2000);
+        // At degree 9 (10 nodes, none at the peak x = 0) both miss the peak by about 0.3
+        // (measured: Chebyshev 0.319, equispaced 0.300): the fix shows at the ends, not in
+        // the max norm. At degree 10 it shows everywhere (measured 0.132 vs 1.916).
+        assert!(eq9 > 0.25 && err(9) > 0.25);
+        let xs = equispaced(10, -1.0, 1.0);
+        let ys: Vec<f64> = xs.iter().map(|&x| runge(x)).collect();
+        let eq10 = max_error(&Barycentric::new(&xs, &ys).unwrap(), runge, 2000);
+        assert!(
+            err(10) < 0.1 * eq10,
+            "Chebyshev {} vs equispaced {eq10}",
+            err(10)
+        );
+    }
+
+    #[test]
+    fn nodes_have_the_documented_shape() {
+        let c = chebyshev_points(8, -1.0, 1.0);
+        assert_eq!((c[0], c[8]), (-1.0, 1.0));
+        for j in 0..=8 {
+            // Exact symmetry from the sine form.
+            assert_eq!(c[j], -c[8 - j]);
+            // Agreement with −cos(jπ/n) to rounding (≤ 2 ulp of 1).
+            assert!((c[j] + (j as f64 * core::f64::consts::PI / 8.0).cos()).abs() < 5e-16);
+        }
+        let r = chebyshev_roots(4, 0.0, 2.0);
+        assert!(r.iter().all(|&x| x > 0.0 && x < 2.0));
+        assert_eq!(equispaced(4, 1.0, 3.0), vec![1.0, 1.5, 2.0, 2.5, 3.0]);
+    }
+
+    #[test]
+    fn polynomials_reject_bad_input() {
+        assert!(matches!(
+            Barycentric::<f64>::new(&[], &[]),
+            Err(CurveError::TooFewPoints { .. })
+        ));
+        assert!(matches!(
+            Barycentric::new(&[0.0, 0.0], &[1.0, 2.0]),
+            Err(CurveError::Duplicate { .. })
+        ));
+        assert!(matches!(
+            Vandermonde::new(&[1.0, 0.0], &[1.0, 2.0]),
+            Err(CurveError::NotSorted { .. })
+        ));
+        assert!(matches!(
+            Barycentric::new(&[0.0, 1.0], &[1.0, f64::NAN]),
+            Err(CurveError::NonFiniteValue { index: 1 })
+        ));
+        assert!(Barycentric::chebyshev(5, 1.0, 1.0, |x| x).is_err());
+        assert!(lebesgue_constant(&[0.0, f64::NAN]).is_err());
     }
 }
