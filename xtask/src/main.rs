@@ -1,2 +1,67 @@
-//! (work in progress) xtask.
-fn main() {}
+//! `cargo xtask`: the project's automation, in Rust (rust-analyzer's xtask pattern).
+//!
+//! - `cargo xtask identities [--cases N]`: runs the course's identity catalogue with N
+//!   degeneracy-biased cases each and prints the verdict table, then the course's worked
+//!   examples evaluated by the library.
+//! - `cargo xtask ci`: what CI runs (fmt check, clippy with warnings denied, the tests).
+
+// The xtask is a command-line tool: printing is its output (the libraries never print).
+#![allow(clippy::print_stdout)]
+
+mod identities;
+
+use anyhow::Result;
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(name = "xtask", about = "infographe project tasks")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check the course's transform identities and print the worked examples.
+    Identities {
+        /// Random cases per identity (degeneracy-biased generators, fixed seed).
+        #[arg(long, default_value_t = 10_000)]
+        cases: u32,
+    },
+    /// Run what CI runs: `cargo fmt --check`, clippy with warnings denied, the tests.
+    Ci,
+}
+
+fn main() -> Result<()> {
+    match Cli::parse().command {
+        Command::Identities { cases } => identities::run(cases),
+        Command::Ci => ci(),
+    }
+}
+
+/// The README's test command and the two static checks, in the order CI runs them.
+fn ci() -> Result<()> {
+    let steps: [&[&str]; 3] = [
+        &["fmt", "--all", "--check"],
+        &[
+            "clippy",
+            "--workspace",
+            "--all-targets",
+            "--",
+            "-D",
+            "warnings",
+        ],
+        &["test", "--workspace"],
+    ];
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    for args in steps {
+        eprintln!("$ cargo {}", args.join(" "));
+        let status = std::process::Command::new(&cargo).args(args).status()?;
+        anyhow::ensure!(
+            status.success(),
+            "`cargo {}` failed ({status})",
+            args.join(" ")
+        );
+    }
+    Ok(())
+}

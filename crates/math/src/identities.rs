@@ -6,8 +6,12 @@
 //! kinds of its parameters, and how to build its two sides from concrete parameter values.
 //! [`Identity::evaluate`] then checks the claim twice:
 //! - **numerically**: both sides evaluated in f64 and compared entry by entry against the
-//!   rounding bound `γ(k)·(|L₁|⋯|Lₙ| + |R₁|⋯|Rₘ|)` (products of the factors' absolute values,
-//!   the standard bound for a matrix product), with `k` counting the roundings;
+//!   rounding bound `γ(k)·(|L₁|⋯|Lₙ| + |R₁|⋯|Rₘ|)` (products of the factors' magnitudes, the
+//!   standard bound for a matrix product), with `k` counting the roundings. A factor's
+//!   magnitude is `|F|`, except for rotations: their entries come out of sin/cos and
+//!   Rodrigues' sums with an *absolute* error of a few ε, however small the entry (an entry
+//!   `t·x·y + s·z` may cancel to 1e-38), so their magnitude is 1 on every entry that is not
+//!   an exact structural zero;
 //! - **symbolically**: the library's own algebra (`simplify`, `inverse`, `rewrite`,
 //!   `commutes_with`) must produce the course's right-hand side, or the course's verdict.
 //!
@@ -56,13 +60,56 @@ impl Param {
     }
 }
 
+/// One factor of a side: its matrix and the magnitude that bounds its entries' rounding.
+#[derive(Debug, Clone, Copy)]
+pub struct Term {
+    /// The evaluated matrix.
+    pub matrix: DMat4,
+    /// Per-entry scale of the rounding error already in `matrix` and of the products it enters.
+    pub magnitude: DMat4,
+}
+
+impl Term {
+    /// A factor evaluated from a transform, with the magnitude rule of the module docs.
+    pub fn of(t: &Transform) -> Term {
+        let matrix = t.to_dmat4();
+        let magnitude = match t {
+            Transform::Rot { axis, .. } => {
+                // Exact zeros stay exact (coordinate axes); every other entry is O(1)-accurate.
+                let mut m = DMat4::IDENTITY;
+                let r = matrix;
+                for c in 0..3 {
+                    let mut col = glam::DVec4::ZERO;
+                    for row in 0..3 {
+                        let coordinate = axis.to_array().iter().filter(|&&v| v == 0.0).count() == 2;
+                        col[row] = if coordinate && r.col(c)[row] == 0.0 {
+                            0.0
+                        } else {
+                            1.0
+                        };
+                    }
+                    *m.col_mut(c) = col;
+                }
+                m
+            }
+            _ => matrix.abs(),
+        };
+        Term { matrix, magnitude }
+    }
+
+    /// A factor whose magnitude is given (for matrices derived from rotations).
+    pub fn with_magnitude(matrix: DMat4, magnitude: DMat4) -> Term {
+        Term { matrix, magnitude }
+    }
+}
+
 /// The two sides of an identity, as built from parameters.
 #[derive(Debug, Clone)]
 pub struct Sides {
     /// The left-hand side's factors (multiplied left to right).
-    pub lhs: Vec<DMat4>,
+    pub lhs: Vec<Term>,
     /// The right-hand side's factors.
-    pub rhs: Vec<DMat4>,
+    pub rhs: Vec<Term>,
     /// Extra roundings beyond the products (parameter arithmetic such as α+β or x/a, and the
     /// trigonometry of rotations).
     pub extra_roundings: u32,
@@ -170,11 +217,11 @@ impl Identity {
 
 /// The product of the factors and the product of their absolute values (the magnitude that
 /// bounds the rounding error of each entry).
-fn product_with_magnitude(factors: &[DMat4]) -> (DMat4, DMat4) {
+fn product_with_magnitude(factors: &[Term]) -> (DMat4, DMat4) {
     factors
         .iter()
         .fold((DMat4::IDENTITY, DMat4::IDENTITY), |(m, a), f| {
-            (m * *f, a * f.abs())
+            (m * f.matrix, a * f.magnitude)
         })
 }
 
@@ -182,8 +229,28 @@ fn m(t: &Transform) -> DMat4 {
     t.to_dmat4()
 }
 
-fn ms(ts: &[&Transform]) -> Vec<DMat4> {
-    ts.iter().map(|t| m(t)).collect()
+fn ms(ts: &[&Transform]) -> Vec<Term> {
+    ts.iter().map(|t| Term::of(t)).collect()
+}
+
+/// `d1 ≡ d2 (mod 360°)` up to the rounding of angle sums of magnitude ≤ 1440°.
+fn angles_congruent(d1: f64, d2: f64) -> bool {
+    let r = ((d1 - d2) % 360.0).abs();
+    let tol = 4.0 * crate::float::ulp_f64(1440.0);
+    r <= tol || 360.0 - r <= tol
+}
+
+/// Whether `t` is the rotation `Rot(deg, u)` up to full turns (or the identity for a full turn).
+fn is_rotation(t: &Transform, deg: f64, u: DVec3) -> bool {
+    match t {
+        Transform::Identity => angles_congruent(deg, 0.0),
+        Transform::Rot { deg: d, axis } => match crate::transform::same_line(*axis, u) {
+            Some(true) => angles_congruent(*d, deg),
+            Some(false) => angles_congruent(-*d, deg),
+            None => false,
+        },
+        _ => false,
+    }
 }
 
 fn axis(p: &[f64]) -> DVec3 {
@@ -239,14 +306,23 @@ fn orthogonal_basis(t: &Transform, claim: Claim) -> Sides {
     let orthogonal = [(0, 1), (0, 2), (1, 2)]
         .iter()
         .all(|&(i, j)| gram.col(i)[j] == 0.0);
-    // Compare the product Mᵀ·M with its diagonal (magnitude |Mᵀ||M|, the standard bound).
     let symbolic = match claim {
         Claim::Holds => true,
         Claim::Fails => !orthogonal,
     };
+    // Compare the product Mᵀ·M with its diagonal. Rotation entries are O(1)-accurate (module
+    // docs), so both Gram factors take the magnitude of the factors' magnitudes' product.
+    let mag = t
+        .factors()
+        .iter()
+        .fold(DMat4::IDENTITY, |a, f| a * Term::of(f).magnitude);
+    let mag = DMat4::from_mat3(glam::DMat3::from_mat4(mag));
     Sides {
-        lhs: vec![l.transpose(), l],
-        rhs: vec![diag],
+        lhs: vec![
+            Term::with_magnitude(l.transpose(), mag.transpose()),
+            Term::with_magnitude(l, mag),
+        ],
+        rhs: vec![Term::of(&Transform::Matrix(diag))],
         extra_roundings: ROT,
         symbolic,
         text: format!("columns of {t}"),
@@ -326,9 +402,7 @@ pub fn catalogue() -> &'static [Identity] {
             build: |p| {
                 let u = axis(&p[2..5]);
                 let (a, b, sum) = (rot(p[0], u), rot(p[1], u), rot(p[0] + p[1], u));
-                let s = (a.clone() * b.clone()).simplify();
-                let symbolic =
-                    s == sum || (s == Transform::Identity && (p[0] + p[1]) % 360.0 == 0.0);
+                let symbolic = is_rotation(&(a.clone() * b.clone()).simplify(), p[0] + p[1], u);
                 equal_sides(&[&a, &b], &[&sum], 3 * ROT + ANGLE_SUM, symbolic)
             },
         },
@@ -560,8 +634,12 @@ pub fn catalogue() -> &'static [Identity] {
             params: &[Angle, Axis],
             build: |p| {
                 let u = axis(&p[1..4]);
-                let transposed = Transform::Matrix(m(&rot(p[0], u)).transpose());
-                equal_sides(&[&rot(-p[0], u)], &[&transposed], 2 * ROT, true)
+                let r = Term::of(&rot(p[0], u));
+                let transposed =
+                    Term::with_magnitude(r.matrix.transpose(), r.magnitude.transpose());
+                let mut sides = equal_sides(&[&rot(-p[0], u)], &[], 2 * ROT, true);
+                sides.rhs = vec![transposed];
+                sides
             },
         },
         Identity {

@@ -19,6 +19,7 @@ mod simplify;
 pub use commute::{Commutation, Method, commutator};
 pub use notation::ParseError;
 pub use simplify::Rewrite;
+pub(crate) use simplify::same_line;
 
 use crate::float::sin_cos_deg;
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4, Mat4};

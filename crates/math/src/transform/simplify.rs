@@ -100,12 +100,13 @@ fn is_identity(t: &Transform) -> bool {
     }
 }
 
-/// Whether two axes lie on the same line through the origin, and if so whether they point the
-/// same way. The test is `|u × v| ≤ 4ε·|u|·|v|`: exact for the coordinate axes and for axes
-/// written as multiples of each other, and it does not merge nearly-parallel axes.
+/// Whether two axes lie exactly on the same line through the origin, and if so whether they
+/// point the same way. The cross product is evaluated with Kahan's difference of products,
+/// which is zero exactly when the true cross product is (relative error ≤ 2u otherwise), so the
+/// answer is exact for the values as given: `(0,0,2)` and `(0,0,-1)` share a line, a hair-off
+/// axis `(1e-9,0,1)` does not.
 pub(crate) fn same_line(u: DVec3, v: DVec3) -> Option<bool> {
-    let cross = u.cross(v).length();
-    (cross <= 4.0 * f64::EPSILON * u.length() * v.length()).then(|| u.dot(v) > 0.0)
+    (crate::geometry::cross_f64(u, v) == DVec3::ZERO).then(|| u.dot(v) > 0.0)
 }
 
 /// Merges adjacent factors of the same kind; returns after one left-to-right pass.
