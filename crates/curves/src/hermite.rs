@@ -265,3 +265,168 @@ impl<V: Vector> Interpolant<V> for CubicHermite<V> {
         (self.xs[0], self.xs[self.xs.len() - 1])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::{assert_close, load};
+    use glam::DVec3;
+
+    #[test]
+    fn hermite_basis_meets_its_constraints() {
+        // The course's requirements C(0) = P₀, C(1) = P₁, C'(0) = T₀, C'(1) = T₁ are the
+        // identity matrix of basis values and derivatives at the ends, exactly.
+        assert_eq!(hermite_basis(0.0), [1.0, 0.0, 0.0, 0.0]);
+        assert_eq!(hermite_basis(1.0), [0.0, 1.0, 0.0, 0.0]);
+        assert_eq!(hermite_basis_deriv(0.0), [0.0, 0.0, 1.0, 0.0]);
+        assert_eq!(hermite_basis_deriv(1.0), [0.0, 0.0, 0.0, 1.0]);
+        for k in 0..=10 {
+            let t = 0.1 * k as f64;
+            let b = hermite_basis(t);
+            // h₀₀ + h₀₁ = 1 (positions form an affine combination): rounding ≤ 2 ulp.
+            assert!((b[0] + b[1] - 1.0).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn hermite_reproduces_cubics_exactly() {
+        // With exact slopes the Hermite interpolant of a cubic is the cubic. Values ≤ ~40 on
+        // [-2, 3]: a dozen roundings, ≤ 1e-13.
+        let f = |x: f64| 0.5 * x * x * x - 2.0 * x * x + x - 3.0;
+        let df = |x: f64| 1.5 * x * x - 4.0 * x + 1.0;
+        let xs = [-2.0, -0.5, 0.1, 1.7, 3.0];
+        let ys: Vec<f64> = xs.iter().map(|&x| f(x)).collect();
+        let ms: Vec<f64> = xs.iter().map(|&x| df(x)).collect();
+        let h = CubicHermite::new(&xs, &ys, &ms).unwrap();
+        for k in 0..=100 {
+            let x = -2.0 + 0.05 * k as f64;
+            assert!((h.eval(x) - f(x)).abs() < 1e-13, "{x}");
+            assert!((h.deriv(x) - df(x)).abs() < 1e-13, "{x}");
+        }
+    }
+
+    #[test]
+    fn hermite_and_pchip_match_scipy() {
+        let r = load();
+        let (xs, ys, ds) = (r.data("A", "x"), r.data("A", "y"), r.data("A", "dydx"));
+        let cases = [
+            ("hermite_A", CubicHermite::new(xs, ys, ds).unwrap()),
+            ("pchip_A", CubicHermite::pchip(xs, ys).unwrap()),
+            (
+                "pchip_B",
+                CubicHermite::pchip(r.data("B", "x"), r.data("B", "y")).unwrap(),
+            ),
+        ];
+        for (case, h) in cases {
+            for &(x, y, dy) in r.evals(case) {
+                assert_close(case, x, h.eval(x), y);
+                assert_close(case, x, h.deriv(x), dy);
+            }
+        }
+    }
+
+    /// The largest drop `max(prev − next)` between consecutive samples (≤ 0 when the sampled
+    /// interpolant never decreases).
+    fn largest_drop(h: &CubicHermite<f64>) -> f64 {
+        let (a, b) = h.domain();
+        let mut prev = h.eval(a);
+        (1..=4000)
+            .map(|k| {
+                let v = h.eval(a + (b - a) * k as f64 / 4000.0);
+                let drop = prev - v;
+                prev = v;
+                drop
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    #[test]
+    fn monotone_tangents_keep_monotone_data_monotone() {
+        let r = load();
+        let (xs, ys) = (r.data("B", "x"), r.data("B", "y"));
+        // On the flat run the cubic is y = 0.1 evaluated through four basis terms: rounding can
+        // wobble it by a few ulp of 8 (the largest value), ≤ 1e-14.
+        assert!(largest_drop(&CubicHermite::pchip(xs, ys).unwrap()) < 1e-14);
+        assert!(largest_drop(&CubicHermite::fritsch_carlson(xs, ys).unwrap()) < 1e-14);
+        // The reason they exist: Catmull–Rom overshoots on the same data, by far more than
+        // rounding (measured drop: 8.6e-4, ten orders of magnitude above it).
+        let cr = largest_drop(&CubicHermite::catmull_rom(xs, ys).unwrap());
+        assert!(cr > 1e-4, "{cr}");
+    }
+
+    #[test]
+    fn catmull_rom_is_third_order() {
+        // sin on [0, 3], uniform grid: max error ÷ ≈ 8 per halving.
+        let mut prev: Option<f64> = None;
+        for n in [16, 32, 64, 128, 256] {
+            let xs = crate::poly::equispaced(n, 0.0, 3.0);
+            let ys: Vec<f64> = xs.iter().map(|x| x.sin()).collect();
+            let h = CubicHermite::catmull_rom(&xs, &ys).unwrap();
+            let e = (0..=32 * n)
+                .map(|k| {
+                    let x = 3.0 * k as f64 / (32 * n) as f64;
+                    (h.eval(x) - x.sin()).abs()
+                })
+                .fold(0.0, f64::max);
+            if let Some(p) = prev {
+                let order = (p / e).log2();
+                // Measured orders 2.984, 2.996, 2.999, 3.000 (e = 5.3e-5 at n = 32 down to
+                // 1.0e-7 at n = 256).
+                assert!((2.8..3.2).contains(&order), "n = {n}: order {order}");
+            }
+            prev = Some(e);
+        }
+    }
+
+    #[test]
+    fn tangent_rules_reproduce_nodes_for_vectors() {
+        // Colours as [f64; 3] and points as DVec3 go through the same code.
+        let xs = [0.0, 0.25, 0.6, 1.0];
+        let cols = [
+            [1.0, 0.0, 0.0],
+            [0.5, 0.5, 0.0],
+            [0.0, 1.0, 0.2],
+            [0.0, 0.0, 1.0],
+        ];
+        let pts = [DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::ONE];
+        for h in [
+            CubicHermite::catmull_rom(&xs, &cols).unwrap(),
+            CubicHermite::finite_difference(&xs, &cols).unwrap(),
+        ] {
+            for (x, c) in xs.iter().zip(cols) {
+                assert_eq!(h.eval(*x), c);
+            }
+        }
+        let h = CubicHermite::catmull_rom(&xs, &pts).unwrap();
+        for (x, p) in xs.iter().zip(pts) {
+            assert_eq!(h.eval(*x), p);
+        }
+        // Uniform spacing: Catmull–Rom's interior tangent is the classic (Pᵢ₊₁ − Pᵢ₋₁)/2.
+        let u = [0.0, 1.0, 2.0, 3.0];
+        let h = CubicHermite::catmull_rom(&u, &pts).unwrap();
+        assert_eq!(h.slopes()[1], (pts[2] - pts[0]) * 0.5);
+    }
+
+    #[test]
+    fn hermite_rejects_bad_input() {
+        assert!(matches!(
+            CubicHermite::new(&[0.0, 1.0], &[0.0, 1.0], &[0.0]),
+            Err(CurveError::LengthMismatch { .. })
+        ));
+        assert!(matches!(
+            CubicHermite::new(&[0.0, 1.0], &[0.0, 1.0], &[0.0, f64::NAN]),
+            Err(CurveError::NonFiniteValue { index: 1 })
+        ));
+        assert!(matches!(
+            CubicHermite::pchip(&[0.0], &[0.0]),
+            Err(CurveError::TooFewPoints { .. })
+        ));
+        assert!(matches!(
+            CubicHermite::catmull_rom(&[0.0, 1.0, 1.0], &[0.0, 1.0, 2.0]),
+            Err(CurveError::Duplicate { index: 2, .. })
+        ));
+        // Two points: every rule gives the line.
+        let p = CubicHermite::pchip(&[0.0, 2.0], &[1.0, 5.0]).unwrap();
+        assert!((p.eval(1.0) - 3.0).abs() < 1e-15);
+    }
+}

@@ -215,3 +215,226 @@ impl<V: Vector> Interpolant<V> for CubicSpline<V> {
         self.hermite.domain()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::{assert_close, load};
+    use glam::DVec2;
+
+    /// Max |S − f| over 64 samples per piece on a uniform grid of `n` pieces over [a, b], and
+    /// the same restricted to the first piece.
+    fn errors(
+        s: &CubicSpline<f64>,
+        f: impl Fn(f64) -> f64,
+        a: f64,
+        b: f64,
+        n: usize,
+    ) -> (f64, f64) {
+        let h = (b - a) / n as f64;
+        let (mut all, mut first) = (0.0f64, 0.0f64);
+        for k in 0..=64 * n {
+            let x = a + h * k as f64 / 64.0;
+            let e = (s.eval(x) - f(x)).abs();
+            all = all.max(e);
+            if k <= 64 {
+                first = first.max(e);
+            }
+        }
+        (all, first)
+    }
+
+    fn uniform(a: f64, b: f64, n: usize) -> Vec<f64> {
+        crate::poly::equispaced(n, a, b)
+    }
+
+    #[test]
+    fn cubic_spline_matches_scipy() {
+        let r = load();
+        let (xs, ys) = (r.data("A", "x"), r.data("A", "y"));
+        let cases = [
+            ("natural_A", CubicSpline::natural(xs, ys).unwrap()),
+            (
+                "clamped0_A",
+                CubicSpline::clamped(xs, ys, 0.0, 0.0).unwrap(),
+            ),
+            (
+                "clamped_A",
+                CubicSpline::clamped(xs, ys, 0.5, -1.25).unwrap(),
+            ),
+        ];
+        for (case, s) in cases {
+            for &(x, y, dy) in r.evals(case) {
+                assert_close(case, x, s.eval(x), y);
+                assert_close(case, x, s.deriv(x), dy);
+            }
+        }
+    }
+
+    #[test]
+    fn cubic_spline_reproduces_nodes_and_end_conditions() {
+        let xs = [0.0, 0.4, 1.0, 1.1, 2.5];
+        let ys: [f64; 5] = [1.0, -1.0, 0.5, 0.7, 3.0];
+        let n = CubicSpline::natural(&xs, &ys).unwrap();
+        let c = CubicSpline::clamped(&xs, &ys, 2.0, -3.0).unwrap();
+        for (x, y) in xs.iter().zip(ys) {
+            // At a node t is exactly 0 (1 at the last) and the Hermite basis is exactly a unit
+            // vector: the data come back bit for bit.
+            assert_eq!(n.eval(*x), y);
+            assert_eq!(c.eval(*x), y);
+        }
+        // S'' vanishes at the natural ends; the clamped slopes are the given ones. The second
+        // derivative combines values O(1) with weights O(1/h²) = O(100): rounding ~1e-13.
+        assert!(n.deriv2(0.0).abs() < 1e-12);
+        assert!(n.deriv2(2.5).abs() < 1e-12);
+        assert_eq!(c.deriv(0.0), 2.0);
+        assert!((c.deriv(2.5) + 3.0).abs() < 1e-14);
+        // C² at interior nodes: the left piece at its end (one ulp before the node) and the
+        // right piece at its start agree. Second derivatives weigh values O(1) by 6/h² ≤ 600
+        // (h ≥ 0.1), so rounding is ~1e-13: 1e-11.
+        for &x in &xs[1..4] {
+            let before = f64::from_bits(x.to_bits() - 1);
+            let (left, right) = (n.deriv2(before), n.deriv2(x));
+            assert!((left - right).abs() < 1e-11, "node {x}: {left} vs {right}");
+        }
+    }
+
+    #[test]
+    fn cubic_spline_clamped_error_is_fourth_order() {
+        // f = sin on [0, 3] with exact end slopes: ‖f⁗‖∞ = 1, so the Hall–Meyer bound is
+        // (5/384)h⁴, and the error divides by ≈ 16 per halving.
+        let (a, b) = (0.0, 3.0);
+        let mut prev: Option<f64> = None;
+        for n in [8, 16, 32, 64, 128] {
+            let xs = uniform(a, b, n);
+            let ys: Vec<f64> = xs.iter().map(|x| x.sin()).collect();
+            let s = CubicSpline::clamped(&xs, &ys, a.cos(), b.cos()).unwrap();
+            let (e, _) = errors(&s, f64::sin, a, b, n);
+            let h = (b - a) / n as f64;
+            assert!(e <= 5.0 / 384.0 * h.powi(4), "n = {n}: {e:e}");
+            if let Some(p) = prev {
+                let ratio: f64 = p / e;
+                // Measured ratios 16.35, 16.11, 16.02, 16.01 (n = 16 … 128); errors 3.2e-6 at
+                // n = 16 down to 7.9e-10 at n = 128, against bounds 2.6e-5 … 6.2e-9.
+                assert!((14.0..18.0).contains(&ratio), "n = {n}: ratio {ratio}");
+            }
+            prev = Some(e);
+        }
+    }
+
+    #[test]
+    fn cubic_spline_natural_ends_are_second_order() {
+        // f = exp on [0, 1]: f''(0) = 1 ≠ 0, which the natural condition S''(0) = 0 gets
+        // wrong; the error on the end piece then falls like h² (÷4 per halving).
+        let (a, b) = (0.0, 1.0);
+        let mut prev: Option<f64> = None;
+        for n in [8, 16, 32, 64, 128] {
+            let xs = uniform(a, b, n);
+            let ys: Vec<f64> = xs.iter().map(|x| x.exp()).collect();
+            let s = CubicSpline::natural(&xs, &ys).unwrap();
+            let (_, first) = errors(&s, f64::exp, a, b, n);
+            if let Some(p) = prev {
+                let order = (p / first).log2();
+                // Measured orders 1.997, 1.9994, 1.9999, 2.0000 (end-piece errors 1.9e-4 at
+                // n = 16 to 3.0e-6 at n = 128; the whole-range error is the other end's).
+                assert!((1.8..2.2).contains(&order), "n = {n}: order {order}");
+            }
+            prev = Some(first);
+        }
+    }
+
+    #[test]
+    fn cubic_spline_interpolates_points_componentwise() {
+        // A 2D spline curve is two scalar splines, bit for bit.
+        let ts = [0.0, 1.0, 2.0, 3.5];
+        let pts = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 2.0),
+            DVec2::new(3.0, 1.0),
+            DVec2::new(4.0, -1.0),
+        ];
+        let s = CubicSpline::natural(&ts, &pts).unwrap();
+        let sx = CubicSpline::natural(&ts, &pts.map(|p| p.x)).unwrap();
+        let sy = CubicSpline::natural(&ts, &pts.map(|p| p.y)).unwrap();
+        for t in [0.3, 1.7, 3.2] {
+            assert_eq!(s.eval(t), DVec2::new(sx.eval(t), sy.eval(t)));
+        }
+    }
+
+    #[test]
+    fn cubic_spline_rejects_bad_input() {
+        assert!(matches!(
+            CubicSpline::natural(&[1.0], &[1.0]),
+            Err(CurveError::TooFewPoints { needed: 2, .. })
+        ));
+        assert!(matches!(
+            CubicSpline::natural(&[0.0, 2.0, 1.0], &[1.0, 2.0, 3.0]),
+            Err(CurveError::NotSorted { index: 2, .. })
+        ));
+        assert!(matches!(
+            CubicSpline::clamped(&[0.0, 1.0], &[1.0, 2.0], f64::NAN, 0.0),
+            Err(CurveError::InvalidArgument(_))
+        ));
+        assert!(matches!(
+            CubicSpline::natural(&[0.0, f64::INFINITY], &[1.0, 2.0]),
+            Err(CurveError::NonFiniteX { index: 1 })
+        ));
+        // Two points: the natural spline is the line.
+        let s = CubicSpline::natural(&[0.0, 2.0], &[1.0f64, 5.0]).unwrap();
+        assert!((s.eval(0.5) - 2.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn kernels_match_the_course_and_partition_unity() {
+        // The course's values: f_X(0) = 1, f_X(±1) = ¼, f_X(±2) = 0, and f_X = (3/2)·B₃.
+        assert_eq!(course_kernel(0.0), 1.0);
+        assert_eq!(course_kernel(1.0), 0.25);
+        assert_eq!(course_kernel(-1.0), 0.25);
+        assert_eq!(course_kernel(2.0), 0.0);
+        for k in 0..=40 {
+            let x = -2.0 + 0.1 * k as f64;
+            // The course's printed pieces, evaluated as printed.
+            let printed = if x <= -1.0 {
+                0.25 * (x + 2.0).powi(3)
+            } else if x <= 1.0 {
+                0.25 * (3.0 * x.abs().powi(3) - 6.0 * x * x + 4.0)
+            } else {
+                0.25 * (2.0 - x).powi(3)
+            };
+            // Both are a few roundings of values ≤ 1: 1e-15.
+            assert!((course_kernel(x) - printed).abs() < 1e-15, "{x}");
+            // Σₖ B₃(x − k) = 1 (four terms, each ≤ 2/3): rounding ≤ 4 ulp.
+            let sum: f64 = (-3..=3).map(|k| bspline_kernel(x - k as f64)).sum();
+            assert!((sum - 1.0).abs() < 1e-15, "{x}: {sum}");
+            // The derivative against a central difference (h = 1e-6: truncation
+            // h²/6·|B₃'''| ≤ 2e-13, rounding ε/h ≈ 2e-10).
+            let h = 1e-6;
+            let fd = (bspline_kernel(x + h) - bspline_kernel(x - h)) / (2.0 * h);
+            assert!((bspline_kernel_deriv(x) - fd).abs() < 1e-9, "{x}");
+        }
+    }
+
+    #[test]
+    fn uniform_bspline_reproduces_lines_and_stays_in_hull() {
+        // Collinear, equally spaced control points Pᵢ = (i, 2i + 1) give C(t) = (t, 2t + 1):
+        // B-splines reproduce affine functions. Values ≤ 20: rounding ≤ 1e-14.
+        let pts: Vec<DVec2> = (0..8)
+            .map(|i| DVec2::new(i as f64, 2.0 * i as f64 + 1.0))
+            .collect();
+        let c = UniformBSpline::new(&pts).unwrap();
+        assert_eq!(ParamCurve::domain(&c), (1.0, 6.0));
+        for k in 0..=50 {
+            let t = 1.0 + 0.1 * k as f64;
+            let p = c.eval(t);
+            assert!((p - DVec2::new(t, 2.0 * t + 1.0)).length() < 1e-14, "{t}");
+            assert!((c.deriv(t) - DVec2::new(1.0, 2.0)).length() < 1e-14);
+        }
+        let zig: [f64; 5] = [0.0, 1.0, 0.0, 1.0, 0.0];
+        let z = UniformBSpline::new(&zig).unwrap();
+        for k in 0..=20 {
+            let v = z.eval(1.0 + 0.1 * k as f64);
+            assert!((0.0..=1.0).contains(&v));
+        }
+        assert!(UniformBSpline::new(&[0.0, 1.0, 2.0]).is_err());
+    }
+}
