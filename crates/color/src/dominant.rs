@@ -198,7 +198,7 @@ mod tests {
         // The reference wavelength is colour-science's own intersection point located on
         // the same 1 nm polyline: the two computations differ only by rounding in the
         // intersection (u error ~1e-16 / segment length ~1e-4 → ~1e-12 nm). Measured
-        // ≤ 2e-10 nm; asserted 1e-6 nm, far inside the 0.05 nm. colour-science's
+        // 1.1e-13 nm; asserted 1e-6 nm, far inside the 0.05 nm. colour-science's
         // own (snapped) wavelength is the nearest sample, so within 1 nm of ours.
         let white = Chromaticity::D65;
         let recs = fixture::records("dominant");
@@ -224,7 +224,7 @@ mod tests {
                 (d.wavelength_nm - snapped.abs()).abs() <= 1.0 + 1e-9,
                 "{r:?}: {d:?}"
             );
-            // Points and purity: a ratio of distances, ~1e-15 relative; asserted 1e-12.
+            // Points and purity: a ratio of distances, measured 6.7e-16 relative; asserted 1e-12.
             assert!(
                 d.boundary.distance(boundary) < 1e-12 && d.locus_point.distance(locus) < 1e-12,
                 "{r:?}: {d:?}"

@@ -126,9 +126,9 @@ mod tests {
     #[test]
     fn lab_and_oklab_match_colour_science() {
         // Same formulas and constants; cbrt vs numpy's power(x, 1/3) differ by ≤ 1 ulp (the
-        // exponent 1/3 itself is rounded), amplified by ≤ 500 in a*: measured ≤ 3e-14
-        // absolute on L*, a*, b* up to 100, asserted 1e-12. Oklab: the same ulp-level
-        // agreement on values ≤ 1, asserted 1e-14.
+        // exponent 1/3 itself is rounded), amplified by ≤ 500 in a*: measured
+        // 5.7e-14 absolute on L*, a*, b* up to 100, asserted 1e-12. Oklab: the same
+        // ulp-level agreement on values ≤ 1 (measured 4.7e-16), asserted 1e-14.
         let white = Chromaticity::D65.to_xyz(1.0).unwrap();
         for r in fixture::records("srgb") {
             let xyz = fixture::xyz(&r[6..9]);

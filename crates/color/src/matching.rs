@@ -98,7 +98,7 @@ mod tests {
     fn wright_guild_rebuilds_cie1931_to_table_precision() {
         // The CIE 1931 tables were smoothed and rounded after the transformation, so the
         // rebuild only agrees to a few % of the peak x̄ ≈ 1.06 / z̄ ≈ 1.78: measured max
-        // absolute deviation 0.0277 (x̄, z̄; ȳ is exact by construction). Assert 0.05.
+        // absolute deviation 6.7e-3 (x̄, z̄; ȳ is exact by construction). Assert 0.01.
         let mut worst = 0.0f64;
         for &wl in wright_guild_wavelengths() {
             let got = wright_guild_to_xyz_cmf(wl).unwrap();
@@ -107,7 +107,7 @@ mod tests {
                 worst = worst.max((got[k] - cie[k]).abs());
             }
         }
-        assert!(worst < 0.05, "{worst}");
+        assert!(worst < 0.01, "{worst}");
     }
 
     #[test]

@@ -239,8 +239,8 @@ mod tests {
 
     #[test]
     fn white_points_match_colour_science() {
-        // Same sums in a different order: relative error ~ N·ε = 471·1.1e-16 ≈ 5e-14; the
-        // issue's 1e-6 budget is met with a margin, so assert 1e-12.
+        // Same sums in a different order: relative error ≤ N·ε = 471·1.1e-16 ≈ 5e-14 (measured
+        // 2.0e-15); the 1e-6 budget is met with a margin, so assert 1e-12.
         for r in fixture::records("white_xyz") {
             let obs = if r[0] == "cie1931" {
                 Observer::Cie1931
@@ -265,7 +265,7 @@ mod tests {
     fn blackbody_xyz_matches_colour_science() {
         // Relative XYZ (colour: k = 100/Σȳ) and absolute Σ B x̄ Δλ. Planck's formula with the
         // same constants, exp_m1 vs numpy expm1 (both < 1 ulp), 471-term sums: measured
-        // agreement ~1e-15; 1e-12 leaves room for libm differences.
+        // agreement 2.4e-15; 1e-12 leaves room for libm differences.
         let ybar_sum: f64 = Observer::Cie1931.table().iter().map(|r| r[1]).sum();
         for r in fixture::records("blackbody") {
             let t = fixture::num(r[0]);
@@ -352,8 +352,9 @@ mod tests {
     #[test]
     fn tristimulus_coarse_grid_error_shrinks() {
         // The bench's question in one line: 5 nm and 10 nm sums of D65 against the 1 nm one.
-        // Measured: 5 nm ≈ 1e-5 relative, 10 nm ≈ 1e-4 (the CMFs are smooth; the D65
-        // table is piecewise linear at 5 nm so 5 nm sampling hits its nodes).
+        // Measured (max relative over X, Y, Z): 2 nm 1.8e-5, 5 nm 1.5e-4, 10 nm 4.4e-4 for D65;
+        // illuminant A 1.2e-6 / 1.8e-4 / 1.2e-3. The 1 nm CMFs carry structure that 5 nm
+        // sampling aliases even though D65 itself is linear between its 5 nm nodes.
         let s = Illuminant::D65.spectrum();
         let fine = Observer::Cie1931.tristimulus(s);
         let e5 = Observer::Cie1931
