@@ -136,3 +136,106 @@ fn bezier_refine<V: Vector>(c: &Bezier<V>, tolerance: f64, depth: u32, out: &mut
         bezier_refine(&r, tolerance, depth - 1, out);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::implicit::Circle;
+    use crate::param::Graph;
+    use crate::poly::{Barycentric, Conditioning, equispaced, runge};
+    use glam::DVec2;
+
+    /// Max distance from 2 001 curve samples to the polyline.
+    fn deviation<C: ParamCurve<DVec2>>(c: &C, poly: &[DVec2]) -> f64 {
+        let (t0, t1) = c.domain();
+        (0..=2_000)
+            .map(|k| distance_to_polyline(c.eval(t0 + (t1 - t0) * k as f64 / 2_000.0), poly))
+            .fold(0.0, f64::max)
+    }
+
+    /// Max distance from curve samples to the chord of *their own* piece (stricter than the
+    /// distance to the whole polyline): 16 samples per piece.
+    fn piece_deviation<C: ParamCurve<DVec2>>(c: &C, poly: &[(f64, DVec2)]) -> f64 {
+        poly.windows(2)
+            .flat_map(|w| {
+                (1..16).map(move |k| {
+                    let t = w[0].0 + (w[1].0 - w[0].0) * k as f64 / 16.0;
+                    distance_to_segment(c.eval(t), w[0].1, w[1].1)
+                })
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn flatten_stays_within_tolerance() {
+        let circle = Circle {
+            center: DVec2::ZERO,
+            r: 100.0,
+        };
+        let xs = equispaced(9, -1.0, 1.0);
+        let ys: Vec<f64> = xs.iter().map(|&x| runge(x)).collect();
+        let p9 = Graph::new(Barycentric::with_conditioning(&xs, &ys, Conditioning::Allow).unwrap());
+        let mut counts = Vec::new();
+        for i in 1..=5 {
+            let tol = 0.1f64.powi(i);
+            let pc = flatten_params(&circle, tol).unwrap();
+            // The probe test is exact for the circle's chords up to rounding of values ~100
+            // (1e-13): allow that on top of the tolerance.
+            assert!(piece_deviation(&circle, &pc) <= tol + 1e-12, "circle {tol}");
+            let pp = flatten_params(&p9, tol * 0.01).unwrap();
+            assert!(piece_deviation(&p9, &pp) <= tol * 0.01 + 1e-12, "p9 {tol}");
+            counts.push(pc.len());
+        }
+        // Chord error r(1 − cos(θ/2)) ≈ rθ²/8 ≤ tol gives ~π√(r/(2 tol)) segments:
+        // each 10× tighter tolerance multiplies the count by ≈ √10, never by more than 2√10
+        // (the binary splitting can overshoot by one level).
+        for w in counts.windows(2) {
+            let growth = w[1] as f64 / w[0] as f64;
+            assert!((1.5..=2.0 * 10f64.sqrt()).contains(&growth), "{counts:?}");
+        }
+    }
+
+    #[test]
+    fn flatten_bezier_is_guaranteed() {
+        let b = Bezier::new(&[
+            DVec2::new(0.0, 0.0),
+            DVec2::new(10.0, 40.0),
+            DVec2::new(30.0, -40.0),
+            DVec2::new(40.0, 0.0),
+        ])
+        .unwrap();
+        for i in 0..=4 {
+            let tol = 0.1f64.powi(i);
+            let poly = flatten_bezier(&b, tol).unwrap();
+            assert!(deviation(&b, &poly) <= tol, "{tol}");
+            assert_eq!(poly[0], b.points()[0]);
+            assert_eq!(*poly.last().unwrap(), b.points()[3]);
+        }
+    }
+
+    #[test]
+    fn flatten_rejects_bad_tolerance() {
+        let c = Circle {
+            center: DVec2::ZERO,
+            r: 1.0,
+        };
+        for tol in [0.0, -1.0, f64::NAN] {
+            assert!(flatten(&c, tol).is_err());
+        }
+        // The ends are exact.
+        let p = flatten_params(&c, 1e-3).unwrap();
+        assert_eq!(p[0].0, 0.0);
+        assert_eq!(p.last().unwrap().0, core::f64::consts::TAU);
+    }
+
+    #[test]
+    fn distance_to_segment_handles_degenerate_segments() {
+        let a = DVec2::new(1.0, 1.0);
+        assert_eq!(distance_to_segment(DVec2::new(4.0, 5.0), a, a), 5.0);
+        assert_eq!(
+            distance_to_segment(DVec2::new(0.5, 3.0), DVec2::ZERO, DVec2::X),
+            3.0
+        );
+        assert_eq!(distance_to_polyline(DVec2::ZERO, &[]), f64::INFINITY);
+    }
+}

@@ -310,3 +310,121 @@ macro_rules! implicit_fn {
 
 implicit_fn!(ImplicitFn2, Implicit2, DVec2, "2", [x: X, y: Y]);
 implicit_fn!(ImplicitFn3, Implicit3, DVec3, "3", [x: X, y: Y, z: Z]);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::param::ParamCurveArclen;
+
+    #[test]
+    fn line_forms_agree() {
+        let (p1, p2) = (DVec2::new(1.0, 2.0), DVec2::new(4.0, 8.0));
+        let e = ExplicitLine::through(p1, p2).unwrap();
+        let i = ImplicitLine::through(p1, p2).unwrap();
+        let s = Segment { p1, p2 };
+        for k in 0..=10 {
+            let t = k as f64 / 10.0;
+            let p = s.eval(t);
+            // Explicit and implicit forms vanish on the parametric points; values ≤ 10 with a
+            // few roundings: 1e-14.
+            assert!((e.y(p.x) - p.y).abs() < 1e-14);
+            assert!(i.value(p).abs() < 1e-14);
+        }
+        // Integer data: the sign test is exact. Left of p1 → p2 is positive.
+        assert_eq!(i.side(DVec2::new(0.0, 10.0)), Some(Side::Positive));
+        assert_eq!(i.side(DVec2::new(10.0, 0.0)), Some(Side::Negative));
+        assert_eq!(i.side(DVec2::new(2.0, 4.0)), Some(Side::On));
+        assert_eq!(i.side(DVec2::new(f64::NAN, 0.0)), None);
+        // The gradient (A, B) is normal to the direction.
+        assert_eq!(i.gradient(p1).dot(p2 - p1), 0.0);
+        assert!(ExplicitLine::through(p1, DVec2::new(1.0, 5.0)).is_err());
+        assert!(ImplicitLine::through(p1, p1).is_err());
+    }
+
+    #[test]
+    fn circle_forms_agree() {
+        let c = Circle {
+            center: DVec2::new(1.0, -1.0),
+            r: 2.0,
+        };
+        for k in 0..16 {
+            let t = k as f64 * core::f64::consts::TAU / 16.0;
+            let p = c.eval(t);
+            // On the circle: F = |p − C|² − r² ≈ 0 to rounding of values ~4: 1e-14.
+            assert!(c.value(p).abs() < 1e-14);
+            // The outward normal is the radial direction.
+            let n = c.normal(p).unwrap();
+            assert!((n - (p - c.center) / 2.0).length() < 1e-15);
+        }
+        assert_eq!(c.side(c.center), Some(Side::Negative));
+        assert_eq!(c.side(DVec2::new(10.0, 0.0)), Some(Side::Positive));
+        assert_eq!(c.side(DVec2::new(3.0, -1.0)), Some(Side::On));
+        // Explicit circle: both branches, none outside, and y = 0 exactly at x = ±r.
+        let (up, down) = explicit_circle(5.0, 3.0).unwrap();
+        assert_eq!((up, down), (4.0, -4.0));
+        assert_eq!(explicit_circle(5.0, 5.0), Some((0.0, -0.0)));
+        assert_eq!(explicit_circle(5.0, 5.1), None);
+        assert!((c.arclen(1e-12).unwrap() - 4.0 * core::f64::consts::PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn plane_through_three_points() {
+        let (a, b, c) = (
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+            DVec3::new(0.0, 0.0, 1.0),
+        );
+        let p = Plane::through(a, b, c).unwrap();
+        // A² + B² + C² = 1 to rounding, the points are on it, F is the signed distance.
+        assert!((p.normal.length() - 1.0).abs() < 1e-15);
+        for q in [a, b, c] {
+            assert!(p.value(q).abs() < 1e-15);
+        }
+        let s = 1.0 / 3f64.sqrt();
+        assert!((p.normal - DVec3::splat(s)).length() < 1e-15);
+        assert!((p.value(DVec3::ZERO) + s).abs() < 1e-15);
+        assert_eq!(p.side(DVec3::ONE), Some(Side::Positive));
+        let q = Plane::new(0.0, 0.0, 2.0, -4.0).unwrap();
+        assert_eq!((q.normal, q.d), (DVec3::Z, -2.0));
+        assert!(Plane::through(a, 2.0 * a, 3.0 * a).is_err());
+        assert!(Plane::new(0.0, 0.0, 0.0, 1.0).is_err());
+    }
+
+    #[test]
+    fn implicit_fn_gradient_is_the_normal() {
+        // Torus F = (√(x² + y²) − R)² + z² − r²; its analytic gradient against the central
+        // differences: truncation h²/6·|∂³F| with h ≈ 6e-6 and |∂³F| ≲ 10 is ~6e-11, rounding
+        // ε|F|/h ≈ 4e-11·|F|: 1e-8 over |F| ≤ 20.
+        let (big, small) = (2.0, 0.5);
+        let f = move |p: DVec3| {
+            let q = (p.x * p.x + p.y * p.y).sqrt() - big;
+            q * q + p.z * p.z - small * small
+        };
+        let g = move |p: DVec3| {
+            let rho = (p.x * p.x + p.y * p.y).sqrt();
+            let q = rho - big;
+            DVec3::new(2.0 * q * p.x / rho, 2.0 * q * p.y / rho, 2.0 * p.z)
+        };
+        let numeric = ImplicitFn3::new(f);
+        let analytic = ImplicitFn3::with_gradient(f, g);
+        for k in 0..20 {
+            let t = k as f64 * 0.31;
+            let p = DVec3::new(2.3 * t.cos() + 0.1, 1.7 * t.sin(), 0.4 * (2.0 * t).sin());
+            assert!(
+                (numeric.gradient(p) - analytic.gradient(p)).length() < 1e-8,
+                "{p}"
+            );
+        }
+        // Point on the torus's outer equator: normal +x.
+        let n = numeric.normal(DVec3::new(2.5, 0.0, 0.0)).unwrap();
+        assert!((n - DVec3::X).length() < 1e-9);
+        assert_eq!(
+            numeric.side(DVec3::new(2.0, 0.0, 0.0)),
+            Some(Side::Negative)
+        );
+        // 2D: the unit circle's gradient 2p.
+        let c = ImplicitFn2::new(|p: DVec2| p.length_squared() - 1.0);
+        let p = DVec2::new(0.6, -0.8);
+        assert!((c.gradient(p) - 2.0 * p).length() < 1e-9);
+    }
+}

@@ -267,3 +267,182 @@ impl<V: Vector, I: Interpolant<V>> ParamCurveDeriv<V> for Parametric<I> {
         self.0.deriv(t)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bezier::Bezier;
+    use crate::implicit::{Circle, Segment};
+    use crate::spline::CubicSpline;
+    use glam::DVec3;
+
+    /// Parabola y = x², x ∈ [0, a]: L(a) = (a/2)√(1 + 4a²) + asinh(2a)/4.
+    fn parabola_length(a: f64) -> f64 {
+        0.5 * a * (1.0 + 4.0 * a * a).sqrt() + 0.25 * (2.0 * a).asinh()
+    }
+
+    /// Semicubical parabola (t², t³), t ∈ [0, τ]: L = ((4 + 9τ²)^{3/2} − 8)/27, with a cusp
+    /// (zero speed, |t|-shaped) at t = 0.
+    fn cusp_length(tau: f64) -> f64 {
+        ((4.0 + 9.0 * tau * tau).powf(1.5) - 8.0) / 27.0
+    }
+
+    fn cusp() -> FnCurve<impl Fn(f64) -> DVec2, impl Fn(f64) -> DVec2> {
+        FnCurve::with_deriv(
+            (-1.0, 1.0),
+            |t: f64| DVec2::new(t * t, t * t * t),
+            |t: f64| DVec2::new(2.0 * t, 3.0 * t * t),
+        )
+    }
+
+    fn helix() -> FnCurve<impl Fn(f64) -> DVec3, impl Fn(f64) -> DVec3> {
+        // Radius 2, pitch 0.5 per radian, two turns: L = 4π·√(4 + 0.25).
+        FnCurve::with_deriv(
+            (0.0, 4.0 * core::f64::consts::PI),
+            |t: f64| DVec3::new(2.0 * t.cos(), 2.0 * t.sin(), 0.5 * t),
+            |t: f64| DVec3::new(-2.0 * t.sin(), 2.0 * t.cos(), 0.5),
+        )
+    }
+
+    #[test]
+    fn gauss_legendre_is_exact_to_degree_15() {
+        // ∫₀¹ x¹⁵ = 1/16 and ∫₋₁¹ x¹⁴ = 2/15 with one panel: exact up to rounding. The nodes
+        // are rounded to ½ ulp (≤ 1.1e-16) and x¹⁵ amplifies a node error by its derivative
+        // (≤ 15): ≤ 15·1.1e-16·Σw ≈ 2e-15, plus the 8-term sum's rounding.
+        assert!((gauss_legendre(&|x| x.powi(15), 0.0, 1.0) - 1.0 / 16.0).abs() < 5e-15);
+        assert!((gauss_legendre(&|x| x.powi(14), -1.0, 1.0) - 2.0 / 15.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn arclen_error_is_below_accuracy_for_every_accuracy() {
+        let circle = Circle {
+            center: DVec2::new(1.0, -2.0),
+            r: 3.0,
+        };
+        let a = 1.5;
+        let parabola =
+            Bezier::new(&[DVec2::ZERO, DVec2::new(0.5 * a, 0.0), DVec2::new(a, a * a)]).unwrap();
+        let segment = Segment {
+            p1: DVec3::new(1.0, 2.0, 3.0),
+            p2: DVec3::new(-2.0, 6.0, 15.0),
+        };
+        for i in 1..=10 {
+            let acc = 0.1f64.powi(i);
+            let cases: [(&str, f64, f64); 5] = [
+                (
+                    "circle",
+                    circle.arclen(acc).unwrap(),
+                    core::f64::consts::TAU * 3.0,
+                ),
+                (
+                    "parabola",
+                    parabola.arclen(acc).unwrap(),
+                    parabola_length(a),
+                ),
+                ("cusp", cusp().arclen(acc).unwrap(), 2.0 * cusp_length(1.0)),
+                (
+                    "helix",
+                    helix().arclen(acc).unwrap(),
+                    4.0 * core::f64::consts::PI * 4.25f64.sqrt(),
+                ),
+                ("segment", segment.arclen(acc).unwrap(), 13.0),
+            ];
+            for (name, got, exact) in cases {
+                assert!(
+                    (got - exact).abs() < acc,
+                    "{name}, accuracy {acc:e}: error {:e}",
+                    got - exact
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn inv_arclen_error_is_below_accuracy_for_every_accuracy() {
+        let a = 1.5;
+        let parabola =
+            Bezier::new(&[DVec2::ZERO, DVec2::new(0.5 * a, 0.0), DVec2::new(a, a * a)]).unwrap();
+        let c = cusp();
+        let total = parabola_length(a);
+        for i in 1..=10 {
+            let acc = 0.1f64.powi(i);
+            for frac in [0.0, 0.1, 0.37, 0.5, 0.81, 1.0] {
+                // Parabola: C(t) = (a t, a² t²), so the exact length to t is L(a t).
+                let s = frac * total;
+                let t = parabola.inv_arclen(s, acc).unwrap();
+                let err = parabola_length(a * t) - s;
+                assert!(
+                    err.abs() < acc,
+                    "parabola s = {s}, accuracy {acc:e}: {err:e}"
+                );
+                // Cusp: lengths measured from t = −1, through the zero-speed point.
+                let half = cusp_length(1.0);
+                let s = frac * 2.0 * half;
+                let t = c.inv_arclen(s, acc).unwrap();
+                let exact = if t < 0.0 {
+                    half - cusp_length(-t)
+                } else {
+                    half + cusp_length(t)
+                };
+                assert!(
+                    (exact - s).abs() < acc,
+                    "cusp s = {s}, accuracy {acc:e}: {:e}",
+                    exact - s
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn arclen_of_spline_curves_and_graphs() {
+        // A clamped spline through points of the unit circle, as a 2D curve: its length
+        // converges to 2π like the spline, O(h⁴). Measured errors 1.3e-5 (n = 32) and 8.1e-7
+        // (n = 64), ratio 16: assert the ratio within [12, 20] and the n = 64 error below the
+        // position bound (5/384)h⁴ = 1.2e-6. The arc length itself is computed to 1e-11.
+        let length_error = |n: usize| {
+            let ts: Vec<f64> = (0..=n)
+                .map(|k| core::f64::consts::TAU * k as f64 / n as f64)
+                .collect();
+            let pts: Vec<DVec2> = ts.iter().map(|&t| DVec2::new(t.cos(), t.sin())).collect();
+            let s = CubicSpline::clamped(&ts, &pts, DVec2::Y, DVec2::Y).unwrap();
+            (Parametric(s).arclen(1e-11).unwrap() - core::f64::consts::TAU).abs()
+        };
+        let (e32, e64) = (length_error(32), length_error(64));
+        let h = core::f64::consts::TAU / 64.0;
+        assert!(e64 < 5.0 / 384.0 * h.powi(4), "{e64:e}");
+        assert!((12.0..20.0).contains(&(e32 / e64)), "{e32:e} / {e64:e}");
+        // The graph of y = x² as an explicit function (a Hermite interpolant that reproduces it
+        // exactly: cubic data with exact slopes).
+        let xs = [0.0, 0.5, 1.5];
+        let ys = [0.0, 0.25, 2.25];
+        let ms = [0.0, 1.0, 3.0];
+        let g = Graph::new(crate::hermite::CubicHermite::new(&xs, &ys, &ms).unwrap());
+        assert!((g.arclen(1e-12).unwrap() - parabola_length(1.5)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn arclen_rejects_bad_accuracy() {
+        let s = Segment { p1: 0.0, p2: 1.0 };
+        for acc in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(matches!(s.arclen(acc), Err(CurveError::InvalidArgument(_))));
+        }
+        assert!(s.inv_arclen(f64::NAN, 1e-3).is_err());
+        // Out-of-range lengths clamp to the ends.
+        assert_eq!(s.inv_arclen(-1.0, 1e-3).unwrap(), 0.0);
+        assert_eq!(s.inv_arclen(5.0, 1e-3).unwrap(), 1.0);
+    }
+
+    #[test]
+    fn numeric_derivative_of_fn_curve_is_accurate() {
+        // Central differences with h = cbrt(ε)·max(1,|t|) ≈ 6e-6: truncation h²/6·|C'''| ≤
+        // 6e-12·8 and rounding ε|C|/h ≈ 4e-11·2: 1e-9 is safe.
+        let c = FnCurve::new((0.0, 3.0), |t: f64| {
+            DVec2::new(2.0 * t.cos(), 2.0 * t.sin())
+        });
+        for k in 0..=30 {
+            let t = 0.1 * k as f64;
+            let d = ParamCurveDeriv::deriv(&c, t);
+            assert!((d - DVec2::new(-2.0 * t.sin(), 2.0 * t.cos())).length() < 1e-9);
+        }
+    }
+}

@@ -142,3 +142,71 @@ impl View {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Coverage of column x: how much of white was painted over black.
+    fn column_sum(c: &Canvas, x: usize) -> f32 {
+        (0..c.height()).map(|y| c.pixel(x, y)[0]).sum()
+    }
+
+    #[test]
+    fn canvas_line_coverage_integrates_to_width() {
+        // For widths ≥ 1 the coverage clamp(w/2 + ½ − d, 0, 1) is the exact overlap of a pixel
+        // with a horizontal band of width w, so each column sums to w, at any sub-pixel offset
+        // (f32 accumulation of ≤ 5 terms: 1e-5).
+        for width in [1.0, 1.5, 2.0, 3.0] {
+            for offset in [0.0, 0.25, 0.5, 0.8] {
+                let mut c = Canvas::new(20, 20, [0.0; 3]);
+                let y = 10.0 + offset;
+                c.draw_polyline(
+                    &[DVec2::new(-5.0, y), DVec2::new(8.0, y), DVec2::new(30.0, y)],
+                    [1.0; 3],
+                    width,
+                );
+                for x in 2..18 {
+                    let s = column_sum(&c, x);
+                    assert!(
+                        (s - width as f32).abs() < 1e-5,
+                        "w {width} offset {offset} x {x}: {s}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn canvas_encodes_srgb_and_clips() {
+        let mut c = Canvas::new(4, 3, [0.0; 3]);
+        c.fill_rect(1, 1, 10, 10, [1.0, 0.214_041_14, 0.0]);
+        let px = c.to_srgb8();
+        assert_eq!(px.len(), 4 * 3 * 3);
+        assert_eq!(&px[0..3], &[0, 0, 0]);
+        // Linear 0.2140 is sRGB 0.5 → 128.
+        let i = (4 + 1) * 3;
+        assert_eq!(&px[i..i + 3], &[255, 128, 0]);
+        // Off-canvas and non-finite segments are ignored, not panicked on.
+        c.draw_polyline(
+            &[DVec2::new(-100.0, -100.0), DVec2::new(-50.0, -50.0)],
+            [1.0; 3],
+            2.0,
+        );
+        c.draw_polyline(&[DVec2::NAN, DVec2::ONE], [1.0; 3], 2.0);
+        assert_eq!(srgb_encode(0.0), 0.0);
+        // 1.055·1 − 0.055 in f32: within 1 ulp of 1.
+        assert!((srgb_encode(1.0) - 1.0).abs() <= f32::EPSILON);
+    }
+
+    #[test]
+    fn view_maps_corners() {
+        let v = View {
+            x: (-1.0, 1.0),
+            y: (0.0, 2.0),
+            pixels: (10.0, 20.0, 110.0, 220.0),
+        };
+        assert_eq!(v.to_pixel(DVec2::new(-1.0, 0.0)), DVec2::new(10.0, 220.0));
+        assert_eq!(v.to_pixel(DVec2::new(1.0, 2.0)), DVec2::new(110.0, 20.0));
+    }
+}

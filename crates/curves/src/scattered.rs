@@ -106,3 +106,88 @@ impl<V: Vector> Scattered<V> {
         self.values.is_empty()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid_points() -> Vec<DVec2> {
+        // A jittered 6×6 grid (deterministic), so the Delaunay triangulation is generic.
+        let mut pts = Vec::new();
+        for i in 0..6 {
+            for j in 0..6 {
+                let jitter = ((i * 7 + j * 13) % 5) as f64 * 0.03;
+                pts.push(DVec2::new(i as f64 + jitter, j as f64 - jitter));
+            }
+        }
+        pts
+    }
+
+    #[test]
+    fn scattered_reproduces_nodes_and_linear_functions() {
+        let pts = grid_points();
+        let lin = |p: DVec2| 2.0 * p.x - 3.0 * p.y + 0.5;
+        let vals: Vec<f64> = pts.iter().map(|&p| lin(p)).collect();
+        let s = Scattered::new(&pts, &vals).unwrap();
+        for (p, v) in pts.iter().zip(&vals) {
+            assert_eq!(s.barycentric(*p), Some(*v));
+            assert_eq!(s.natural_neighbor(*p), Some(*v));
+        }
+        // Linear precision: barycentric and Sibson coordinates reproduce affine functions.
+        // Weights sum to 1 within a few ulp; values ≤ 20: 1e-12.
+        for k in 0..50 {
+            let p = DVec2::new(0.5 + 0.08 * k as f64, 0.4 + 0.07 * k as f64);
+            let b = s.barycentric(p).unwrap();
+            let n = s.natural_neighbor(p).unwrap();
+            assert!((b - lin(p)).abs() < 1e-12, "{p}: {b}");
+            assert!((n - lin(p)).abs() < 1e-12, "{p}: {n}");
+        }
+        assert_eq!(s.barycentric(DVec2::new(-5.0, 0.0)), None);
+        assert_eq!(s.natural_neighbor(DVec2::new(0.0, 50.0)), None);
+        assert_eq!(s.len(), 36);
+    }
+
+    #[test]
+    fn scattered_interpolates_colours() {
+        let pts = [DVec2::ZERO, DVec2::X, DVec2::Y];
+        let cols = [[1.0f32, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let s = Scattered::new(&pts, &cols).unwrap();
+        let c = s.barycentric(DVec2::new(0.25, 0.25)).unwrap();
+        // The course's barycentric weights (½, ¼, ¼), in f32: ≤ 1 ulp of ½.
+        for (got, want) in c.iter().zip([0.5f32, 0.25, 0.25]) {
+            assert!((got - want).abs() < 1e-7);
+        }
+    }
+
+    #[test]
+    fn scattered_rejects_bad_input() {
+        let tri = [DVec2::ZERO, DVec2::X, DVec2::Y];
+        assert!(matches!(
+            Scattered::new(&tri[..2], &[1.0, 2.0]),
+            Err(CurveError::TooFewPoints { .. })
+        ));
+        assert!(matches!(
+            Scattered::new(&tri, &[1.0, 2.0]),
+            Err(CurveError::LengthMismatch { .. })
+        ));
+        assert!(matches!(
+            Scattered::new(&[DVec2::ZERO, DVec2::X, DVec2::X], &[1.0, 2.0, 3.0]),
+            Err(CurveError::Duplicate { index: 2, .. })
+        ));
+        assert!(matches!(
+            Scattered::new(
+                &[DVec2::ZERO, DVec2::X, DVec2::new(f64::NAN, 0.0)],
+                &[1.0, 2.0, 3.0]
+            ),
+            Err(CurveError::NonFiniteX { index: 2 })
+        ));
+        assert!(matches!(
+            Scattered::new(&[DVec2::ZERO, DVec2::X, 2.0 * DVec2::X], &[1.0, 2.0, 3.0]),
+            Err(CurveError::Degenerate(_))
+        ));
+        assert!(matches!(
+            Scattered::new(&tri, &[1.0, f64::NAN, 3.0]),
+            Err(CurveError::NonFiniteValue { index: 1 })
+        ));
+    }
+}
