@@ -49,6 +49,11 @@ pub fn xyz_to_lms(c: Xyz) -> [f64; 3] {
     mat3::mul_vec(&HUNT_POINTER_ESTEVEZ, c.to_array())
 }
 
+/// LMS (Hunt–Pointer–Estévez, D65-normalised) → XYZ.
+pub fn lms_to_xyz(lms: [f64; 3]) -> Result<Xyz, ColorError> {
+    Ok(Xyz::from_array(mat3::solve(&HUNT_POINTER_ESTEVEZ, lms)?))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -76,6 +81,17 @@ mod tests {
             let got = adapt_bradford(xyz, d65, a).unwrap();
             assert!(got.max_relative_difference(fixture::xyz(&r[15..18]), 1e-12) < 1e-12);
         }
+    }
+
+    #[test]
+    fn hpe_lms_is_d65_normalised_and_inverts() {
+        // The matrix is printed to 5 decimals: 3 entries × 5e-6 × |XYZ| ≤ 1.09 bounds each
+        // row's error by 1.6e-5 (measured max 5.4e-6): assert 1.6e-5.
+        let d65 = Chromaticity::D65.to_xyz(1.0).unwrap();
+        let lms = xyz_to_lms(d65);
+        assert!(lms.iter().all(|v| (v - 1.0).abs() < 1.6e-5), "{lms:?}");
+        let back = lms_to_xyz(lms).unwrap();
+        assert!(back.max_relative_difference(d65, 0.0) < 1e-14);
     }
 
     #[test]

@@ -19,6 +19,20 @@
 //! "scale 1"); colours are f64; matrices are row-major and act on column vectors. The crate
 //! does no I/O and never prints: image producers return pixel buffers.
 //!
+//! ```
+//! use infographe_color::{Chromaticity, Illuminant, Observer, dominant, rgb};
+//!
+//! // The white point of D65 for the 2° observer, and its linear sRGB (≈ 1, 1, 1).
+//! let white = Illuminant::D65.white_point(Observer::Cie1931);
+//! let rgb = rgb::xyz_to_linear_srgb(white);
+//! assert!((rgb.g - 1.0).abs() < 1e-3);
+//!
+//! // The dominant wavelength of an orange chromaticity seen against D65.
+//! let d = dominant::dominant_wavelength(Observer::Cie1931, Chromaticity::new(0.5, 0.4), Chromaticity::D65)?;
+//! assert!(d.wavelength_nm > 580.0 && d.wavelength_nm < 600.0);
+//! # Ok::<(), infographe_color::ColorError>(())
+//! ```
+//!
 //! **Architecture invariant:** nothing here reads a file at run time; all tables are
 //! compiled in by `build.rs` from `data/`.
 
