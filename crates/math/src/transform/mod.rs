@@ -15,11 +15,13 @@ mod commute;
 mod inverse;
 mod notation;
 mod simplify;
+mod trs;
 
 pub use commute::{Commutation, Method, commutator};
 pub use notation::ParseError;
 pub use simplify::Rewrite;
 pub(crate) use simplify::same_line;
+pub use trs::Trs;
 
 use crate::float::sin_cos_deg;
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4, Mat4};
