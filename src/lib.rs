@@ -1,6 +1,8 @@
 //! # infographe
 //!
 //! The facade of the workspace: one dependency that re-exports every topic crate under the
-//! course's chapter names.
+//! course's chapter names. The README follows (its Rust examples are doctests, so it cannot
+//! drift from the code).
+#![doc = include_str!("../README.md")]
 
 pub use infographe_math as math;
