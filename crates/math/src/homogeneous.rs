@@ -726,6 +726,28 @@ mod tests {
     }
 
     #[test]
+    fn describe_2d_decodes_library_constructions() {
+        // The reflection across y = x + 1 (geometry module): (x, y) ↦ (y − 1, x + 1), i.e. the
+        // reflection across y = x followed by the translation (−1, 1).
+        let m =
+            crate::geometry::reflection_across_line_2d(DVec2::new(0.0, 1.0), DVec2::new(2.0, 3.0))
+                .unwrap_or(DMat3::NAN);
+        let d = describe_2d(m).unwrap_or(Description2d::ToInfinity);
+        assert_eq!(
+            d.to_string(),
+            "a reflection across the line y = x, then a translation by (-1, 1)"
+        );
+        // The rotation about a point (stack module) is a rotation about the origin followed by
+        // a translation, T(p)·R·T(−p) = T(p − R·p)·R.
+        let r = crate::stack::rotation_about_point_2d(DVec2::new(2.0, 0.0), 90.0);
+        let d = describe_2d(r).unwrap_or(Description2d::ToInfinity);
+        assert_eq!(
+            d.to_string(),
+            "a rotation by 90° about the origin, then a translation by (2, -2)"
+        );
+    }
+
+    #[test]
     fn w_divide_points_and_infinity() {
         assert_eq!(
             w_divide(DVec4::new(2.0, 4.0, 6.0, 2.0)),
