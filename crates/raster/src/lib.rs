@@ -1,0 +1,1 @@
+//! infographe-raster: the course's rasterization pipeline, from vertices to pixels.
