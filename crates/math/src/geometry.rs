@@ -2,7 +2,7 @@
 //! "LES COORDONNÉES BARYCENTRIQUES"), written for robustness.
 //!
 //! - [`dot`] and the robust [`cross`]: every component of the cross product is a
-//!   [`difference_of_products`](crate::float::difference_of_products), so nearly parallel edges
+//!   [`difference_of_products`], so nearly parallel edges
 //!   keep their digits.
 //! - [`triangle_normal`] `n = (P₁−P₀)×(P₂−P₀)/‖…‖` and [`triangle_area`] `A = ½‖P₀P₁ × P₀P₂‖`;
 //!   a triangle whose cross product cannot be told from zero is a
@@ -23,7 +23,7 @@
 //! of each component. The derivation: the edge differences carry one rounding each (relative,
 //! since `fl(p − q) = (p − q)(1 + δ)`), that is two per product, and the difference of
 //! products adds at most `2u` of relative error, so each computed component differs from the
-//! exact one by at most `γ₆·tᵢ` (Higham's `γₙ`, [`gamma`](crate::float::gamma)). When the bound
+//! exact one by at most `γ₆·tᵢ` (Higham's `γₙ`, [`gamma`]). When the bound
 //! covers the whole vector, the exact points may well be collinear, and we refuse rather than
 //! return a normal made of rounding noise.
 //!
