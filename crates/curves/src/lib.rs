@@ -26,6 +26,9 @@
 //! Accuracy paths are f64: nodes and parameters are always `f64`, values are any [`Vector`].
 //! The crate does no file I/O and never prints.
 
+/// glam, re-exported so that users name the same vector types as the library.
+pub use glam;
+
 pub mod bezier;
 pub mod error;
 pub mod flatten;

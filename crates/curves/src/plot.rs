@@ -50,45 +50,57 @@ impl Canvas {
             return;
         }
         let r = 0.5 * width.max(0.0) + 0.5;
-        let mut coverage: Vec<(usize, f32)> = Vec::new();
-        let mut cov = vec![0.0f32; self.width * self.height];
         let single = [points[0], points[0]];
-        let segments: Box<dyn Iterator<Item = &[DVec2]>> = if points.len() == 1 {
-            Box::new(core::iter::once(&single[..]))
-        } else {
-            Box::new(points.windows(2))
+        let segments: &[DVec2] = if points.len() == 1 { &single } else { points };
+        // Pixel box of a segment's capsule, clipped to the canvas: [x0, x1) × [y0, y1).
+        let clip = |a: DVec2, b: DVec2| {
+            let lo = (a.min(b) - DVec2::splat(r + 1.0)).max(DVec2::ZERO);
+            let hi = (a.max(b) + DVec2::splat(r + 1.0))
+                .min(DVec2::new(self.width as f64, self.height as f64));
+            (
+                lo.x.floor() as usize,
+                lo.y.floor() as usize,
+                (hi.x.ceil().max(0.0) as usize).min(self.width),
+                (hi.y.ceil().max(0.0) as usize).min(self.height),
+            )
         };
-        for seg in segments {
-            let (a, b) = (seg[0], seg[1]);
-            if !(a.is_finite() && b.is_finite()) {
-                continue;
+        // The coverage buffer spans only the polyline's clipped bounding box.
+        let finite = segments
+            .windows(2)
+            .filter(|s| s[0].is_finite() && s[1].is_finite());
+        let (mut bx0, mut by0, mut bx1, mut by1) = (usize::MAX, usize::MAX, 0, 0);
+        for seg in finite.clone() {
+            let (x0, y0, x1, y1) = clip(seg[0], seg[1]);
+            if x0 < x1 && y0 < y1 {
+                (bx0, by0, bx1, by1) = (bx0.min(x0), by0.min(y0), bx1.max(x1), by1.max(y1));
             }
-            let lo = a.min(b) - DVec2::splat(r + 1.0);
-            let hi = a.max(b) + DVec2::splat(r + 1.0);
-            let x0 = lo.x.max(0.0).floor() as usize;
-            let y0 = lo.y.max(0.0).floor() as usize;
-            let x1 = (hi.x.min(self.width as f64).ceil().max(0.0) as usize).min(self.width);
-            let y1 = (hi.y.min(self.height as f64).ceil().max(0.0) as usize).min(self.height);
+        }
+        if bx0 >= bx1 || by0 >= by1 {
+            return;
+        }
+        let bw = bx1 - bx0;
+        let mut cov = vec![0.0f32; bw * (by1 - by0)];
+        for seg in finite {
+            let (a, b) = (seg[0], seg[1]);
+            let (x0, y0, x1, y1) = clip(a, b);
             for y in y0..y1 {
                 for x in x0..x1 {
                     let c = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
-                    let d = distance_to_segment(c, a, b);
-                    let k = ((r - d).clamp(0.0, 1.0)) as f32;
-                    if k > 0.0 {
-                        let i = y * self.width + x;
-                        if cov[i] == 0.0 {
-                            coverage.push((i, 0.0));
-                        }
-                        cov[i] = cov[i].max(k);
-                    }
+                    let k = (r - distance_to_segment(c, a, b)).clamp(0.0, 1.0) as f32;
+                    let i = (y - by0) * bw + (x - bx0);
+                    cov[i] = cov[i].max(k);
                 }
             }
         }
-        for (i, _) in coverage {
-            let k = cov[i];
-            let p = &mut self.pixels[i];
-            for ch in 0..3 {
-                p[ch] = p[ch] * (1.0 - k) + colour[ch] * k;
+        for y in by0..by1 {
+            for x in bx0..bx1 {
+                let k = cov[(y - by0) * bw + (x - bx0)];
+                if k > 0.0 {
+                    let p = &mut self.pixels[y * self.width + x];
+                    for ch in 0..3 {
+                        p[ch] = p[ch] * (1.0 - k) + colour[ch] * k;
+                    }
+                }
             }
         }
     }

@@ -1,0 +1,139 @@
+//! `cargo xtask runge [--out DIR]`: writes `runge.png`, the course's "PHÉNOMÈNE DE RUNGE"
+//! picture. Runge's function `1/(1 + 25x²)` on [−1, 1] (black) with its equispaced
+//! interpolants of degree 5 (blue) and degree 9 (red), and the Chebyshev fix: degree 9
+//! (green) and degree 20 (purple) at Chebyshev points, nodes marked as dots. Legend swatches
+//! top right in the same order.
+//!
+//! Every curve is a graph `(x, p(x))` mapped to pixels and sampled into a polyline within
+//! 0.05 px by `infographe_curves::flatten`, then drawn antialiased by
+//! `infographe_curves::plot::Canvas`; only this file does I/O.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use infographe_curves::flatten::flatten;
+use infographe_curves::glam::DVec2;
+use infographe_curves::param::FnCurve;
+use infographe_curves::plot::{Canvas, View};
+use infographe_curves::poly::{Barycentric, Conditioning, equispaced, runge};
+use infographe_curves::{Interpolant, ParamCurve};
+
+/// Image size in pixels.
+const WIDTH: usize = 1200;
+/// Image height in pixels.
+const HEIGHT: usize = 800;
+/// Polyline tolerance in pixels: far below the antialiasing filter's width.
+const TOLERANCE_PX: f64 = 0.05;
+
+/// One plotted interpolant: its nodes, linear colour.
+struct Series {
+    poly: Barycentric<f64>,
+    colour: [f32; 3],
+}
+
+/// Writes `out_dir/runge.png`.
+pub fn run(out_dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(out_dir)
+        .with_context(|| format!("creating {}", out_dir.display()))?;
+    let canvas = render()?;
+    let path = out_dir.join("runge.png");
+    let img = image::RgbImage::from_raw(WIDTH as u32, HEIGHT as u32, canvas.to_srgb8())
+        .context("pixel buffer size")?;
+    img.save(&path)
+        .with_context(|| format!("writing {}", path.display()))?;
+    Ok(())
+}
+
+fn equispaced_series(n: usize, colour: [f32; 3]) -> Result<Series> {
+    let xs = equispaced(n, -1.0, 1.0);
+    let ys: Vec<f64> = xs.iter().map(|&x| runge(x)).collect();
+    // Degrees 5 and 9 pass the default conditioning policy; Allow documents that the
+    // oscillation is the point of the picture.
+    let poly = Barycentric::with_conditioning(&xs, &ys, Conditioning::Allow)?;
+    Ok(Series { poly, colour })
+}
+
+fn chebyshev_series(n: usize, colour: [f32; 3]) -> Result<Series> {
+    Ok(Series {
+        poly: Barycentric::chebyshev(n, -1.0, 1.0, runge)?,
+        colour,
+    })
+}
+
+/// Draws the picture into a canvas (no I/O: testable and reusable by other tasks).
+pub fn render() -> Result<Canvas> {
+    let white = [1.0, 1.0, 1.0];
+    let grey = [0.55, 0.55, 0.55];
+    let light = [0.85, 0.85, 0.85];
+    let mut canvas = Canvas::new(WIDTH, HEIGHT, white);
+    let view = View {
+        x: (-1.08, 1.08),
+        y: (-0.45, 1.35),
+        pixels: (40.0, 30.0, WIDTH as f64 - 40.0, HEIGHT as f64 - 30.0),
+    };
+    let px = |x: f64, y: f64| view.to_pixel(DVec2::new(x, y));
+
+    // Grid every 0.25 in x and y, axes darker.
+    for k in -4..=4 {
+        let x = 0.25 * f64::from(k);
+        canvas.draw_polyline(&[px(x, view.y.0), px(x, view.y.1)], light, 1.0);
+    }
+    for k in -1..=5 {
+        let y = 0.25 * f64::from(k);
+        canvas.draw_polyline(&[px(view.x.0, y), px(view.x.1, y)], light, 1.0);
+    }
+    canvas.draw_polyline(&[px(view.x.0, 0.0), px(view.x.1, 0.0)], grey, 1.5);
+    canvas.draw_polyline(&[px(0.0, view.y.0), px(0.0, view.y.1)], grey, 1.5);
+
+    let series = [
+        equispaced_series(5, [0.05, 0.20, 0.85])?,
+        equispaced_series(9, [0.85, 0.05, 0.05])?,
+        chebyshev_series(9, [0.02, 0.55, 0.10])?,
+        chebyshev_series(20, [0.45, 0.05, 0.60])?,
+    ];
+
+    // The function itself, sampled through the same flattener as the interpolants.
+    let f = FnCurve::new((-1.0, 1.0), |x: f64| px(x, runge(x)));
+    draw_curve(&mut canvas, &f, [0.0, 0.0, 0.0], 3.0)?;
+
+    for s in &series {
+        let poly = &s.poly;
+        let curve = FnCurve::new((-1.0, 1.0), |x: f64| px(x, poly.eval(x)));
+        draw_curve(&mut canvas, &curve, s.colour, 2.0)?;
+        for &x in poly.nodes() {
+            // A zero-length polyline of width 7 is a disc.
+            canvas.draw_polyline(&[px(x, runge(x))], s.colour, 7.0);
+        }
+    }
+
+    // Legend swatches, top right: function, then the series in order.
+    let mut y = 60.0;
+    let x0 = WIDTH as f64 - 200.0;
+    let swatch = |c: &mut Canvas, colour, w, y| {
+        c.draw_polyline(&[DVec2::new(x0, y), DVec2::new(x0 + 60.0, y)], colour, w)
+    };
+    swatch(&mut canvas, [0.0, 0.0, 0.0], 3.0, y);
+    for s in &series {
+        y += 24.0;
+        swatch(&mut canvas, s.colour, 2.0, y);
+    }
+    Ok(canvas)
+}
+
+/// Samples a pixel-space curve within the tolerance and draws it; points far outside the
+/// picture (the wild degree-9 ends stay inside, but any future series might not) are
+/// clamped so the canvas's bounding boxes stay small.
+fn draw_curve<C: ParamCurve<DVec2>>(
+    canvas: &mut Canvas,
+    curve: &C,
+    colour: [f32; 3],
+    width: f64,
+) -> Result<()> {
+    let limit = DVec2::new(WIDTH as f64, HEIGHT as f64);
+    let points: Vec<DVec2> = flatten(curve, TOLERANCE_PX)?
+        .into_iter()
+        .map(|p| p.clamp(-limit, 2.0 * limit))
+        .collect();
+    canvas.draw_polyline(&points, colour, width);
+    Ok(())
+}
