@@ -1,0 +1,31 @@
+//! # infographe-texture
+//!
+//! The course's texture chapter (TEXTURE MAPPING, TILED TEXTURE MAP, LA RECONSTRUCTION,
+//! MIPMAPPING, BUMP/NORMAL MAPPING, DISPLACEMENT MAPPING, CUBE MAPPING) as a sampler with GPU
+//! semantics that measures its own error:
+//!
+//! - [`Texture2D`]: linear f32 RGBA or one-channel texels; PNG/JPEG (sRGB decoded to linear
+//!   before any filtering) and OpenEXR loading ([`io`]); procedural checkerboard, grid, value
+//!   and Perlin noise ([`procedural`]).
+//! - [`WrapMode`]s and [`Sampler`]s: nearest, bilinear, mipmapped (nearest/linear level),
+//!   trilinear, GL-style anisotropic probes and EWA, with λ exactly per OpenGL 4.6 §8.14
+//!   ([`lod`]) and the pyramid in one contiguous block built lazily ([`mipmap`]).
+//!
+//! Conventions: colours are linear sRGB `glam::Vec4` (RGBA); `(s, t)` is normalized with
+//! `t = 0` at the bottom row of the picture; texel centres at half-integers.
+//!
+//! **Architecture invariant**: this is the only crate below `scene` that touches files, and
+//! only to decode images ([`io`]); nothing here prints or panics on user data.
+
+pub mod error;
+pub mod lod;
+pub mod mipmap;
+pub mod sampler;
+pub mod texel;
+pub mod texture;
+pub mod wrap;
+
+pub use error::{Origin, TextureError};
+pub use sampler::{Anisotropy, Filter, MipFilter, Sampler};
+pub use texture::Texture2D;
+pub use wrap::WrapMode;

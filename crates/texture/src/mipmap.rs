@@ -1,0 +1,226 @@
+//! The mip pyramid: every level, base included, in **one contiguous allocation** (the course's
+//! "stocker la pyramide entière comme un seul bloc de mémoire"), level `d` at a known offset.
+//!
+//! Level sizes follow OpenGL: `w_{d+1} = max(1, ⌊w_d/2⌋)`, down to 1×1, so there are
+//! `q + 1 = ⌊log2 max(w, h)⌋ + 1` levels. Downsampling is the exact box filter of the level's
+//! footprint, also for odd sizes: an odd row of `n = 2m + 1` texels shrinks to `m` texels each
+//! covering `n/m` source texels, i.e. three taps with weights `(m − i)/n`, `m/n`, `(i + 1)/n`
+//! (the polyphase box of Nvidia's "non-power-of-two mipmap creation"); even rows use the
+//! two-tap average. Each source texel's weights over its outputs sum to `m/n` of the total, so
+//! the level mean is preserved exactly (up to rounding) and a constant stays constant.
+
+use crate::texel::Texel;
+
+/// One level of a pyramid: size and a view of its texels (row-major, row 0 = `t` near 0).
+#[derive(Clone, Copy, Debug)]
+pub struct Level<'a, T> {
+    /// Width in texels.
+    pub width: usize,
+    /// Height in texels.
+    pub height: usize,
+    /// `width × height` texels, row-major.
+    pub texels: &'a [T],
+}
+
+impl<T: Texel> Level<'_, T> {
+    /// The texel at column `i`, row `j` (both in range).
+    #[inline]
+    pub fn get(&self, i: usize, j: usize) -> T {
+        self.texels[j * self.width + i]
+    }
+}
+
+/// Size of level `d` of a `w×h` base.
+#[inline]
+pub fn level_size(w: usize, h: usize, d: u32) -> (usize, usize) {
+    ((w >> d).max(1), (h >> d).max(1))
+}
+
+/// Index `q` of the last level of a `w×h` base (`⌊log2 max(w, h)⌋`).
+#[inline]
+pub fn last_level(w: usize, h: usize) -> u32 {
+    usize::BITS - 1 - w.max(h).max(1).leading_zeros()
+}
+
+/// A whole mip pyramid in one block.
+#[derive(Clone, Debug)]
+pub struct MipChain<T> {
+    data: Vec<T>,
+    /// `(width, height, offset)` of each level in `data`.
+    levels: Vec<(usize, usize, usize)>,
+}
+
+/// The box-filter taps of output texel `i` when a row of `n` texels shrinks to `max(1, n/2)`.
+#[inline]
+fn taps(n: usize, i: usize) -> ([usize; 3], [f32; 3], usize) {
+    if n == 1 {
+        ([0, 0, 0], [1.0, 0.0, 0.0], 1)
+    } else if n % 2 == 0 {
+        ([2 * i, 2 * i + 1, 0], [0.5, 0.5, 0.0], 2)
+    } else {
+        let m = (n / 2) as f32;
+        let nf = n as f32;
+        let fi = i as f32;
+        (
+            [2 * i, 2 * i + 1, 2 * i + 2],
+            [(m - fi) / nf, m / nf, (fi + 1.0) / nf],
+            3,
+        )
+    }
+}
+
+/// One downsampling step from `src` (`w×h`) into `dst` (`max(1,w/2) × max(1,h/2)`),
+/// separably: rows first into `tmp`, then columns.
+fn downsample<T: Texel>(src: &[T], w: usize, h: usize, dst: &mut [T], tmp: &mut Vec<T>) {
+    let (w2, h2) = ((w / 2).max(1), (h / 2).max(1));
+    tmp.clear();
+    tmp.resize(w2 * h, T::ZERO);
+    for j in 0..h {
+        let row = &src[j * w..(j + 1) * w];
+        for i in 0..w2 {
+            let (idx, wt, k) = taps(w, i);
+            let mut acc = T::ZERO;
+            for t in 0..k {
+                acc = acc + row[idx[t]] * wt[t];
+            }
+            tmp[j * w2 + i] = acc;
+        }
+    }
+    for j in 0..h2 {
+        let (idx, wt, k) = taps(h, j);
+        let out = &mut dst[j * w2..(j + 1) * w2];
+        for (i, o) in out.iter_mut().enumerate() {
+            let mut acc = T::ZERO;
+            for t in 0..k {
+                acc = acc + tmp[idx[t] * w2 + i] * wt[t];
+            }
+            *o = acc;
+        }
+    }
+}
+
+impl<T: Texel> MipChain<T> {
+    /// Builds the whole pyramid of a `w×h` base (`w, h ≥ 1`, `base.len() == w·h`).
+    pub fn build(base: &[T], w: usize, h: usize) -> Self {
+        debug_assert_eq!(base.len(), w * h);
+        let q = last_level(w, h);
+        let mut levels = Vec::with_capacity(q as usize + 1);
+        let mut total = 0;
+        for d in 0..=q {
+            let (lw, lh) = level_size(w, h, d);
+            levels.push((lw, lh, total));
+            total += lw * lh;
+        }
+        // The one block: allocated once at its final size, then filled level by level.
+        let mut data = vec![T::ZERO; total];
+        data[..w * h].copy_from_slice(base);
+        let mut tmp = Vec::new();
+        for d in 1..levels.len() {
+            let (pw, ph, po) = levels[d - 1];
+            let (_, _, o) = levels[d];
+            let (head, tail) = data.split_at_mut(o);
+            let (lw, lh, _) = levels[d];
+            downsample(
+                &head[po..po + pw * ph],
+                pw,
+                ph,
+                &mut tail[..lw * lh],
+                &mut tmp,
+            );
+        }
+        Self { data, levels }
+    }
+
+    /// Number of levels (`q + 1`).
+    pub fn len(&self) -> usize {
+        self.levels.len()
+    }
+
+    /// Always false: a pyramid has at least its base level.
+    pub fn is_empty(&self) -> bool {
+        self.levels.is_empty()
+    }
+
+    /// Level `d`, clamped to the last level.
+    #[inline]
+    pub fn level(&self, d: u32) -> Level<'_, T> {
+        let (w, h, o) = self.levels[(d as usize).min(self.levels.len() - 1)];
+        Level {
+            width: w,
+            height: h,
+            texels: &self.data[o..o + w * h],
+        }
+    }
+
+    /// The whole block (all levels, base first), for inspection and tests.
+    pub fn as_slice(&self) -> &[T] {
+        &self.data
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mipchain_sizes_follow_gl_and_fill_one_block() {
+        let base = vec![1.0f32; 37 * 10];
+        let m = MipChain::build(&base, 37, 10);
+        let sizes: Vec<_> = (0..m.len() as u32)
+            .map(|d| (m.level(d).width, m.level(d).height))
+            .collect();
+        assert_eq!(
+            sizes,
+            vec![(37, 10), (18, 5), (9, 2), (4, 1), (2, 1), (1, 1)]
+        );
+        assert_eq!(
+            m.as_slice().len(),
+            sizes.iter().map(|(w, h)| w * h).sum::<usize>()
+        );
+        assert_eq!(last_level(37, 10), 5);
+        assert_eq!(last_level(1, 1), 0);
+        assert_eq!(last_level(4096, 4096), 12);
+        // Consecutive levels are adjacent in the block.
+        let l1 = m.level(1);
+        assert_eq!(l1.texels.as_ptr(), m.as_slice()[370..].as_ptr());
+    }
+
+    #[test]
+    fn mipchain_preserves_mean_for_odd_sizes() {
+        // Odd widths use the 3-tap box: each level's mean equals the base mean. Tolerance:
+        // each level sums ~n f32 products, error ≲ n·2^-24 relative per level; 1e-5 covers
+        // 6 levels of a 37×23 ramp with values ≤ 1 (measured worst ≈ 1e-7).
+        let (w, h) = (37usize, 23usize);
+        let base: Vec<f32> = (0..w * h)
+            .map(|k| ((k * 7919) % 101) as f32 / 100.0)
+            .collect();
+        let mean0 = base.iter().map(|&v| v as f64).sum::<f64>() / (w * h) as f64;
+        let m = MipChain::build(&base, w, h);
+        for d in 0..m.len() as u32 {
+            let l = m.level(d);
+            let mean = l.texels.iter().map(|&v| v as f64).sum::<f64>() / l.texels.len() as f64;
+            assert!((mean - mean0).abs() < 1e-5, "level {d}: {mean} vs {mean0}");
+        }
+    }
+
+    #[test]
+    fn mipchain_constant_stays_constant() {
+        // Weights of each output sum to 1 in f32 with error ≤ 3 roundings (~2e-7 relative).
+        let base = vec![0.7f32; 45 * 33];
+        let m = MipChain::build(&base, 45, 33);
+        for &v in m.as_slice() {
+            assert!((v - 0.7).abs() < 4e-7, "{v}");
+        }
+    }
+
+    #[test]
+    fn taps_odd_weights_sum_to_one() {
+        for n in [3usize, 5, 7, 101] {
+            for i in 0..n / 2 {
+                let (_, w, k) = taps(n, i);
+                let s: f32 = w[..k].iter().sum();
+                assert!((s - 1.0).abs() < 1e-6);
+            }
+        }
+    }
+}

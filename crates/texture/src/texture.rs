@@ -1,0 +1,563 @@
+//! `Texture2D`: linear f32 texels (RGBA or one channel) and a lazily built mip pyramid.
+//!
+//! Orientation: texel row `j = 0` is at `t = 0`, the **bottom** of the picture (OpenGL's
+//! convention with the usual "flip on load"): files are stored top row first, so the loaders
+//! flip rows. Errors still report file rows (0 = top of the file).
+//!
+//! The pyramid is built at most once, on the first lookup that needs a level above the base
+//! (a [`std::sync::OnceLock`]; magnified or base-level lookups never build it), as one block
+//! holding every level including a copy of the base ([`crate::mipmap::MipChain`]). The copy
+//! costs one base image of memory and buys uniform addressing of all levels in one block.
+
+use crate::error::{Origin, TextureError};
+use crate::mipmap::{Level, MipChain, last_level};
+use crate::sampler::{self, Levels, Sampler};
+use crate::texel::Texel;
+use glam::{Vec2, Vec4};
+use std::sync::OnceLock;
+
+/// Largest accepted side (texel indices are i32 and `2·size` must not overflow; f32
+/// coordinates lose texel precision beyond 2^24 anyway).
+pub const MAX_SIDE: usize = 1 << 24;
+
+/// One image and its lazy pyramid.
+#[derive(Debug)]
+pub(crate) struct Image<T> {
+    width: usize,
+    height: usize,
+    texels: Vec<T>,
+    mips: OnceLock<MipChain<T>>,
+}
+
+impl<T: Texel> Image<T> {
+    fn chain(&self) -> &MipChain<T> {
+        self.mips
+            .get_or_init(|| MipChain::build(&self.texels, self.width, self.height))
+    }
+}
+
+impl<T: Clone> Clone for Image<T> {
+    fn clone(&self) -> Self {
+        Self {
+            width: self.width,
+            height: self.height,
+            texels: self.texels.clone(),
+            mips: self.mips.clone(),
+        }
+    }
+}
+
+impl<T: Texel> Levels<T> for Image<T> {
+    #[inline]
+    fn base_size(&self) -> (usize, usize) {
+        (self.width, self.height)
+    }
+    #[inline]
+    fn level(&self, d: u32) -> Level<'_, T> {
+        if d == 0 {
+            Level {
+                width: self.width,
+                height: self.height,
+                texels: &self.texels,
+            }
+        } else {
+            self.chain().level(d)
+        }
+    }
+    #[inline]
+    fn last(&self) -> u32 {
+        last_level(self.width, self.height)
+    }
+}
+
+#[derive(Clone, Debug)]
+enum Storage {
+    Rgba(Image<Vec4>),
+    R(Image<f32>),
+}
+
+/// A 2D texture of linear f32 texels.
+#[derive(Clone, Debug)]
+pub struct Texture2D {
+    origin: Origin,
+    storage: Storage,
+}
+
+fn check_size(origin: &Origin, width: usize, height: usize) -> Result<(), TextureError> {
+    if width == 0 || height == 0 {
+        return Err(TextureError::ZeroSize {
+            origin: origin.clone(),
+            width,
+            height,
+        });
+    }
+    if width > MAX_SIDE || height > MAX_SIDE {
+        return Err(TextureError::TooLarge {
+            origin: origin.clone(),
+            width,
+            height,
+        });
+    }
+    Ok(())
+}
+
+impl Texture2D {
+    /// An RGBA texture from `width·height` linear texels, row 0 at `t = 0`.
+    pub fn from_rgba(width: usize, height: usize, texels: Vec<Vec4>) -> Result<Self, TextureError> {
+        Self::from_rgba_with_origin(Origin::Memory, width, height, texels)
+    }
+
+    /// A one-channel texture from `width·height` values, row 0 at `t = 0`.
+    pub fn from_r(width: usize, height: usize, texels: Vec<f32>) -> Result<Self, TextureError> {
+        Self::from_r_with_origin(Origin::Memory, width, height, texels)
+    }
+
+    /// [`Texture2D::from_rgba`] recording where the texels came from (for error messages).
+    pub fn from_rgba_with_origin(
+        origin: Origin,
+        width: usize,
+        height: usize,
+        texels: Vec<Vec4>,
+    ) -> Result<Self, TextureError> {
+        check_size(&origin, width, height)?;
+        if texels.len() != width * height {
+            return Err(TextureError::ChannelCount {
+                origin,
+                expected: width * height * 4,
+                found: texels.len() * 4,
+            });
+        }
+        for (k, t) in texels.iter().enumerate() {
+            for c in 0..4 {
+                if !t[c].is_finite() {
+                    return Err(non_finite(origin, k, width, height, c, t[c]));
+                }
+            }
+        }
+        Ok(Self {
+            origin,
+            storage: Storage::Rgba(Image {
+                width,
+                height,
+                texels,
+                mips: OnceLock::new(),
+            }),
+        })
+    }
+
+    /// [`Texture2D::from_r`] recording where the texels came from.
+    pub fn from_r_with_origin(
+        origin: Origin,
+        width: usize,
+        height: usize,
+        texels: Vec<f32>,
+    ) -> Result<Self, TextureError> {
+        check_size(&origin, width, height)?;
+        if texels.len() != width * height {
+            return Err(TextureError::ChannelCount {
+                origin,
+                expected: width * height,
+                found: texels.len(),
+            });
+        }
+        if let Some(k) = texels.iter().position(|v| !v.is_finite()) {
+            return Err(non_finite(origin, k, width, height, 0, texels[k]));
+        }
+        Ok(Self {
+            origin,
+            storage: Storage::R(Image {
+                width,
+                height,
+                texels,
+                mips: OnceLock::new(),
+            }),
+        })
+    }
+
+    /// An RGBA texture from a flat `[r, g, b, a, r, …]` buffer; the length must be `4·w·h`.
+    pub fn from_rgba_flat(
+        width: usize,
+        height: usize,
+        values: &[f32],
+    ) -> Result<Self, TextureError> {
+        if values.len() != width * height * 4 {
+            check_size(&Origin::Memory, width, height)?;
+            return Err(TextureError::ChannelCount {
+                origin: Origin::Memory,
+                expected: width * height * 4,
+                found: values.len(),
+            });
+        }
+        Self::from_rgba(
+            width,
+            height,
+            values.chunks_exact(4).map(Vec4::from_slice).collect(),
+        )
+    }
+
+    /// A texture from a function of the texel centre `(s, t)`.
+    pub fn from_fn(
+        width: usize,
+        height: usize,
+        f: impl Fn(Vec2) -> Vec4,
+    ) -> Result<Self, TextureError> {
+        check_size(&Origin::Memory, width, height)?;
+        let mut texels = Vec::with_capacity(width * height);
+        for j in 0..height {
+            for i in 0..width {
+                let st = Vec2::new(
+                    (i as f32 + 0.5) / width as f32,
+                    (j as f32 + 0.5) / height as f32,
+                );
+                texels.push(f(st));
+            }
+        }
+        Self::from_rgba(width, height, texels)
+    }
+
+    /// A one-channel texture from a function of the texel centre `(s, t)`.
+    pub fn from_fn_r(
+        width: usize,
+        height: usize,
+        f: impl Fn(Vec2) -> f32,
+    ) -> Result<Self, TextureError> {
+        check_size(&Origin::Memory, width, height)?;
+        let mut texels = Vec::with_capacity(width * height);
+        for j in 0..height {
+            for i in 0..width {
+                let st = Vec2::new(
+                    (i as f32 + 0.5) / width as f32,
+                    (j as f32 + 0.5) / height as f32,
+                );
+                texels.push(f(st));
+            }
+        }
+        Self::from_r(width, height, texels)
+    }
+
+    /// Where the texels came from.
+    pub fn origin(&self) -> &Origin {
+        &self.origin
+    }
+
+    /// Base width in texels.
+    pub fn width(&self) -> usize {
+        match &self.storage {
+            Storage::Rgba(i) => i.width,
+            Storage::R(i) => i.width,
+        }
+    }
+
+    /// Base height in texels.
+    pub fn height(&self) -> usize {
+        match &self.storage {
+            Storage::Rgba(i) => i.height,
+            Storage::R(i) => i.height,
+        }
+    }
+
+    /// Stored channels: 4 (RGBA) or 1.
+    pub fn channels(&self) -> usize {
+        match &self.storage {
+            Storage::Rgba(_) => 4,
+            Storage::R(_) => 1,
+        }
+    }
+
+    /// Number of mip levels the pyramid has (or will have): `⌊log2 max(w, h)⌋ + 1`.
+    pub fn level_count(&self) -> usize {
+        last_level(self.width(), self.height()) as usize + 1
+    }
+
+    /// Whether the pyramid has been built (by a minified lookup or [`Texture2D::build_mipmaps`]).
+    pub fn has_mipmaps(&self) -> bool {
+        match &self.storage {
+            Storage::Rgba(i) => i.mips.get().is_some(),
+            Storage::R(i) => i.mips.get().is_some(),
+        }
+    }
+
+    /// Builds the pyramid now (otherwise it is built by the first minified lookup).
+    pub fn build_mipmaps(&self) {
+        match &self.storage {
+            Storage::Rgba(i) => {
+                i.chain();
+            }
+            Storage::R(i) => {
+                i.chain();
+            }
+        }
+    }
+
+    /// Size of level `d` (clamped to the last level).
+    pub fn level_size(&self, d: u32) -> (usize, usize) {
+        let d = d.min(last_level(self.width(), self.height()));
+        crate::mipmap::level_size(self.width(), self.height(), d)
+    }
+
+    /// GLSL `texelFetch`: texel `(i, j)` of level `d`, or `None` out of range.
+    pub fn fetch(&self, d: u32, i: usize, j: usize) -> Option<Vec4> {
+        if d > last_level(self.width(), self.height()) {
+            return None;
+        }
+        fn get<T: Texel>(img: &Image<T>, d: u32, i: usize, j: usize) -> Option<Vec4> {
+            let l = img.level(d);
+            (i < l.width && j < l.height).then(|| l.get(i, j).to_vec4())
+        }
+        match &self.storage {
+            Storage::Rgba(img) => get(img, d, i, j),
+            Storage::R(img) => get(img, d, i, j),
+        }
+    }
+
+    /// GLSL `textureGrad`: a filtered lookup at `st` with the derivatives of `st` along window
+    /// x and y (λ, level choice, anisotropy and EWA per the sampler).
+    pub fn sample(&self, s: &Sampler, st: Vec2, dst_dx: Vec2, dst_dy: Vec2) -> Vec4 {
+        match &self.storage {
+            Storage::Rgba(img) => sampler::sample_grad(img, s, st, dst_dx, dst_dy),
+            Storage::R(img) => sampler::sample_grad(img, s, st, dst_dx, dst_dy).to_vec4(),
+        }
+    }
+
+    /// GLSL `textureLod`: λ_base given explicitly (the sampler's bias and clamps still apply);
+    /// isotropic.
+    pub fn sample_lod(&self, s: &Sampler, st: Vec2, lod: f32) -> Vec4 {
+        let lambda = crate::lod::apply_lod_params(lod, &s.lod);
+        match &self.storage {
+            Storage::Rgba(img) => sampler::filter_lambda(img, s, st, lambda),
+            Storage::R(img) => sampler::filter_lambda(img, s, st, lambda).to_vec4(),
+        }
+    }
+
+    /// The filter of one chosen level (the course's "minification on a chosen level").
+    pub fn sample_level(&self, s: &Sampler, st: Vec2, level: u32, filter: sampler::Filter) -> Vec4 {
+        match &self.storage {
+            Storage::Rgba(img) => sampler::filter_level(&img.level(level), s, st, filter),
+            Storage::R(img) => sampler::filter_level(&img.level(level), s, st, filter).to_vec4(),
+        }
+    }
+
+    /// One-channel lookup (the red channel of [`Texture2D::sample`]), for height maps.
+    pub fn sample_r(&self, s: &Sampler, st: Vec2, dst_dx: Vec2, dst_dy: Vec2) -> f32 {
+        match &self.storage {
+            Storage::Rgba(img) => sampler::sample_grad(img, s, st, dst_dx, dst_dy).x,
+            Storage::R(img) => sampler::sample_grad(img, s, st, dst_dx, dst_dy),
+        }
+    }
+
+    /// The mean of the base level (f64 accumulation), e.g. the limit of extreme minification.
+    pub fn mean(&self) -> Vec4 {
+        let n = (self.width() * self.height()) as f64;
+        match &self.storage {
+            Storage::Rgba(img) => {
+                let mut acc = [0.0f64; 4];
+                for t in &img.texels {
+                    for c in 0..4 {
+                        acc[c] += t[c] as f64;
+                    }
+                }
+                Vec4::new(
+                    (acc[0] / n) as f32,
+                    (acc[1] / n) as f32,
+                    (acc[2] / n) as f32,
+                    (acc[3] / n) as f32,
+                )
+            }
+            Storage::R(img) => {
+                let m = img.texels.iter().map(|&v| v as f64).sum::<f64>() / n;
+                (m as f32).to_vec4()
+            }
+        }
+    }
+}
+
+fn non_finite(
+    origin: Origin,
+    k: usize,
+    width: usize,
+    height: usize,
+    channel: usize,
+    value: f32,
+) -> TextureError {
+    let (x, row) = (k % width, k / width);
+    // Stored rows are bottom-up; report the file's row (top = 0) for loaded files.
+    let y = match origin {
+        Origin::File(_) => height - 1 - row,
+        Origin::Memory => row,
+    };
+    TextureError::NonFiniteTexel {
+        origin,
+        x,
+        y,
+        channel,
+        value,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sampler::{Filter, MipFilter};
+    use crate::wrap::WrapMode;
+
+    fn ramp() -> Texture2D {
+        // 4×2 texture whose red channel is the texel index i + 10·j.
+        Texture2D::from_rgba(
+            4,
+            2,
+            (0..8)
+                .map(|k| Vec4::new((k % 4 + 10 * (k / 4)) as f32, 0.0, 0.0, 1.0))
+                .collect(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn texture_nearest_picks_containing_texel() {
+        let t = ramp();
+        let s = Sampler::nearest();
+        let z = Vec2::ZERO;
+        assert_eq!(t.sample(&s, Vec2::new(0.0, 0.0), z, z).x, 0.0);
+        assert_eq!(t.sample(&s, Vec2::new(0.26, 0.6), z, z).x, 11.0);
+        assert_eq!(t.sample(&s, Vec2::new(0.99, 0.49), z, z).x, 3.0);
+        // Repeat: s = 1.1 is s = 0.1.
+        assert_eq!(t.sample(&s, Vec2::new(1.1, 0.2), z, z).x, 0.0);
+    }
+
+    #[test]
+    fn texture_bilinear_interpolates_between_centres() {
+        let t = ramp();
+        let s = Sampler::bilinear().with_wrap(WrapMode::ClampToEdge);
+        let z = Vec2::ZERO;
+        // Centre of texel (1,0) is s = 1.5/4; halfway to texel (2,0) → 1.5.
+        let v = t.sample(&s, Vec2::new(2.0 / 4.0, 0.25), z, z).x;
+        assert!((v - 1.5).abs() < 1e-6, "{v}");
+        // Vertically halfway between rows 0 and 1 at texel column 0: (0 + 10)/2.
+        let v = t.sample(&s, Vec2::new(0.5 / 4.0, 0.5), z, z).x;
+        assert!((v - 5.0).abs() < 1e-6, "{v}");
+        // Repeat wraps the right neighbour to column 0: at s = 1 (edge) → (3 + 0)/2.
+        let r = Sampler::bilinear();
+        let v = t.sample(&r, Vec2::new(1.0, 0.25), z, z).x;
+        assert!((v - 1.5).abs() < 1e-6, "{v}");
+    }
+
+    #[test]
+    fn texture_border_colour_outside() {
+        let t = ramp();
+        let mut s = Sampler::nearest().with_wrap(WrapMode::ClampToBorder);
+        s.border = Vec4::new(7.0, 6.0, 5.0, 4.0);
+        let z = Vec2::ZERO;
+        assert_eq!(t.sample(&s, Vec2::new(-0.01, 0.5), z, z), s.border);
+        assert_eq!(t.sample(&s, Vec2::new(0.5, 1.0), z, z), s.border);
+        assert_eq!(t.sample(&s, Vec2::new(0.5, 0.1), z, z).x, 2.0);
+    }
+
+    #[test]
+    fn texture_mips_built_lazily_only_for_minification() {
+        let t = Texture2D::from_fn(64, 64, |st| Vec4::splat(st.x)).unwrap();
+        let s = Sampler::trilinear();
+        let small = Vec2::new(0.5 / 64.0, 0.0);
+        t.sample(&s, Vec2::splat(0.3), small, small.perp());
+        assert!(!t.has_mipmaps(), "magnification must not build the pyramid");
+        let big = Vec2::new(4.0 / 64.0, 0.0);
+        t.sample(&s, Vec2::splat(0.3), big, big.perp());
+        assert!(t.has_mipmaps());
+    }
+
+    #[test]
+    fn texture_constant_under_every_filter_and_lambda() {
+        // Every filter is a convex combination of texels (weights sum to 1 up to a few f32
+        // roundings, ≤ 8 ulp of 1 measured), so a constant stays constant to 1e-6.
+        let c = Vec4::new(0.25, 0.5, 0.75, 1.0);
+        let t = Texture2D::from_fn(61, 37, |_| c).unwrap();
+        let samplers = [
+            Sampler::nearest(),
+            Sampler::bilinear(),
+            Sampler {
+                mip: MipFilter::Nearest,
+                ..Sampler::bilinear()
+            },
+            Sampler {
+                min: Filter::Nearest,
+                mip: MipFilter::Nearest,
+                ..Sampler::bilinear()
+            },
+            Sampler::trilinear(),
+            Sampler::anisotropic(16),
+            Sampler::ewa(8.0),
+        ];
+        for s in samplers {
+            for wrap in [
+                WrapMode::Repeat,
+                WrapMode::MirroredRepeat,
+                WrapMode::ClampToEdge,
+            ] {
+                let s = s.with_wrap(wrap);
+                for e in -6..=10 {
+                    for aniso in [1.0f32, 4.0, 100.0] {
+                        let d = 2f32.powi(e) / 61.0;
+                        let dx = Vec2::new(d * aniso, d * 0.3);
+                        let dy = Vec2::new(-d * 0.2, d);
+                        let v = t.sample(&s, Vec2::new(0.37, 0.81), dx, dy);
+                        assert!((v - c).abs().max_element() < 1e-6, "{s:?} e={e} {v}");
+                        let v = t.sample_lod(&s, Vec2::new(0.9, 0.1), e as f32 * 0.7);
+                        assert!((v - c).abs().max_element() < 1e-6, "{s:?} lod {v}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn texture_rejects_bad_buffers() {
+        assert!(matches!(
+            Texture2D::from_r(0, 5, vec![]),
+            Err(TextureError::ZeroSize { .. })
+        ));
+        assert!(matches!(
+            Texture2D::from_r(2, 2, vec![0.0; 3]),
+            Err(TextureError::ChannelCount {
+                expected: 4,
+                found: 3,
+                ..
+            })
+        ));
+        assert!(matches!(
+            Texture2D::from_rgba_flat(2, 1, &[0.0; 6]),
+            Err(TextureError::ChannelCount {
+                expected: 8,
+                found: 6,
+                ..
+            })
+        ));
+        let e = Texture2D::from_r(2, 2, vec![0.0, 1.0, f32::NAN, 0.0]).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                TextureError::NonFiniteTexel {
+                    x: 0,
+                    y: 1,
+                    channel: 0,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(e.to_string().starts_with("<memory>"), "{e}");
+    }
+
+    #[test]
+    fn texture_single_channel_reads_as_red() {
+        let t = Texture2D::from_r(2, 2, vec![0.5; 4]).unwrap();
+        let v = t.sample(
+            &Sampler::bilinear(),
+            Vec2::splat(0.5),
+            Vec2::ZERO,
+            Vec2::ZERO,
+        );
+        assert_eq!(v, Vec4::new(0.5, 0.0, 0.0, 1.0));
+        assert_eq!(t.channels(), 1);
+        assert_eq!(t.fetch(1, 0, 0), Some(Vec4::new(0.5, 0.0, 0.0, 1.0)));
+        assert_eq!(t.fetch(2, 0, 0), None);
+    }
+}
