@@ -5,4 +5,5 @@
 //! drift from the code).
 #![doc = include_str!("../README.md")]
 
+pub use infographe_color as color;
 pub use infographe_math as math;

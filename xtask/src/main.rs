@@ -3,11 +3,13 @@
 //! - `cargo xtask identities [--cases N]`: runs the course's identity catalogue with N
 //!   degeneracy-biased cases each and prints the verdict table, then the course's worked
 //!   examples evaluated by the library.
+//! - `cargo xtask gradients [--out DIR]`: colour interpolation strips, one PNG per space.
 //! - `cargo xtask ci`: what CI runs (fmt check, clippy with warnings denied, the tests).
 
 // The xtask is a command-line tool: printing is its output (the libraries never print).
 #![allow(clippy::print_stdout)]
 
+mod gradients;
 mod identities;
 
 use anyhow::Result;
@@ -28,6 +30,12 @@ enum Command {
         #[arg(long, default_value_t = 10_000)]
         cases: u32,
     },
+    /// Write the colour-interpolation gradient strips (linear RGB, sRGB-encoded, Lab, Oklab).
+    Gradients {
+        /// Output folder (created if missing).
+        #[arg(long, default_value = "out/gradients")]
+        out: std::path::PathBuf,
+    },
     /// Run what CI runs: `cargo fmt --check`, clippy with warnings denied, the tests.
     Ci,
 }
@@ -35,6 +43,7 @@ enum Command {
 fn main() -> Result<()> {
     match Cli::parse().command {
         Command::Identities { cases } => identities::run(cases),
+        Command::Gradients { out } => gradients::run(&out),
         Command::Ci => ci(),
     }
 }
