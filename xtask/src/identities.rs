@@ -146,6 +146,68 @@ fn worked_examples() -> Result<()> {
             c.reason
         );
     }
+    frames_and_invariants()
+}
+
+/// The coordinate-system, homogeneous and invariants slides.
+fn frames_and_invariants() -> Result<()> {
+    use infographe_math::glam::{DMat3, DVec2};
+    use infographe_math::{frame, homogeneous, invariants};
+
+    println!(
+        "\nLES SYSTÈMES DE COORDONNÉES: the same point P in the three frames (P = O + x·i + y·j)"
+    );
+    let frames = frame::course_frames();
+    let local = [
+        DVec2::new(3.0, -1.0),
+        DVec2::new(-1.5, 2.0),
+        DVec2::new(1.0, 2.0),
+    ];
+    for (k, f) in frames.iter().enumerate() {
+        let world = f.to_world(local[k]);
+        println!(
+            "  F{}: O = ({}, {}), i = ({}, {}), j = ({}, {});  P = ({}, {})  →  world ({}, {})",
+            k + 1,
+            f.origin.x,
+            f.origin.y,
+            f.i.x,
+            f.i.y,
+            f.j.x,
+            f.j.y,
+            local[k].x,
+            local[k].y,
+            world.x,
+            world.y
+        );
+    }
+    println!(
+        "  (the slide's picture is not in the text: these frames are the library's choice, consistent with its numbers)"
+    );
+
+    println!("\nQue font ces transformations affines 2D?");
+    for rows in [
+        [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]],
+        [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.5]],
+    ] {
+        let m = DMat3::from_cols_array_2d(&rows).transpose();
+        let d = homogeneous::describe_2d(m).context("describing a course matrix")?;
+        println!("  {:?}: {d}", rows);
+    }
+
+    println!("\nPENSER: what each transformation preserves");
+    let cases = [
+        ("changement d'échelle Scale(2,1,1)", "Scale(2,1,1)"),
+        ("changement d'échelle uniforme Scale(2,2,2)", "Scale(2,2,2)"),
+        ("rotation Rot(30,0,0,1)", "Rot(30,0,0,1)"),
+        ("translation Tr(1,2,3)", "Tr(1,2,3)"),
+        ("cisaillement Shear(1,0,0,0,0,0)", "Shear(1,0,0,0,0,0)"),
+    ];
+    let mut table = invariants::InvariantsTable { rows: Vec::new() };
+    for (name, t) in cases {
+        let inv = invariants::invariants_3d(parse(t)?.to_dmat4()).context("invariants")?;
+        table.rows.push((name.to_string(), inv));
+    }
+    print!("{table}");
     Ok(())
 }
 

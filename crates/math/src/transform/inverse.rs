@@ -9,10 +9,6 @@
 use super::{Shear, Transform, TransformError};
 use glam::{DMat4, DVec3};
 
-/// Past this ∞-norm condition number an f64 inverse has lost more than ~4 of its 16 digits
-/// (relative error ≈ κ·ε ≈ 1e12 · 2.2e-16 ≈ 2e-4): refuse it rather than return noise.
-pub const MAX_CONDITION_F64: f64 = 1e12;
-
 impl Transform {
     /// The closed-form inverse, as an expression in the notation.
     ///
@@ -71,28 +67,19 @@ fn elementary_shear_inverse(s: &Shear) -> Option<Shear> {
     (one_row || one_col).then(|| Shear::from_coefficients(c.map(|v| -v)))
 }
 
-/// The general 4×4 inverse with a condition check (∞-norm κ = ‖M‖·‖M⁻¹‖).
-pub(crate) fn checked_inverse(m: DMat4) -> Result<DMat4, TransformError> {
-    let det = m.determinant();
-    if det == 0.0 || !det.is_finite() {
-        return Err(TransformError::Singular {
-            condition: f64::INFINITY,
-        });
-    }
-    let inv = m.inverse();
-    let condition = norm_inf(&m) * norm_inf(&inv);
-    if !condition.is_finite() || condition > MAX_CONDITION_F64 {
-        return Err(TransformError::Singular { condition });
-    }
-    Ok(inv)
-}
-
-/// The ∞-norm (largest absolute row sum).
-pub(crate) fn norm_inf(m: &DMat4) -> f64 {
-    let t = m.transpose();
-    (0..4)
-        .map(|r| t.col(r).abs().element_sum())
-        .fold(0.0, f64::max)
+/// The general 4×4 inverse (`affine::inverse_f64`: refuses zero determinants, non-finite input
+/// and condition numbers past `affine::MAX_CONDITION_F64`), as a transform error.
+fn checked_inverse(m: DMat4) -> Result<DMat4, TransformError> {
+    crate::affine::inverse_f64(m)
+        .map(|inv| inv.matrix)
+        .map_err(|e| match e {
+            crate::affine::InverseError::IllConditioned { condition } => {
+                TransformError::Singular { condition }
+            }
+            _ => TransformError::Singular {
+                condition: f64::INFINITY,
+            },
+        })
 }
 
 #[cfg(test)]
@@ -163,7 +150,7 @@ mod tests {
             flat.inverse(),
             Err(TransformError::Singular { .. })
         ));
-        // Nearly singular: κ ≈ 4e15 > 1e12.
+        // Nearly singular: κ ≈ 4e15 > 1e15.
         let near = Transform::matrix(DMat4::from_cols_array(&[
             1.0,
             1.0,
@@ -184,7 +171,7 @@ mod tests {
         ]))
         .unwrap();
         assert!(
-            matches!(near.inverse(), Err(TransformError::Singular { condition }) if condition > 1e12)
+            matches!(near.inverse(), Err(TransformError::Singular { condition }) if condition > 1e15)
         );
     }
 
