@@ -1,8 +1,8 @@
 //! `cargo xtask runge [--out DIR]`: writes `runge.png`, the course's "PHÉNOMÈNE DE RUNGE"
 //! picture. Runge's function `1/(1 + 25x²)` on [−1, 1] (black) with its equispaced
 //! interpolants of degree 5 (blue) and degree 9 (red), and the Chebyshev fix: degree 9
-//! (green) and degree 20 (purple) at Chebyshev points, nodes marked as dots. Legend swatches
-//! top right in the same order.
+//! (green) and degree 20 (purple) at Chebyshev points, nodes marked as dots. A legend (top
+//! right) and tick labels are drawn with a built-in 5×7 bitmap font.
 //!
 //! Every curve is a graph `(x, p(x))` mapped to pixels and sampled into a polyline within
 //! 0.05 px by `infographe_curves::flatten`, then drawn antialiased by
@@ -33,8 +33,7 @@ struct Series {
 
 /// Writes `out_dir/runge.png`.
 pub fn run(out_dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(out_dir)
-        .with_context(|| format!("creating {}", out_dir.display()))?;
+    std::fs::create_dir_all(out_dir).with_context(|| format!("creating {}", out_dir.display()))?;
     let canvas = render()?;
     let path = out_dir.join("runge.png");
     let img = image::RgbImage::from_raw(WIDTH as u32, HEIGHT as u32, canvas.to_srgb8())
@@ -106,16 +105,54 @@ pub fn render() -> Result<Canvas> {
         }
     }
 
-    // Legend swatches, top right: function, then the series in order.
-    let mut y = 60.0;
-    let x0 = WIDTH as f64 - 200.0;
-    let swatch = |c: &mut Canvas, colour, w, y| {
-        c.draw_polyline(&[DVec2::new(x0, y), DVec2::new(x0 + 60.0, y)], colour, w)
-    };
-    swatch(&mut canvas, [0.0, 0.0, 0.0], 3.0, y);
-    for s in &series {
-        y += 24.0;
-        swatch(&mut canvas, s.colour, 2.0, y);
+    // Tick labels under the x axis and above the grid lines at the left edge.
+    let ink = [0.25, 0.25, 0.25];
+    for (x, label) in [(-1.0, "-1"), (-0.5, "-0.5"), (0.5, "0.5"), (1.0, "1")] {
+        let p = px(x, 0.0);
+        let w = text_width(label, 2) as f64;
+        draw_text(
+            &mut canvas,
+            label,
+            (p.x - 0.5 * w) as usize,
+            (p.y + 8.0) as usize,
+            2,
+            ink,
+        );
+    }
+    for (y, label) in [(0.5, "0.5"), (1.0, "1")] {
+        let p = px(view.x.0, y);
+        draw_text(
+            &mut canvas,
+            label,
+            (p.x + 4.0) as usize,
+            (p.y - 18.0) as usize,
+            2,
+            ink,
+        );
+    }
+
+    // Legend, top right: the function, then the series in order.
+    let labels = [
+        "f(x) = 1/(1+25x*x)",
+        "equispaced, degree 5",
+        "equispaced, degree 9",
+        "Chebyshev, degree 9",
+        "Chebyshev, degree 20",
+    ];
+    let x0 = WIDTH as f64 - 330.0;
+    let colours =
+        std::iter::once(([0.0, 0.0, 0.0], 3.0)).chain(series.iter().map(|s| (s.colour, 2.0)));
+    for (k, ((colour, w), label)) in colours.zip(labels).enumerate() {
+        let y = 50.0 + 28.0 * k as f64;
+        canvas.draw_polyline(&[DVec2::new(x0, y), DVec2::new(x0 + 50.0, y)], colour, w);
+        draw_text(
+            &mut canvas,
+            label,
+            (x0 + 62.0) as usize,
+            (y - 7.0) as usize,
+            2,
+            ink,
+        );
     }
     Ok(canvas)
 }
@@ -136,4 +173,266 @@ fn draw_curve<C: ParamCurve<DVec2>>(
         .collect();
     canvas.draw_polyline(&points, colour, width);
     Ok(())
+}
+
+/// The 5×7 glyphs of the characters the picture uses, rows top to bottom, `#` = ink.
+const GLYPHS: &[(char, [&str; 7])] = &[
+    (
+        'f',
+        [
+            "..##.", ".#..#", ".#...", "###..", ".#...", ".#...", ".#...",
+        ],
+    ),
+    (
+        '(',
+        [
+            "...#.", "..#..", ".#...", ".#...", ".#...", "..#..", "...#.",
+        ],
+    ),
+    (
+        ')',
+        [
+            ".#...", "..#..", "...#.", "...#.", "...#.", "..#..", ".#...",
+        ],
+    ),
+    (
+        'x',
+        [
+            ".....", ".....", "#...#", ".#.#.", "..#..", ".#.#.", "#...#",
+        ],
+    ),
+    (
+        '=',
+        [
+            ".....", ".....", "#####", ".....", "#####", ".....", ".....",
+        ],
+    ),
+    (
+        '1',
+        [
+            "..#..", ".##..", "..#..", "..#..", "..#..", "..#..", ".###.",
+        ],
+    ),
+    (
+        '/',
+        [
+            "....#", "....#", "...#.", "..#..", ".#...", "#....", "#....",
+        ],
+    ),
+    (
+        '+',
+        [
+            ".....", "..#..", "..#..", "#####", "..#..", "..#..", ".....",
+        ],
+    ),
+    (
+        '2',
+        [
+            ".###.", "#...#", "....#", "...#.", "..#..", ".#...", "#####",
+        ],
+    ),
+    (
+        '5',
+        [
+            "#####", "#....", "####.", "....#", "....#", "#...#", ".###.",
+        ],
+    ),
+    (
+        '9',
+        [
+            ".###.", "#...#", "#...#", ".####", "....#", "...#.", ".##..",
+        ],
+    ),
+    (
+        '0',
+        [
+            ".###.", "#...#", "#..##", "#.#.#", "##..#", "#...#", ".###.",
+        ],
+    ),
+    (
+        '*',
+        [
+            ".....", "..#..", "#.#.#", ".###.", "#.#.#", "..#..", ".....",
+        ],
+    ),
+    (
+        '-',
+        [
+            ".....", ".....", ".....", "#####", ".....", ".....", ".....",
+        ],
+    ),
+    (
+        '.',
+        [
+            ".....", ".....", ".....", ".....", ".....", ".##..", ".##..",
+        ],
+    ),
+    (
+        ',',
+        [
+            ".....", ".....", ".....", ".....", ".##..", "..#..", ".#...",
+        ],
+    ),
+    (
+        'e',
+        [
+            ".....", ".....", ".###.", "#...#", "#####", "#....", ".###.",
+        ],
+    ),
+    (
+        'q',
+        [
+            ".....", ".....", ".####", "#...#", ".####", "....#", "....#",
+        ],
+    ),
+    (
+        'u',
+        [
+            ".....", ".....", "#...#", "#...#", "#...#", "#..##", ".##.#",
+        ],
+    ),
+    (
+        'i',
+        [
+            "..#..", ".....", ".##..", "..#..", "..#..", "..#..", ".###.",
+        ],
+    ),
+    (
+        's',
+        [
+            ".....", ".....", ".####", "#....", ".###.", "....#", "####.",
+        ],
+    ),
+    (
+        'p',
+        [
+            ".....", ".....", "####.", "#...#", "####.", "#....", "#....",
+        ],
+    ),
+    (
+        'a',
+        [
+            ".....", ".....", ".###.", "....#", ".####", "#...#", ".####",
+        ],
+    ),
+    (
+        'c',
+        [
+            ".....", ".....", ".###.", "#....", "#....", "#...#", ".###.",
+        ],
+    ),
+    (
+        'd',
+        [
+            "....#", "....#", ".##.#", "#..##", "#...#", "#...#", ".####",
+        ],
+    ),
+    (
+        'g',
+        [
+            ".....", ".....", ".####", "#...#", ".####", "....#", ".###.",
+        ],
+    ),
+    (
+        'r',
+        [
+            ".....", ".....", "#.##.", "##..#", "#....", "#....", "#....",
+        ],
+    ),
+    (
+        'C',
+        [
+            ".###.", "#...#", "#....", "#....", "#....", "#...#", ".###.",
+        ],
+    ),
+    (
+        'h',
+        [
+            "#....", "#....", "#.##.", "##..#", "#...#", "#...#", "#...#",
+        ],
+    ),
+    (
+        'b',
+        [
+            "#....", "#....", "#.##.", "##..#", "#...#", "#...#", "####.",
+        ],
+    ),
+    (
+        'y',
+        [
+            ".....", ".....", "#...#", "#...#", ".####", "....#", ".###.",
+        ],
+    ),
+    (
+        'v',
+        [
+            ".....", ".....", "#...#", "#...#", "#...#", ".#.#.", "..#..",
+        ],
+    ),
+];
+
+/// Width in pixels of `text` at integer `scale` (6 columns per character, the last blank).
+fn text_width(text: &str, scale: usize) -> usize {
+    (6 * text.chars().count()).saturating_sub(1) * scale
+}
+
+/// Draws `text` with its top-left corner at `(x, y)`; unknown characters (and spaces) leave
+/// a blank cell.
+fn draw_text(canvas: &mut Canvas, text: &str, x: usize, y: usize, scale: usize, colour: [f32; 3]) {
+    for (k, ch) in text.chars().enumerate() {
+        let Some((_, rows)) = GLYPHS.iter().find(|(c, _)| *c == ch) else {
+            continue;
+        };
+        let cx = x + 6 * scale * k;
+        for (r, row) in rows.iter().enumerate() {
+            for (c, bit) in row.bytes().enumerate() {
+                if bit == b'#' {
+                    let (px, py) = (cx + c * scale, y + r * scale);
+                    canvas.fill_rect(px, py, px + scale, py + scale, colour);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runge_picture_shows_every_curve() {
+        let c = render().unwrap();
+        assert_eq!((c.width(), c.height()), (WIDTH, HEIGHT));
+        // Each series colour appears somewhere (antialiasing keeps a few exact pixels on the
+        // 2 px lines: a pixel within 0.05 of the pure colour in every channel).
+        let colours = [
+            [0.05, 0.20, 0.85],
+            [0.85, 0.05, 0.05],
+            [0.02, 0.55, 0.10],
+            [0.45, 0.05, 0.60],
+        ];
+        for colour in colours {
+            let found = (0..HEIGHT).any(|y| {
+                (0..WIDTH).any(|x| {
+                    let p = c.pixel(x, y);
+                    (0..3).all(|i| (p[i] - colour[i]).abs() < 0.05)
+                })
+            });
+            assert!(found, "{colour:?} missing");
+        }
+        // Every character of the legend has a glyph.
+        for label in [
+            "f(x) = 1/(1+25x*x)",
+            "equispaced, degree 5",
+            "Chebyshev, degree 20",
+            "-0.5",
+        ] {
+            assert!(
+                label
+                    .chars()
+                    .all(|ch| ch == ' ' || GLYPHS.iter().any(|(g, _)| *g == ch)),
+                "{label}"
+            );
+        }
+    }
 }
