@@ -18,8 +18,10 @@
 //! only to decode images ([`io`]); nothing here prints or panics on user data.
 
 pub mod error;
+pub mod io;
 pub mod lod;
 pub mod mipmap;
+pub mod procedural;
 pub mod sampler;
 pub mod texel;
 pub mod texture;
