@@ -76,7 +76,9 @@ pub(crate) fn piece(xs: &[f64], x: f64) -> usize {
 
 /// Nearest-neighbour interpolation, "l'interpolation constante": piecewise constant,
 /// discontinuous at the midpoints between nodes. A point exactly at a midpoint takes the right
-/// node's value (half-open pieces, like the course's `xᵢ ≤ x < xᵢ₊₁`).
+/// node's value (half-open pieces, like the course's `xᵢ ≤ x < xᵢ₊₁`). A NaN abscissa
+/// returns some node value (the value type has no NaN to propagate); the other methods
+/// propagate NaN through their arithmetic.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Nearest<V> {
     xs: Vec<f64>,

@@ -619,8 +619,8 @@ mod tests {
             let l = lebesgue_constant(&chebyshev_points(n, -1.0, 1.0)).unwrap();
             let bound = 2.0 / core::f64::consts::PI * ((n + 1) as f64).ln() + 1.0;
             assert!(l <= bound, "n = {n}: Λ = {l} > {bound}");
-            // The estimate is not trivially small: Λₙ ≥ (2/π)log(n+1) + 0.5 holds for these
-            // nodes (measured gap to the upper bound: 0.03–0.06, see the report).
+            // The estimate is not trivially small: measured gaps to the upper bound run from
+            // 0.449 (n = 2, Λ = 5/4 exactly) down to 0.038 (n = 1000, Λ = 5.3601).
             assert!(l >= bound - 0.5, "n = {n}: Λ = {l} suspiciously small");
         }
     }
