@@ -52,6 +52,8 @@ pub mod shading;
 mod testing;
 
 pub use frame::ShadingFrame;
+pub use phong::{Phong, PhongTerms, SpecularModel};
+pub use shading::ShadingFrequency;
 
 /// Errors from constructing lights, materials and BSDFs out of user data: bad input is
 /// reported, never turned into NaN further down the pipeline.
