@@ -64,6 +64,10 @@ pub enum CurveError {
         /// The policy's limit.
         limit: f64,
     },
+    /// An intermediate quantity overflowed: abscissae too close together for the data's
+    /// slopes (e.g. a rise of 1 over a subnormal gap).
+    #[error("{0} overflowed: abscissae too close for the data")]
+    Overflow(&'static str),
     /// A linear system is singular to working precision.
     #[error("singular system")]
     Singular,

@@ -63,6 +63,14 @@ impl<V: Vector> CubicHermite<V> {
         Self { xs, ys, slopes }
     }
 
+    /// Builds from validated data and computed slopes, refusing slopes that overflowed.
+    pub(crate) fn checked(xs: &[f64], ys: &[V], slopes: Vec<V>) -> Result<Self> {
+        if slopes.iter().any(|m| !m.is_finite_value()) {
+            return Err(CurveError::Overflow("slopes"));
+        }
+        Ok(Self::from_parts(xs.to_vec(), ys.to_vec(), slopes))
+    }
+
     /// Catmull–Rom tangents: `mᵢ = (yᵢ₊₁ − yᵢ₋₁)/(xᵢ₊₁ − xᵢ₋₁)` inside (the classic
     /// `(Pᵢ₊₁ − Pᵢ₋₁)/2` for unit spacing), and at each end the slope of the parabola through
     /// the three end points. Both are second-order accurate on uniform grids, so the interpolant
@@ -76,20 +84,18 @@ impl<V: Vector> CubicHermite<V> {
             m = vec![delta[0]; 2];
         } else {
             for i in 1..n - 1 {
-                m[i] = ys[i + 1]
-                    .minus(ys[i - 1])
-                    .scaled(1.0 / (xs[i + 1] - xs[i - 1]));
+                m[i] = ys[i + 1].minus(ys[i - 1]).div_by(xs[i + 1] - xs[i - 1]);
             }
             // Newton form of the end parabolas: p'(x₀) = δ₀ − c·h₀, p'(xₙ) = δₙ₋₁ + c·hₙ₋₁ with
             // c the second divided difference.
             let (h0, h1) = (xs[1] - xs[0], xs[2] - xs[1]);
-            let c0 = delta[1].minus(delta[0]).scaled(1.0 / (h0 + h1));
+            let c0 = delta[1].minus(delta[0]).div_by(h0 + h1);
             m[0] = delta[0].plus_scaled(c0, -h0);
             let (ha, hb) = (xs[n - 2] - xs[n - 3], xs[n - 1] - xs[n - 2]);
-            let c1 = delta[n - 2].minus(delta[n - 3]).scaled(1.0 / (ha + hb));
+            let c1 = delta[n - 2].minus(delta[n - 3]).div_by(ha + hb);
             m[n - 1] = delta[n - 2].plus_scaled(c1, hb);
         }
-        Ok(Self::from_parts(xs.to_vec(), ys.to_vec(), m))
+        Self::checked(xs, ys, m)
     }
 
     /// Finite-difference tangents: the mean of the two adjacent secant slopes inside,
@@ -104,7 +110,7 @@ impl<V: Vector> CubicHermite<V> {
         for i in 1..n - 1 {
             m[i] = delta[i - 1].lerp(delta[i], 0.5);
         }
-        Ok(Self::from_parts(xs.to_vec(), ys.to_vec(), m))
+        Self::checked(xs, ys, m)
     }
 
     /// The nodes.
@@ -122,7 +128,7 @@ impl<V: Vector> CubicHermite<V> {
         let i = piece(&self.xs, x);
         let h = self.xs[i + 1] - self.xs[i];
         let b = hermite_basis_deriv2((x - self.xs[i]) / h);
-        self.combine(i, b, h).scaled(1.0 / (h * h))
+        self.combine(i, b, h).div_by(h).div_by(h)
     }
 
     fn combine(&self, i: usize, b: [f64; 4], h: f64) -> V {
@@ -165,7 +171,7 @@ impl CubicHermite<f64> {
         }
         m[0] = pchip_end(h[0], h[1], delta[0], delta[1]);
         m[n - 1] = pchip_end(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
-        Ok(Self::from_parts(xs.to_vec(), ys.to_vec(), m))
+        Self::checked(xs, ys, m)
     }
 
     /// Monotone interpolation by the original Fritsch & Carlson (1980) algorithm: start from
@@ -208,7 +214,7 @@ impl CubicHermite<f64> {
                 m[i + 1] = tau * b * delta[i];
             }
         }
-        Ok(Self::from_parts(xs.to_vec(), ys.to_vec(), m))
+        Self::checked(xs, ys, m)
     }
 }
 
@@ -240,7 +246,7 @@ fn sign(x: f64) -> f64 {
 /// The secant slopes `δᵢ = (yᵢ₊₁ − yᵢ)/(xᵢ₊₁ − xᵢ)`.
 pub(crate) fn secants<V: Vector>(xs: &[f64], ys: &[V]) -> Vec<V> {
     (0..xs.len() - 1)
-        .map(|i| ys[i + 1].minus(ys[i]).scaled(1.0 / (xs[i + 1] - xs[i])))
+        .map(|i| ys[i + 1].minus(ys[i]).div_by(xs[i + 1] - xs[i]))
         .collect()
 }
 
@@ -258,7 +264,7 @@ impl<V: Vector> Interpolant<V> for CubicHermite<V> {
         let i = piece(&self.xs, x);
         let h = self.xs[i + 1] - self.xs[i];
         let b = hermite_basis_deriv((x - self.xs[i]) / h);
-        self.combine(i, b, h).scaled(1.0 / h)
+        self.combine(i, b, h).div_by(h)
     }
 
     fn domain(&self) -> (f64, f64) {

@@ -102,8 +102,13 @@ impl<V: Vector> Interpolant<V> for Nearest<V> {
             return self.ys[0];
         }
         let i = piece(&self.xs, x);
-        let mid = 0.5 * (self.xs[i] + self.xs[i + 1]);
-        if x < mid { self.ys[i] } else { self.ys[i + 1] }
+        // Compare distances rather than against the midpoint: (x₀ + x₁)/2 rounds onto x₀ when
+        // the gap is a single subnormal ulp.
+        if x - self.xs[i] < self.xs[i + 1] - x {
+            self.ys[i]
+        } else {
+            self.ys[i + 1]
+        }
     }
     fn deriv(&self, _x: f64) -> V {
         V::zero()
@@ -143,7 +148,7 @@ impl<V: Vector> Interpolant<V> for Linear<V> {
         let i = piece(&self.xs, x);
         self.ys[i + 1]
             .minus(self.ys[i])
-            .scaled(1.0 / (self.xs[i + 1] - self.xs[i]))
+            .div_by(self.xs[i + 1] - self.xs[i])
     }
     fn domain(&self) -> (f64, f64) {
         (self.xs[0], self.xs[self.xs.len() - 1])

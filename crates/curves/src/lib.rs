@@ -39,6 +39,8 @@ pub mod param;
 pub mod plot;
 pub mod poly;
 #[cfg(test)]
+mod properties;
+#[cfg(test)]
 mod reference;
 pub mod scattered;
 pub mod spline;

@@ -378,7 +378,7 @@ fn barycentric_eval<V: Vector>(xs: &[f64], ys: &[V], w: &[f64], x: f64) -> V {
         num = num.plus_scaled(*yj, c);
         den += c;
     }
-    num.scaled(1.0 / den)
+    num.div_by(den)
 }
 
 impl<V: Vector> Interpolant<V> for Barycentric<V> {
@@ -456,7 +456,7 @@ impl<V: Vector> Vandermonde<V> {
             for k in row + 1..n {
                 acc = acc.plus_scaled(coefficients[k], -m[row * n + k]);
             }
-            coefficients[row] = acc.scaled(1.0 / m[row * n + row]);
+            coefficients[row] = acc.div_by(m[row * n + row]);
         }
         if coefficients.iter().any(|c| !c.is_finite_value()) {
             return Err(CurveError::Singular);

@@ -184,12 +184,12 @@ impl<V: Vector> CubicSpline<V> {
             d[i] = d[i].plus_scaled(d[i - 1], -w);
         }
         let mut s = vec![V::zero(); n];
-        s[n - 1] = d[n - 1].scaled(1.0 / b[n - 1]);
+        s[n - 1] = d[n - 1].div_by(b[n - 1]);
         for i in (0..n - 1).rev() {
-            s[i] = d[i].plus_scaled(s[i + 1], -c[i]).scaled(1.0 / b[i]);
+            s[i] = d[i].plus_scaled(s[i + 1], -c[i]).div_by(b[i]);
         }
         Ok(Self {
-            hermite: CubicHermite::from_parts(xs.to_vec(), ys.to_vec(), s),
+            hermite: CubicHermite::checked(xs, ys, s)?,
         })
     }
 

@@ -19,6 +19,9 @@ pub trait Vector: Copy + core::fmt::Debug + PartialEq {
     fn minus(self, rhs: Self) -> Self;
     /// `s · self`.
     fn scaled(self, s: f64) -> Self;
+    /// `self / d`, a true division per component (one rounding, and no overflow of `1/d`
+    /// when `d` is subnormal).
+    fn div_by(self, d: f64) -> Self;
     /// The Euclidean inner product, in f64.
     fn dot(self, rhs: Self) -> f64;
     /// True when every component is finite.
@@ -50,6 +53,9 @@ impl Vector for f64 {
     fn scaled(self, s: f64) -> Self {
         self * s
     }
+    fn div_by(self, d: f64) -> Self {
+        self / d
+    }
     fn dot(self, rhs: Self) -> f64 {
         self * rhs
     }
@@ -73,6 +79,9 @@ impl Vector for f32 {
     }
     fn scaled(self, s: f64) -> Self {
         self * s as f32
+    }
+    fn div_by(self, d: f64) -> Self {
+        (f64::from(self) / d) as f32
     }
     fn dot(self, rhs: Self) -> f64 {
         f64::from(self) * f64::from(rhs)
@@ -99,6 +108,9 @@ macro_rules! glam_vector {
             }
             fn scaled(self, s: f64) -> Self {
                 self * (s as $s)
+            }
+            fn div_by(self, d: f64) -> Self {
+                self / (d as $s)
             }
             fn dot(self, rhs: Self) -> f64 {
                 f64::from(<$t>::dot(self, rhs))
@@ -132,6 +144,9 @@ macro_rules! array_vector {
             }
             fn scaled(self, s: f64) -> Self {
                 core::array::from_fn(|i| self[i] * (s as $s))
+            }
+            fn div_by(self, d: f64) -> Self {
+                core::array::from_fn(|i| self[i] / (d as $s))
             }
             fn dot(self, rhs: Self) -> f64 {
                 self.iter()
