@@ -21,26 +21,11 @@
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use glam::{DMat4, Mat4, Vec3, Vec3A};
 use infographe::math::Transform;
+use infographe::math::random::SplitMix64;
 use infographe::math::transform::Trs;
 use std::hint::black_box;
 
-/// splitmix64: a tiny seeded generator, so the inputs are the same on every run.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-fn random_trs(rng: &mut Rng) -> Transform {
+fn random_trs(rng: &mut SplitMix64) -> Transform {
     let mut log_scale = || 10f64.powf(rng.uniform(-2.0, 2.0));
     let s = Transform::scale(log_scale(), log_scale(), log_scale());
     let t = Transform::tr(
@@ -78,7 +63,7 @@ fn ulps_error(approx: Mat4, reference: DMat4) -> f64 {
 }
 
 fn inverse_benches(c: &mut Criterion) {
-    let mut rng = Rng(2026);
+    let mut rng = SplitMix64::new(2026);
     let transforms: Vec<Transform> = (0..1024).map(|_| random_trs(&mut rng)).collect();
     let f32_mats: Vec<Mat4> = transforms.iter().map(Transform::to_mat4).collect();
     let f64_mats: Vec<DMat4> = transforms.iter().map(Transform::to_dmat4).collect();
@@ -154,7 +139,7 @@ fn inverse_benches(c: &mut Criterion) {
 }
 
 fn compose_benches(c: &mut Criterion) {
-    let mut rng = Rng(7);
+    let mut rng = SplitMix64::new(7);
     let transforms: Vec<Transform> = (0..1024).map(|_| random_trs(&mut rng)).collect();
     let factors: Vec<[Mat4; 3]> = transforms
         .iter()
@@ -183,7 +168,7 @@ fn compose_benches(c: &mut Criterion) {
 
 fn point_benches(c: &mut Criterion) {
     const N: usize = 1 << 20;
-    let mut rng = Rng(11);
+    let mut rng = SplitMix64::new(11);
     let m = random_trs(&mut rng).to_mat4();
     let pts3: Vec<Vec3> = (0..N)
         .map(|_| {

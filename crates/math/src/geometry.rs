@@ -456,30 +456,7 @@ mod tests {
     use super::*;
     use crate::float::ulps_between;
 
-    /// A tiny deterministic generator (splitmix64) so the tests need no `rand`.
-    struct SplitMix(u64);
-    impl SplitMix {
-        fn next_u64(&mut self) -> u64 {
-            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-            z ^ (z >> 31)
-        }
-        /// Uniform in [-1, 1).
-        fn signed(&mut self) -> f64 {
-            (self.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        }
-        fn unit_vector(&mut self) -> DVec3 {
-            loop {
-                let v = DVec3::new(self.signed(), self.signed(), self.signed());
-                let l = v.length();
-                if l > 0.1 && l <= 1.0 {
-                    return v / l;
-                }
-            }
-        }
-    }
+    use crate::random::SplitMix64;
 
     #[test]
     fn cross_matches_course_formula() {
@@ -616,7 +593,7 @@ mod tests {
         assert_eq!(out, DVec3::new(-1.0, 1.0, 1.0));
         // P = a₁P₁ + a₂P₂ + a₃P₃ for random points: small exact coordinates, tolerance a few
         // ulps of the coordinates (≤ 8).
-        let mut rng = SplitMix(7);
+        let mut rng = SplitMix64::new(7);
         for _ in 0..1000 {
             let p = DVec2::new(rng.signed() * 8.0, rng.signed() * 8.0);
             let a = barycentric_2d(p, p1, p2, p3).unwrap_or(DVec3::NAN);
@@ -640,7 +617,7 @@ mod tests {
             DVec2::new(2.0, 6.0),
         );
         let lift = |v: DVec2, z: f64| DVec3::new(v.x, v.y, z);
-        let mut rng = SplitMix(11);
+        let mut rng = SplitMix64::new(11);
         for _ in 0..200 {
             let p = DVec2::new(rng.signed() * 6.0, rng.signed() * 6.0);
             let a2 = barycentric_2d(p, q1, q2, q3).unwrap_or(DVec3::NAN);
@@ -733,7 +710,7 @@ mod tests {
             Ok(DVec2::new(3.0, -3.0))
         );
         // The matrix does the same as the point function, is an involution and fixes the line.
-        let mut rng = SplitMix(3);
+        let mut rng = SplitMix64::new(3);
         for _ in 0..100 {
             let a = DVec2::new(rng.signed() * 5.0, rng.signed() * 5.0);
             let b = DVec2::new(rng.signed() * 5.0, rng.signed() * 5.0);
@@ -783,7 +760,7 @@ mod tests {
 
     #[test]
     fn orthonormal_basis_is_orthonormal_right_handed() {
-        let mut rng = SplitMix(42);
+        let mut rng = SplitMix64::new(42);
         let mut dirs: Vec<DVec3> = (0..2000).map(|_| rng.unit_vector()).collect();
         // The poles and a near-south-pole direction, the singular spot of Frisvad's method.
         dirs.extend([

@@ -22,6 +22,7 @@ pub mod geometry;
 pub mod homogeneous;
 pub mod identities;
 pub mod invariants;
+pub mod random;
 pub mod stack;
 pub mod transform;
 

@@ -15,52 +15,16 @@ use infographe_math::affine::{
 use infographe_math::float::{difference_of_products, sum_of_products, ulp};
 use infographe_math::glam::{DMat3, DMat4, Mat3, Mat4, Quat, Vec3};
 
-/// splitmix64 (Steele, Lea & Flood 2014): a tiny, well-mixed, seedable generator.
-struct SplitMix64(u64);
+use infographe_math::random::SplitMix64;
 
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
+/// A random sign.
+fn sign(rng: &mut SplitMix64) -> f32 {
+    if rng.next_u64() & 1 == 0 { 1.0 } else { -1.0 }
+}
 
-    /// Uniform in [0, 1) with 53 random bits.
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// Uniform in [-1, 1).
-    fn signed(&mut self) -> f64 {
-        2.0 * self.unit() - 1.0
-    }
-
-    /// A random sign.
-    fn sign(&mut self) -> f32 {
-        if self.next_u64() & 1 == 0 { 1.0 } else { -1.0 }
-    }
-
-    /// Log-uniform magnitude 10^U(-8, 8) with a random sign, as f32.
-    fn log_uniform_f32(&mut self) -> f32 {
-        self.sign() * 10f64.powf(16.0 * self.unit() - 8.0) as f32
-    }
-
-    /// A random unit vector (rejection sampling in the ball).
-    fn unit_vector(&mut self) -> Vec3 {
-        loop {
-            let v = Vec3::new(
-                self.signed() as f32,
-                self.signed() as f32,
-                self.signed() as f32,
-            );
-            let l = v.length();
-            if l > 0.1 && l <= 1.0 {
-                return v / l;
-            }
-        }
-    }
+/// Log-uniform magnitude 10^U(-8, 8) with a random sign, as f32.
+fn log_uniform_f32(rng: &mut SplitMix64) -> f32 {
+    sign(rng) * rng.log_uniform(-8.0, 8.0) as f32
 }
 
 /// The error of an f32 result against an (almost) exact f64 value, in ulps of the exact value
@@ -82,18 +46,18 @@ fn difference_of_products_under_2_ulp_mixed_signs() {
     // difference is rounded once, a relative error of 2⁻⁵³ — negligible against f32 ulps.
     // Bound: Kahan's algorithm has relative error ≤ 2u (Jeannerod, Louvet & Muller 2013), and
     // 2u·|x| < 2 ulp(x) for every f32 x, so "< 2 ulp" is the proven bound.
-    let mut rng = SplitMix64(0x00d0_0d1e);
+    let mut rng = SplitMix64::new(0x00d0_0d1e);
     let n = 100_000;
     let (mut worst_dop, mut worst_sop, mut worst_naive) = (0.0f64, 0.0f64, 0.0f64);
     let mut mixed = 0;
     for i in 0..n {
-        let (a, b) = (rng.log_uniform_f32(), rng.log_uniform_f32());
+        let (a, b) = (log_uniform_f32(&mut rng), log_uniform_f32(&mut rng));
         let (c, d) = if i % 2 == 0 {
-            (rng.log_uniform_f32(), rng.log_uniform_f32())
+            (log_uniform_f32(&mut rng), log_uniform_f32(&mut rng))
         } else {
             // c·d ≈ a·b: perturb a and b by a few ulps each, with independent signs flipped
             // in pairs so the product keeps the sign of a·b.
-            let s = rng.sign();
+            let s = sign(&mut rng);
             let k = (rng.next_u64() % 8) as i32 - 4;
             let step = |x: f32, k: i32| f32::from_bits((x.to_bits() as i32 + k) as u32);
             (s * step(a, k), s * step(b, -(k / 2)))
@@ -128,7 +92,7 @@ fn inverse_residuals_with_condition_number() {
     // residual of a backward-stable inverse is ≲ c·κ·u; NUMERICS.md asks 1e-4 for random
     // matrices. Measured below; asserted: residual ≤ 1e-4 whenever κ∞ ≤ 1e3 (which is most
     // random matrices), and residual ≤ 64·κ·u for all f32-path results.
-    let mut rng = SplitMix64(7);
+    let mut rng = SplitMix64::new(7);
     let u = f64::from(f32::EPSILON) / 2.0;
     let (mut worst_well, mut worst_ratio, mut worst_glam_well) = (0.0f64, 0.0f64, 0.0f64);
     let (mut count_well, mut fallbacks, mut max_kappa) = (0, 0, 0.0f64);
@@ -168,7 +132,7 @@ fn inverse_residuals_with_condition_number() {
     let mut worst_affine = 0.0f64;
     let mut worst_affine_kappa = 0.0f64;
     for _ in 0..20_000 {
-        let axis = rng.unit_vector();
+        let axis = rng.unit_vector_f32();
         let angle = (rng.signed() * std::f64::consts::PI) as f32;
         let scale = Vec3::new(
             10f64.powf(rng.signed()) as f32,
@@ -199,7 +163,7 @@ fn inverse_residuals_with_condition_number() {
 
 /// A random rotation by at most `max_angle` radians about a random axis, in f32.
 fn small_rotation(rng: &mut SplitMix64, max_angle: f64) -> (Mat3, Quat) {
-    let axis = rng.unit_vector();
+    let axis = rng.unit_vector_f32();
     let angle = (rng.signed() * max_angle) as f32;
     (
         Mat3::from_axis_angle(axis, angle),
@@ -214,7 +178,7 @@ fn rotation_drift_over_a_million_compositions() {
     // crate's policy (renormalise every step) the quaternion norm stays within a couple of ulps
     // of 1 and the matrix within a few ulps of orthogonal.
     let n = 1_000_000;
-    let mut rng = SplitMix64(2024);
+    let mut rng = SplitMix64::new(2024);
     let (mut m, mut q) = (Mat3::IDENTITY, Quat::IDENTITY);
     let (mut m_gs, mut q_n) = (Mat3::IDENTITY, Quat::IDENTITY);
     let mut worst_qn = 0.0f64;
@@ -233,7 +197,7 @@ fn rotation_drift_over_a_million_compositions() {
     let drift_m = orthogonality_error(m);
     let drift_q = (f64::from(q.length()) - 1.0).abs();
     // The polar policy, measured on a shorter run (it costs ~3 matrix products per step).
-    let mut rng = SplitMix64(2024);
+    let mut rng = SplitMix64::new(2024);
     let mut m_polar = Mat3::IDENTITY;
     let mut worst_polar = 0.0f64;
     for _ in 0..100_000 {
@@ -274,12 +238,12 @@ fn f32_vs_f64_chain_error() {
     // so expect ~ √1e5 · 1e-7 ≈ 3e-5. Asserted: below the worst-case bound, and above 1e-7 so
     // the test would notice if the "f32" chain were silently computed in f64.
     let n = 100_000;
-    let mut rng = SplitMix64(31337);
+    let mut rng = SplitMix64::new(31337);
     let (mut m32, mut m64) = (Mat4::IDENTITY, DMat4::IDENTITY);
     let mut worst = 0.0f64;
     let mut checkpoints = Vec::new();
     for i in 1..=n {
-        let axis = rng.unit_vector();
+        let axis = rng.unit_vector_f32();
         let angle = (rng.signed() * 0.1) as f32;
         let s = 1.0 + (rng.signed() * 1e-3) as f32;
         let t = Vec3::new(
