@@ -23,6 +23,7 @@ pub mod lod;
 pub mod mipmap;
 pub mod procedural;
 pub mod sampler;
+pub mod study;
 pub mod texel;
 pub mod texture;
 pub mod wrap;

@@ -61,6 +61,10 @@ pub enum Anisotropy {
     Ewa {
         /// Largest major/minor axis ratio before the minor axis is stretched.
         max: f32,
+        /// Scale of the ellipse relative to the derivative vectors: 1 is pbrt's (the Gaussian
+        /// `exp(−2r²)` reaches `r = 1` at ±1 pixel, σ = ½ px). Smaller scales sharpen and,
+        /// below ~0.7 on the grazing-plane study, alias.
+        scale: f32,
     },
 }
 
@@ -127,13 +131,14 @@ impl Sampler {
             ..Self::trilinear()
         }
     }
-    /// EWA with eccentricity clamp `max`.
+    /// pbrt-v4's EWA with eccentricity clamp `max`.
     pub fn ewa(max: f32) -> Self {
         Self {
-            anisotropy: Anisotropy::Ewa { max },
+            anisotropy: Anisotropy::Ewa { max, scale: 1.0 },
             ..Self::trilinear()
         }
     }
+
     /// The same sampler with both wrap modes set.
     pub fn with_wrap(self, wrap: WrapMode) -> Self {
         Self {
@@ -248,7 +253,7 @@ pub(crate) fn sample_grad<T: Texel, L: Levels<T>>(
             }
             acc * (1.0 / n as f32)
         }
-        Anisotropy::Ewa { max } => ewa(img, s, st, dst_dx, dst_dy, max),
+        Anisotropy::Ewa { max, scale } => ewa(img, s, st, dst_dx * scale, dst_dy * scale, max),
     }
 }
 

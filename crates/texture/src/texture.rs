@@ -560,4 +560,42 @@ mod tests {
         assert_eq!(t.fetch(1, 0, 0), Some(Vec4::new(0.5, 0.0, 0.0, 1.0)));
         assert_eq!(t.fetch(2, 0, 0), None);
     }
+
+    #[test]
+    fn texture_checker_extreme_minification_converges_to_mean() {
+        // At λ ≥ q every mipmapped filter reads the 1×1 level, the exact box mean of the base
+        // (odd sizes included) up to f32 summation error (~1e-6 here), far inside 1/255.
+        for (w, h, checks) in [(256usize, 256usize, 16u32), (300, 200, 7)] {
+            let t = Texture2D::from_fn(w, h, |st| {
+                crate::procedural::checkerboard(
+                    st,
+                    checks,
+                    Vec4::ONE,
+                    Vec4::new(0.0, 0.0, 0.0, 1.0),
+                )
+            })
+            .unwrap();
+            let mean = t.mean();
+            let samplers = [
+                Sampler {
+                    mip: MipFilter::Nearest,
+                    ..Sampler::nearest()
+                },
+                Sampler::trilinear(),
+                Sampler::anisotropic(16),
+                Sampler::ewa(8.0),
+            ];
+            for s in samplers {
+                for k in 0..10 {
+                    let st = Vec2::new(k as f32 * 0.173, k as f32 * 0.311);
+                    let d = 2f32.powi(k % 3) * 8.0;
+                    let v = t.sample(&s, st, Vec2::new(d, 0.1), Vec2::new(-0.2, d * 0.5));
+                    assert!(
+                        (v - mean).abs().max_element() < 1.0 / 255.0,
+                        "{s:?} {v} vs {mean}"
+                    );
+                }
+            }
+        }
+    }
 }
