@@ -15,8 +15,8 @@ use crate::interp::{Interpolant, validate};
 use crate::param::{ParamCurve, ParamCurveDeriv};
 use crate::{CurveError, Result, Vector};
 
-/// The course's kernel `f_X(x)`: `¼(x+2)³` on [−2,−1], `¼(3|x|³ − 6x² + 4)` on [−1,1],
-/// `¼(2−x)³` on [1,2], 0 elsewhere. Equal to `1.5 · bspline_kernel(x)`.
+/// The course's kernel `f_X(x)`: `¼(x+2)³` on `[−2, −1]`, `¼(3|x|³ − 6x² + 4)` on `[−1, 1]`,
+/// `¼(2−x)³` on `[1, 2]`, 0 elsewhere. Equal to `1.5 · bspline_kernel(x)`.
 pub fn course_kernel(x: f64) -> f64 {
     1.5 * bspline_kernel(x)
 }
