@@ -1,0 +1,35 @@
+//! # infographe-raytrace
+//!
+//! The ray-tracing chapters of the course (L'IDÉE DU LANCER DE RAYONS, LES INTERSECTIONS,
+//! L'ÉCLAIRAGE DIRECT, LES ARBRES BSP, LES LUMIÈRES SURFACIQUES) with robust numerics:
+//!
+//! - [`ray`]: rays, hit records whose points carry rounding-error bounds, and secondary rays
+//!   offset by those bounds (pbrt-v4), never by a fixed epsilon.
+//! - [`triangle`]: the watertight ray–triangle test (Woop, Benthin & Wald 2013) with the f64
+//!   fallback on zero edge functions.
+//! - [`shapes`]: sphere (the course's quadratic in the stable form of Ray Tracing Gems ch. 7),
+//!   plane, parallelogram, disk, box.
+//! - [`mesh`]: indexed triangle meshes with barycentric interpolation of normals and UVs.
+//! - [`bvh`]: obvhs-built BVH with a conservative traversal; [`kdtree`]: the course's BSP tree
+//!   for rays as an SAH kd-tree, for comparison.
+//! - [`scene`]: instances with transforms (object-space rays, normals by the inverse
+//!   transpose) over a top-level BVH.
+//! - [`camera`]: pinhole matching the rasterizer's `look_at`·`perspective_gl` pixel for
+//!   pixel, orthographic, thin lens.
+//! - [`render`]: deterministic parallel tile rendering with a progress callback.
+//!
+//! Conventions: right-handed world, column vectors, f32 fast path; framebuffer pixel centres at
+//! half-integers, row 0 at the top of the image; linear colour.
+
+pub mod bvh;
+pub mod error;
+pub mod mesh;
+pub mod ray;
+pub mod shapes;
+pub mod triangle;
+
+#[cfg(test)]
+mod testing;
+
+pub use error::RaytraceError;
+pub use ray::{PointErr, Ray, SurfaceHit};

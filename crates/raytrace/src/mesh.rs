@@ -1,0 +1,433 @@
+//! Indexed triangle meshes with per-vertex normals and UVs, and their BVH.
+//!
+//! At a hit the barycentric coordinates of the watertight test interpolate the vertex
+//! attributes (the course: "il faut calculer les coordonnées barycentriques pour chaque point
+//! d'intersection"; the same weights the rasterizer interpolates with): the shading normal
+//! `normalize(b0·n0 + b1·n1 + b2·n2)`, flipped if needed onto the side of the geometric
+//! normal, and the UV `b0·uv0 + b1·uv1 + b2·uv2`.
+//!
+//! Bad input is reported, not crashed on: indices out of range and non-finite positions are
+//! errors; **degenerate triangles** (zero area, repeated vertices) are dropped from the BVH
+//! and counted in [`MeshGeometry::skipped_degenerate`] (they have no normal and no ray can
+//! hit them: the watertight test's `det` is 0 there).
+
+use glam::{Vec2, Vec3, Vec3A};
+use infographe_math::geometry::cross;
+
+use crate::bvh::{BuildQuality, Bvh, SlabRay, closer};
+use crate::error::RaytraceError;
+use crate::ray::{Ray, SurfaceHit};
+use crate::triangle::{TriangleHit, TriangleRay, intersect_triangle, triangle_hit_point};
+
+/// An indexed triangle mesh; triangles wound counter-clockwise seen from the front, so
+/// that `(p1 − p0) × (p2 − p0)` is the outward normal.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TriangleMesh {
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Optional per-vertex normals (same length as `positions`).
+    pub normals: Option<Vec<Vec3>>,
+    /// Optional per-vertex texture coordinates (same length as `positions`).
+    pub uvs: Option<Vec<Vec2>>,
+    /// Triangles as vertex indices.
+    pub indices: Vec<[u32; 3]>,
+}
+
+impl TriangleMesh {
+    /// A mesh of positions and triangles only.
+    pub fn new(positions: Vec<Vec3>, indices: Vec<[u32; 3]>) -> Self {
+        Self {
+            positions,
+            normals: None,
+            uvs: None,
+            indices,
+        }
+    }
+
+    /// Checks indices, attribute lengths and finiteness.
+    ///
+    /// # Errors
+    /// [`RaytraceError::InvalidMesh`] naming the first problem found.
+    pub fn validate(&self) -> Result<(), RaytraceError> {
+        let n = self.positions.len();
+        if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
+            return Err(RaytraceError::InvalidMesh(format!(
+                "position {i} is not finite"
+            )));
+        }
+        if let Some(ns) = &self.normals
+            && ns.len() != n
+        {
+            return Err(RaytraceError::InvalidMesh(format!(
+                "{} normals for {n} positions",
+                ns.len()
+            )));
+        }
+        if let Some(uvs) = &self.uvs
+            && uvs.len() != n
+        {
+            return Err(RaytraceError::InvalidMesh(format!(
+                "{} uvs for {n} positions",
+                uvs.len()
+            )));
+        }
+        for (t, tri) in self.indices.iter().enumerate() {
+            if let Some(&i) = tri.iter().find(|&&i| i as usize >= n) {
+                return Err(RaytraceError::InvalidMesh(format!(
+                    "triangle {t} uses vertex {i} of {n}"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// The three vertex positions of triangle `t`.
+    pub fn triangle(&self, t: usize) -> [Vec3; 3] {
+        self.indices[t].map(|i| self.positions[i as usize])
+    }
+}
+
+/// A mesh ready for ray queries: its triangles gathered in BVH leaf order (no indirection in
+/// the hot loop) and its BVH.
+#[derive(Debug, Clone)]
+pub struct MeshGeometry {
+    /// The mesh as given.
+    pub mesh: TriangleMesh,
+    /// The BVH over the non-degenerate triangles.
+    pub bvh: Bvh,
+    /// Triangle vertices in BVH slot order: `packed[slot] = (p0, p1, p2)`.
+    packed: Vec<[Vec3A; 3]>,
+    /// Original triangle index of each slot.
+    slot_triangle: Vec<u32>,
+    /// How many zero-area triangles were left out.
+    pub skipped_degenerate: usize,
+}
+
+/// A mesh hit before the full [`SurfaceHit`] is built: enough for visibility and for the
+/// benchmarks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshHit {
+    /// Ray parameter and barycentrics.
+    pub hit: TriangleHit,
+    /// Original triangle index.
+    pub triangle: u32,
+}
+
+impl MeshGeometry {
+    /// Validates the mesh and builds its BVH with the default quality.
+    pub fn new(mesh: TriangleMesh) -> Result<Self, RaytraceError> {
+        Self::with_quality(mesh, BuildQuality::default())
+    }
+
+    /// Validates the mesh and builds its BVH with the given quality.
+    ///
+    /// # Errors
+    /// As [`TriangleMesh::validate`].
+    pub fn with_quality(mesh: TriangleMesh, quality: BuildQuality) -> Result<Self, RaytraceError> {
+        mesh.validate()?;
+        let mut kept = Vec::with_capacity(mesh.indices.len());
+        let mut bounds = Vec::with_capacity(mesh.indices.len());
+        let mut skipped = 0;
+        for t in 0..mesh.indices.len() {
+            let [a, b, c] = mesh.triangle(t);
+            if cross(b - a, c - a) == Vec3::ZERO {
+                skipped += 1;
+                continue;
+            }
+            kept.push(t as u32);
+            // Min/max of the vertices are exact: no widening needed.
+            bounds.push((a.min(b).min(c), a.max(b).max(c)));
+        }
+        let bvh = Bvh::build(&bounds, quality);
+        // Re-map leaf slots straight to triangles, then gather the vertices in slot order.
+        let slot_triangle: Vec<u32> = bvh.primitives.iter().map(|&k| kept[k as usize]).collect();
+        let packed = slot_triangle
+            .iter()
+            .map(|&t| mesh.triangle(t as usize).map(Vec3A::from))
+            .collect();
+        let mut bvh = bvh;
+        bvh.primitives = (0..slot_triangle.len() as u32).collect();
+        Ok(Self {
+            mesh,
+            bvh,
+            packed,
+            slot_triangle,
+            skipped_degenerate: skipped,
+        })
+    }
+
+    /// The number of triangles in the BVH.
+    pub fn triangle_count(&self) -> usize {
+        self.packed.len()
+    }
+
+    /// Closest hit on `(0, t_max]` through the BVH (ties: smaller triangle index).
+    #[inline]
+    pub fn intersect_fast(&self, ray: &Ray, t_max: f32) -> Option<MeshHit> {
+        if !ray.is_valid() {
+            return None;
+        }
+        let tr = TriangleRay::new(ray);
+        let sr = SlabRay::new(ray.origin, ray.direction);
+        let mut best: Option<MeshHit> = None;
+        let (mut best_t, mut best_tri) = (f32::INFINITY, u32::MAX);
+        self.bvh.traverse_closest(&sr, t_max, |slot, t_max| {
+            let [p0, p1, p2] = self.packed[slot as usize];
+            if let Some(h) = intersect_triangle(&tr, p0, p1, p2, *t_max) {
+                let tri = self.slot_triangle[slot as usize];
+                if closer(h.t, tri, best_t, best_tri) {
+                    (best_t, best_tri) = (h.t, tri);
+                    *t_max = h.t;
+                    best = Some(MeshHit {
+                        hit: h,
+                        triangle: tri,
+                    });
+                }
+            }
+        });
+        best
+    }
+
+    /// Closest hit by testing every triangle (the reference for the BVH; same tie rule).
+    pub fn intersect_brute_force(&self, ray: &Ray, t_max: f32) -> Option<MeshHit> {
+        if !ray.is_valid() {
+            return None;
+        }
+        let tr = TriangleRay::new(ray);
+        let mut best: Option<MeshHit> = None;
+        let mut t_best = t_max;
+        for (slot, [p0, p1, p2]) in self.packed.iter().enumerate() {
+            if let Some(h) = intersect_triangle(&tr, *p0, *p1, *p2, t_best) {
+                let tri = self.slot_triangle[slot];
+                let (bt, bi) = best.map_or((f32::INFINITY, u32::MAX), |b| (b.hit.t, b.triangle));
+                if closer(h.t, tri, bt, bi) {
+                    t_best = h.t;
+                    best = Some(MeshHit {
+                        hit: h,
+                        triangle: tri,
+                    });
+                }
+            }
+        }
+        best
+    }
+
+    /// `true` when something blocks the ray on `(0, t_max]` (any hit, early exit).
+    #[inline]
+    pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        if !ray.is_valid() {
+            return false;
+        }
+        let tr = TriangleRay::new(ray);
+        let sr = SlabRay::new(ray.origin, ray.direction);
+        self.bvh.traverse_any(&sr, t_max, |slot| {
+            let [p0, p1, p2] = self.packed[slot as usize];
+            intersect_triangle(&tr, p0, p1, p2, t_max).is_some()
+        })
+    }
+
+    /// The full surface record of a mesh hit: point with error bound, geometric and shading
+    /// normals, interpolated UV.
+    pub fn surface_hit(&self, h: &MeshHit) -> SurfaceHit {
+        let m = &self.mesh;
+        let idx = m.indices[h.triangle as usize];
+        let [p0, p1, p2] = idx.map(|i| m.positions[i as usize]);
+        let point = triangle_hit_point(&h.hit, p0, p1, p2);
+        let n = cross(p1 - p0, p2 - p0).normalize();
+        let b = Vec3::new(h.hit.b0, h.hit.b1, h.hit.b2);
+        let shading_normal = match &m.normals {
+            Some(ns) => {
+                let [n0, n1, n2] = idx.map(|i| ns[i as usize]);
+                let s = b.x * n0 + b.y * n1 + b.z * n2;
+                match s.try_normalize() {
+                    // Keep the shading normal on the geometric normal's side.
+                    Some(s) if s.dot(n) < 0.0 => -s,
+                    Some(s) => s,
+                    None => n,
+                }
+            }
+            None => n,
+        };
+        let uv = match &m.uvs {
+            Some(uvs) => {
+                let [u0, u1, u2] = idx.map(|i| uvs[i as usize]);
+                b.x * u0 + b.y * u1 + b.z * u2
+            }
+            None => Vec2::new(b.y, b.z),
+        };
+        SurfaceHit {
+            t: h.hit.t,
+            point,
+            normal: n,
+            shading_normal,
+            uv,
+            barycentric: b,
+            primitive: h.triangle,
+            instance: 0,
+        }
+    }
+
+    /// Closest hit as a full surface record.
+    pub fn intersect(&self, ray: &Ray, t_max: f32) -> Option<SurfaceHit> {
+        self.intersect_fast(ray, t_max)
+            .map(|h| self.surface_hit(&h))
+    }
+
+    /// Conservative bounds of the whole mesh (`None` when empty).
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        self.bvh
+            .nodes
+            .first()
+            .map(|n| (Vec3::from(n.min), Vec3::from(n.max)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::{SplitMix, uv_sphere};
+
+    #[test]
+    fn uv_sphere_is_wound_outward() {
+        let (p, t) = uv_sphere(Vec3::ZERO, 1.0, 8, 12);
+        for tri in &t {
+            let [a, b, c] = tri.map(|i| p[i as usize]);
+            let n = cross(b - a, c - a);
+            assert!(n.dot(a + b + c) > 0.0);
+        }
+    }
+
+    #[test]
+    fn mesh_rejects_bad_indices_and_nan() {
+        let m = TriangleMesh::new(vec![Vec3::ZERO, Vec3::X, Vec3::Y], vec![[0, 1, 3]]);
+        assert!(matches!(
+            MeshGeometry::new(m),
+            Err(RaytraceError::InvalidMesh(_))
+        ));
+        let m = TriangleMesh::new(vec![Vec3::ZERO, Vec3::X, Vec3::NAN], vec![[0, 1, 2]]);
+        assert!(MeshGeometry::new(m).is_err());
+        let mut m = TriangleMesh::new(vec![Vec3::ZERO, Vec3::X, Vec3::Y], vec![[0, 1, 2]]);
+        m.normals = Some(vec![Vec3::Z]);
+        assert!(MeshGeometry::new(m).is_err());
+    }
+
+    #[test]
+    fn mesh_degenerate_triangles_skipped_and_counted() {
+        let p = vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::new(2.0, 0.0, 0.0)];
+        let m = TriangleMesh::new(p, vec![[0, 1, 2], [0, 1, 3], [2, 2, 1]]);
+        let g = MeshGeometry::new(m).unwrap();
+        assert_eq!((g.triangle_count(), g.skipped_degenerate), (1, 2));
+        // Rays at the degenerate ones give no hit and no NaN.
+        let r = Ray::new(Vec3::new(1.5, 0.0, 1.0), Vec3::NEG_Z);
+        assert!(g.intersect(&r, f32::INFINITY).is_none());
+    }
+
+    #[test]
+    fn mesh_interpolates_normals_and_uvs_barycentrically() {
+        let mut m = TriangleMesh::new(
+            vec![
+                Vec3::ZERO,
+                Vec3::new(2.0, 0.0, 0.0),
+                Vec3::new(0.0, 2.0, 0.0),
+            ],
+            vec![[0, 1, 2]],
+        );
+        m.normals = Some(vec![Vec3::Z, Vec3::new(1.0, 0.0, 1.0).normalize(), Vec3::Z]);
+        m.uvs = Some(vec![Vec2::ZERO, Vec2::X, Vec2::Y]);
+        let g = MeshGeometry::new(m).unwrap();
+        let h = g
+            .intersect(&Ray::new(Vec3::new(0.5, 1.0, 3.0), Vec3::NEG_Z), 10.0)
+            .unwrap();
+        // b = (0.25, 0.25, 0.5), all exact in binary.
+        assert_eq!(h.barycentric, Vec3::new(0.25, 0.25, 0.5));
+        assert_eq!(h.uv, Vec2::new(0.25, 0.5));
+        let expect = (0.75 * Vec3::Z + 0.25 * Vec3::new(1.0, 0.0, 1.0).normalize()).normalize();
+        assert!((h.shading_normal - expect).length() < 1e-6);
+        assert_eq!(h.normal, Vec3::Z);
+    }
+
+    /// Closed-mesh watertightness: rays from interior points toward random directions, toward
+    /// vertices and toward points on shared edges, mesh translated to `offset`.
+    fn watertight_misses(offset: Vec3, n_rays: usize, seed: u64) -> (usize, usize) {
+        let (mut p, t) = uv_sphere(Vec3::ZERO, 1.0, 24, 32);
+        for q in &mut p {
+            *q += offset;
+        }
+        let g = MeshGeometry::new(TriangleMesh::new(p.clone(), t.clone())).unwrap();
+        let mut rng = SplitMix(seed);
+        let (mut bvh_miss, mut brute_miss) = (0, 0);
+        for i in 0..n_rays {
+            // Interior origin: within half the radius of the centre (the centre itself is
+            // representable near offset only to ulp(offset), which is still inside).
+            let o = offset + 0.5 * rng.f32() * rng.unit_vector();
+            let d = match i % 3 {
+                0 => rng.unit_vector(),
+                1 => p[(rng.next_u64() % p.len() as u64) as usize] - o,
+                _ => {
+                    let tri = t[(rng.next_u64() % t.len() as u64) as usize];
+                    let (a, b) = (p[tri[0] as usize], p[tri[1] as usize]);
+                    let s = rng.f32();
+                    a + s * (b - a) - o
+                }
+            };
+            let ray = Ray::new(o, d);
+            bvh_miss += usize::from(g.intersect_fast(&ray, f32::INFINITY).is_none());
+            brute_miss += usize::from(g.intersect_brute_force(&ray, f32::INFINITY).is_none());
+        }
+        (bvh_miss, brute_miss)
+    }
+
+    #[test]
+    fn mesh_watertight_no_misses_from_inside() {
+        for offset in [
+            Vec3::ZERO,
+            Vec3::new(1e3, -1e3, 1e3),
+            Vec3::new(1e5, 1e5, -1e5),
+        ] {
+            assert_eq!(
+                watertight_misses(offset, 20_000, 42),
+                (0, 0),
+                "offset {offset}"
+            );
+        }
+    }
+
+    #[test]
+    fn mesh_bvh_equals_brute_force_on_random_soup() {
+        // 2000 random triangles in a cube, many overlapping; 5000 rays: identical t bits and
+        // triangle (ties broken by the smaller index in both).
+        let mut rng = SplitMix(9);
+        let mut p = Vec::new();
+        let mut t = Vec::new();
+        for k in 0..2000u32 {
+            let c = rng.vector(10.0);
+            for _ in 0..3 {
+                p.push(c + rng.vector(1.0));
+            }
+            t.push([3 * k, 3 * k + 1, 3 * k + 2]);
+        }
+        // Exact duplicates to force ties.
+        for k in 0..50u32 {
+            t.push(t[k as usize]);
+        }
+        let g = MeshGeometry::new(TriangleMesh::new(p, t)).unwrap();
+        let mut hits = 0;
+        for _ in 0..5000 {
+            let ray = Ray::new(
+                rng.vector(15.0),
+                rng.unit_vector() * rng.log_uniform(0.1, 10.0),
+            );
+            let t_max = if rng.f32() < 0.3 {
+                rng.f32() * 20.0
+            } else {
+                f32::INFINITY
+            };
+            let a = g.intersect_fast(&ray, t_max);
+            let b = g.intersect_brute_force(&ray, t_max);
+            assert_eq!(a, b);
+            assert_eq!(g.occluded(&ray, t_max), b.is_some());
+            hits += usize::from(a.is_some());
+        }
+        assert!(hits > 1000, "{hits}");
+    }
+}

@@ -1,0 +1,86 @@
+//! Test helpers: a seeded generator (splitmix64) and closed test meshes.
+
+use glam::Vec3;
+
+/// splitmix64: tiny, seeded, good enough for test inputs (no `rand` dependency).
+pub struct SplitMix(pub u64);
+
+impl SplitMix {
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    pub fn f32(&mut self) -> f32 {
+        (self.next_u64() >> 40) as f32 * (1.0 / (1u64 << 24) as f32)
+    }
+
+    /// Uniform in [0, 1) in f64.
+    pub fn f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform on the unit sphere (normalised Gaussian-free: rejection in the cube).
+    pub fn unit_vector(&mut self) -> Vec3 {
+        loop {
+            let v = Vec3::new(self.f32(), self.f32(), self.f32()) * 2.0 - Vec3::ONE;
+            let l2 = v.length_squared();
+            if l2 > 1e-4 && l2 <= 1.0 {
+                return v / l2.sqrt();
+            }
+        }
+    }
+
+    /// Uniform in the cube [-s, s]³.
+    pub fn vector(&mut self, s: f32) -> Vec3 {
+        (Vec3::new(self.f32(), self.f32(), self.f32()) * 2.0 - Vec3::ONE) * s
+    }
+
+    /// Log-uniform in [a, b] (a, b > 0).
+    pub fn log_uniform(&mut self, a: f32, b: f32) -> f32 {
+        let (la, lb) = (f64::from(a).ln(), f64::from(b).ln());
+        (la + (lb - la) * self.f64()).exp() as f32
+    }
+}
+
+/// A closed UV sphere of radius `r` around `c`: `stacks` rings, `slices` segments, the seam
+/// and pole vertices *duplicated at identical coordinates* (the case that cracks
+/// non-watertight tests), indices wound outward.
+pub fn uv_sphere(c: Vec3, r: f32, stacks: u32, slices: u32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+    let mut positions = Vec::new();
+    for i in 0..=stacks {
+        let theta = std::f32::consts::PI * i as f32 / stacks as f32;
+        for j in 0..=slices {
+            // j = slices repeats j = 0 (the seam); i = 0 and i = stacks repeat the poles.
+            let phi = std::f32::consts::TAU * (j % slices) as f32 / slices as f32;
+            let (st, ct) = if i == 0 {
+                (0.0, 1.0)
+            } else if i == stacks {
+                (0.0, -1.0)
+            } else {
+                theta.sin_cos()
+            };
+            positions.push(c + r * Vec3::new(st * phi.cos(), ct, -st * phi.sin()));
+        }
+    }
+    let row = slices + 1;
+    let mut tris = Vec::new();
+    for i in 0..stacks {
+        for j in 0..slices {
+            let (a, b) = (i * row + j, i * row + j + 1);
+            let (cc, d) = ((i + 1) * row + j, (i + 1) * row + j + 1);
+            if i != 0 {
+                tris.push([a, cc, b]);
+            }
+            if i != stacks - 1 {
+                tris.push([b, cc, d]);
+            }
+        }
+    }
+    (positions, tris)
+}
