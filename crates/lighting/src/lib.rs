@@ -52,6 +52,7 @@ pub mod shading;
 mod testing;
 
 pub use frame::ShadingFrame;
+pub use light::{AreaLight, AreaSampling, Attenuation, Emitter, Light, LightSample, shade_phong};
 pub use phong::{Phong, PhongTerms, SpecularModel};
 pub use shading::ShadingFrequency;
 
