@@ -17,6 +17,7 @@
 //! **Architecture invariant**: this is the only crate below `scene` that touches files, and
 //! only to decode images ([`io`]); nothing here prints or panics on user data.
 
+pub mod cube;
 pub mod error;
 pub mod io;
 pub mod lod;
