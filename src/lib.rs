@@ -6,4 +6,5 @@
 #![doc = include_str!("../README.md")]
 
 pub use infographe_color as color;
+pub use infographe_curves as curves;
 pub use infographe_math as math;

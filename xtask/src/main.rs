@@ -4,6 +4,7 @@
 //!   degeneracy-biased cases each and prints the verdict table, then the course's worked
 //!   examples evaluated by the library.
 //! - `cargo xtask gradients [--out DIR]`: colour interpolation strips, one PNG per space.
+//! - `cargo xtask runge [--out DIR]`: the Runge-phenomenon plot (PNG).
 //! - `cargo xtask ci`: what CI runs (fmt check, clippy with warnings denied, the tests).
 
 // The xtask is a command-line tool: printing is its output (the libraries never print).
@@ -11,6 +12,7 @@
 
 mod gradients;
 mod identities;
+mod runge;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -36,6 +38,12 @@ enum Command {
         #[arg(long, default_value = "out/gradients")]
         out: std::path::PathBuf,
     },
+    /// Write the Runge-phenomenon plot: the function, equispaced degree 5 and 9, the Chebyshev fix.
+    Runge {
+        /// Output folder (created if missing).
+        #[arg(long, default_value = "out/runge")]
+        out: std::path::PathBuf,
+    },
     /// Run what CI runs: `cargo fmt --check`, clippy with warnings denied, the tests.
     Ci,
 }
@@ -44,6 +52,7 @@ fn main() -> Result<()> {
     match Cli::parse().command {
         Command::Identities { cases } => identities::run(cases),
         Command::Gradients { out } => gradients::run(&out),
+        Command::Runge { out } => runge::run(&out),
         Command::Ci => ci(),
     }
 }
