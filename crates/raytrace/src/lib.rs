@@ -25,6 +25,7 @@ pub mod bvh;
 pub mod error;
 pub mod mesh;
 pub mod ray;
+pub mod scene;
 pub mod shapes;
 pub mod triangle;
 
