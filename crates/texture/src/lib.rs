@@ -10,6 +10,11 @@
 //! - [`WrapMode`]s and [`Sampler`]s: nearest, bilinear, mipmapped (nearest/linear level),
 //!   trilinear, GL-style anisotropic probes and EWA, with λ exactly per OpenGL 4.6 §8.14
 //!   ([`lod`]) and the pyramid in one contiguous block built lazily ([`mipmap`]).
+//! - [`CubeMap`]: GL face selection, seamless filtering, equirect conversion ([`cube`]).
+//! - Bump and normal mapping ([`bump`]); displacement mapping on the shared
+//!   [`TriangleMesh`] ([`mesh`]: validation, subdivision to an edge length, MikkTSpace-
+//!   convention tangents), reused by the raster and ray-tracing crates.
+//! - The filters' time-vs-error study on a grazing checkerboard plane ([`study`]).
 //!
 //! Conventions: colours are linear sRGB `glam::Vec4` (RGBA); `(s, t)` is normalized with
 //! `t = 0` at the bottom row of the picture; texel centres at half-integers.
@@ -17,10 +22,12 @@
 //! **Architecture invariant**: this is the only crate below `scene` that touches files, and
 //! only to decode images ([`io`]); nothing here prints or panics on user data.
 
+pub mod bump;
 pub mod cube;
 pub mod error;
 pub mod io;
 pub mod lod;
+pub mod mesh;
 pub mod mipmap;
 pub mod procedural;
 pub mod sampler;
@@ -29,7 +36,9 @@ pub mod texel;
 pub mod texture;
 pub mod wrap;
 
+pub use cube::{CubeFace, CubeMap};
 pub use error::{Origin, TextureError};
+pub use mesh::{MeshError, TriangleMesh};
 pub use sampler::{Anisotropy, Filter, MipFilter, Sampler};
 pub use texture::Texture2D;
 pub use wrap::WrapMode;
