@@ -22,9 +22,11 @@
 //! half-integers, row 0 at the top of the image; linear colour.
 
 pub mod bvh;
+pub mod camera;
 pub mod error;
 pub mod mesh;
 pub mod ray;
+pub mod render;
 pub mod scene;
 pub mod shapes;
 pub mod triangle;
