@@ -1,1 +1,63 @@
-//! infographe-raster: the course's rasterization pipeline, from vertices to pixels.
+//! infographe-raster: the course's rasterization pipeline, from vertices to pixels, exact and
+//! fast.
+//!
+//! The stages ("PIPELINE: PLUS DE DÉTAILS"): a [`VertexShader`] produces clip-space positions
+//! and declared varyings; triangles are clipped in homogeneous space ([`clip`]), divided by
+//! `w` and mapped by the viewport ([`ViewportMatrix`]: OpenGL's or the course's), culled,
+//! snapped to 8 sub-pixel bits and set up with integer edge functions and the top-left fill
+//! rule ([`setup`]); the hierarchical walk finds covered pixels tile by tile in parallel;
+//! varyings are interpolated perspective-correctly (or not, or flat); the z-buffer test
+//! ([`DepthFormat`], [`CompareFunc`]), the [`FragmentShader`] and [`BlendState`] finish the
+//! fragment. Anti-aliasing uses the [`SamplePattern`] of the [`RenderTarget`]: per-pixel
+//! shading (MSAA) or per-sample shading (super-sampling). [`line`] draws lines (DDA,
+//! Bresenham, wide and antialiased), [`polygon`] fills arbitrary polygons.
+//!
+//! ```
+//! use infographe_raster::*;
+//! use glam::Vec4;
+//!
+//! let mut target = RenderTarget::new(8, 8, DepthFormat::F32).unwrap();
+//! let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
+//! let fs = FragmentFn::new(|_| Some(Vec4::ONE));
+//! let tri = [Vec4::new(-1.0, -1.0, 0.0, 1.0), Vec4::new(1.0, -1.0, 0.0, 1.0), Vec4::new(-1.0, 1.0, 0.0, 1.0)];
+//! let stats = draw(&mut target, &PipelineState::default(), &vs, &fs, &tri, &[0, 1, 2]).unwrap();
+//! // The lower-left half of the 64 pixels: the 28 centres strictly below the diagonal. The 8
+//! // centres on the diagonal lie on this triangle's right edge, so the top-left rule leaves
+//! // them to the neighbouring triangle.
+//! assert_eq!(stats.fragments, 28);
+//! ```
+
+// Edge, vertex and sample loops index several parallel arrays by the same small index
+// (`edges[i]`, `e[i]`, `v[i]`), which reads like the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
+pub mod blend;
+pub mod clip;
+pub mod error;
+pub mod line;
+pub mod pipeline;
+pub mod polygon;
+pub mod sample;
+pub mod setup;
+pub mod shader;
+pub mod state;
+pub mod target;
+
+#[cfg(test)]
+mod tests;
+
+pub use blend::{BlendEquation, BlendFactor, BlendState};
+pub use error::RasterError;
+pub use infographe_math::camera::ClipDepth;
+pub use pipeline::{DrawStats, draw};
+pub use sample::SamplePattern;
+pub use setup::{FillConvention, PixelRect, TriangleSetup};
+pub use shader::{
+    FragmentFn, FragmentInput, FragmentOutput, FragmentShader, Interpolation, VertexFn,
+    VertexShader,
+};
+pub use state::{
+    CompareFunc, CullMode, DepthState, FrontFace, PipelineState, ProvokingVertex, Viewport,
+    ViewportMatrix,
+};
+pub use target::{DepthFormat, RenderTarget};

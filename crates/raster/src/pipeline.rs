@@ -1,0 +1,784 @@
+//! The draw call: vertex stage → primitive assembly → clipping → perspective divide and
+//! viewport → culling → setup → binning into 64×64 tiles → per-tile rasterization, depth test,
+//! shading and blending, tiles rendered in parallel by rayon.
+//!
+//! **Determinism.** Every stage writes its results by input index (vertex stage, setup) or
+//! concatenates per-chunk results in chunk order (binning), and each tile processes its
+//! triangles in submission order, alone. The framebuffer is therefore bit-identical whatever
+//! the number of threads; a test renders with 1 and 2 threads and compares bits.
+//!
+//! **Batches.** Triangles are processed in batches of [`BATCH`] so that memory stays bounded
+//! for large meshes; batches run one after the other, preserving submission order.
+
+use glam::{Vec2, Vec3, Vec4};
+use infographe_math::camera::ClipDepth;
+use rayon::prelude::*;
+
+use crate::clip::{ClipPlanes, ClipVertex, MAX_POLY, clip_triangle, frustum_outcode};
+use crate::error::RasterError;
+use crate::setup::{
+    EdgeWidth, FillConvention, PixelRect, SUBPIXEL_HALF, SUBPIXEL_ONE, TriangleSetup,
+    for_each_block, signed_area2, snap,
+};
+use crate::shader::{FragmentInput, FragmentShader, Interpolation, MAX_VARYINGS, VertexShader};
+use crate::state::{CullMode, FrontFace, PipelineState, ProvokingVertex, ViewportMatrix};
+use crate::target::{RenderTarget, TILE, Tile};
+
+/// Triangles per batch.
+pub const BATCH: usize = 1 << 15;
+/// The guard band half-width in pixels: x/y are clipped only this far outside the viewport.
+pub const GUARD_BAND_PX: f32 = (1 << 18) as f32;
+/// Largest accepted viewport offset or size, in pixels.
+pub const MAX_VIEWPORT: f32 = (1 << 15) as f32;
+
+/// Counters of one draw (for tests and for the render plan's explanation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct DrawStats {
+    /// Input triangles.
+    pub triangles: u64,
+    /// Triangles rejected because all their vertices are outside one frustum plane.
+    pub trivially_rejected: u64,
+    /// Triangles that needed clipping (the others were trivially accepted).
+    pub clipped: u64,
+    /// Triangles dropped for NaN/∞ positions, zero area after snapping, or nothing left
+    /// after clipping.
+    pub degenerate: u64,
+    /// Triangles removed by face culling.
+    pub culled: u64,
+    /// Triangles set up for rasterization (after clipping: a clipped triangle gives several).
+    pub rasterized: u64,
+    /// Fragments shaded (calls of the fragment shader).
+    pub fragments: u64,
+}
+
+/// One set-up triangle.
+#[derive(Debug, Clone, Copy)]
+struct Prim {
+    setup: TriangleSetup,
+    /// Window depth at the oriented vertices.
+    z: [f32; 3],
+    /// `1/w` at the oriented vertices.
+    q: [f32; 3],
+    /// Offset of `3·n` varyings (oriented order) in the batch arena.
+    var: u32,
+    /// For each oriented vertex, its position in the input order (for barycentrics).
+    order: [u8; 3],
+    front: bool,
+    id: u32,
+}
+
+/// Per-draw constants used by the setup and raster stages.
+struct Ctx<'a> {
+    kinds: &'a [Interpolation],
+    n: usize,
+    planes: ClipPlanes,
+    depth_mode: ClipDepth,
+    state: &'a PipelineState,
+    vx: f32,
+    vy: f32,
+    vw: f32,
+    vh: f32,
+    dmin: f32,
+    dmax: f32,
+}
+
+/// Draws an indexed triangle list.
+///
+/// `vertices` are shaded once each by `vs`; `indices` holds three indices per triangle. An
+/// empty index list, a 0×0 target or a 0×0 viewport draws nothing and returns `Ok`.
+/// Triangles with NaN or infinite positions, zero area or nothing inside the view volume are
+/// dropped and counted in [`DrawStats`].
+///
+/// # Errors
+/// [`RasterError::IndexCount`], [`RasterError::IndexOutOfRange`],
+/// [`RasterError::TooManyVaryings`], [`RasterError::InvalidViewport`] (non-finite, negative,
+/// or beyond ±2^15 pixels).
+pub fn draw<VS: VertexShader, FS: FragmentShader>(
+    target: &mut RenderTarget,
+    state: &PipelineState,
+    vs: &VS,
+    fs: &FS,
+    vertices: &[VS::Vertex],
+    indices: &[u32],
+) -> Result<DrawStats, RasterError> {
+    if indices.len() % 3 != 0 {
+        return Err(RasterError::IndexCount(indices.len()));
+    }
+    if let Some(&bad) = indices.iter().find(|&&i| i as usize >= vertices.len()) {
+        return Err(RasterError::IndexOutOfRange {
+            index: bad,
+            len: vertices.len(),
+        });
+    }
+    let kinds = vs.varyings();
+    let n = kinds.len();
+    if n > MAX_VARYINGS {
+        return Err(RasterError::TooManyVaryings(n));
+    }
+    let vp = state
+        .viewport
+        .unwrap_or_else(|| crate::state::Viewport::full(target.width(), target.height()));
+    let vals = [vp.x, vp.y, vp.width, vp.height, vp.min_depth, vp.max_depth];
+    if vals.iter().any(|v| !v.is_finite()) {
+        return Err(RasterError::InvalidViewport("non-finite value"));
+    }
+    if vp.width < 0.0 || vp.height < 0.0 {
+        return Err(RasterError::InvalidViewport("negative size"));
+    }
+    if vp.x.abs() > MAX_VIEWPORT
+        || vp.y.abs() > MAX_VIEWPORT
+        || vp.width > MAX_VIEWPORT
+        || vp.height > MAX_VIEWPORT
+    {
+        return Err(RasterError::InvalidViewport("beyond 2^15 pixels"));
+    }
+    let mut stats = DrawStats {
+        triangles: (indices.len() / 3) as u64,
+        ..DrawStats::default()
+    };
+    // The scissor: pixels whose centres lie in [x, x + W) × [y, y + H), within the target.
+    let scissor = PixelRect {
+        x0: (vp.x - 0.5).ceil().max(0.0) as i32,
+        y0: (vp.y - 0.5).ceil().max(0.0) as i32,
+        x1: ((vp.x + vp.width - 0.5).ceil() as i32 - 1).min(target.width() as i32 - 1),
+        y1: ((vp.y + vp.height - 0.5).ceil() as i32 - 1).min(target.height() as i32 - 1),
+    };
+    if indices.is_empty() || scissor.is_empty() || vp.width == 0.0 || vp.height == 0.0 {
+        return Ok(stats);
+    }
+    let (gx, gy) = if state.guard_band {
+        (
+            (2.0 * GUARD_BAND_PX / vp.width).max(1.0),
+            (2.0 * GUARD_BAND_PX / vp.height).max(1.0),
+        )
+    } else {
+        (1.0, 1.0)
+    };
+    let ctx = Ctx {
+        kinds,
+        n,
+        planes: ClipPlanes {
+            depth: state.clip_depth,
+            gx,
+            gy,
+        },
+        depth_mode: state.clip_depth,
+        state,
+        vx: vp.x,
+        vy: vp.y,
+        vw: vp.width,
+        vh: vp.height,
+        dmin: vp.min_depth,
+        dmax: vp.max_depth,
+    };
+
+    // Vertex stage: each vertex once, results by index.
+    let mut pos = vec![Vec4::ZERO; vertices.len()];
+    let mut var = vec![0.0f32; vertices.len() * n];
+    const VCHUNK: usize = 4096;
+    if n > 0 {
+        pos.par_chunks_mut(VCHUNK)
+            .zip(var.par_chunks_mut(VCHUNK * n))
+            .zip(vertices.par_chunks(VCHUNK))
+            .for_each(|((p, v), src)| {
+                for (i, vert) in src.iter().enumerate() {
+                    p[i] = vs.shade(vert, &mut v[i * n..(i + 1) * n]);
+                }
+            });
+    } else {
+        pos.par_chunks_mut(VCHUNK)
+            .zip(vertices.par_chunks(VCHUNK))
+            .for_each(|(p, src)| {
+                for (i, vert) in src.iter().enumerate() {
+                    p[i] = vs.shade(vert, &mut []);
+                }
+            });
+    }
+
+    let (tiles_x, tiles_y) = target.tile_counts();
+    let ntiles = (tiles_x * tiles_y) as usize;
+    let offsets: Vec<[i64; 2]> = target.sample_offsets().to_vec();
+    let format = target.depth_format();
+    for (bi, batch) in indices.chunks(3 * BATCH).enumerate() {
+        let base_id = (bi * BATCH) as u32;
+        // Setup, in parallel chunks, concatenated in order.
+        const SCHUNK: usize = 2048;
+        let parts: Vec<(Vec<Prim>, Vec<f32>, DrawStats)> = batch
+            .par_chunks(3 * SCHUNK)
+            .enumerate()
+            .map(|(ci, tris)| {
+                let mut prims = Vec::with_capacity(tris.len() / 3);
+                let mut arena = Vec::new();
+                let mut st = DrawStats::default();
+                for (k, t) in tris.chunks_exact(3).enumerate() {
+                    let id = base_id + (ci * SCHUNK + k) as u32;
+                    assemble(
+                        &ctx,
+                        [t[0], t[1], t[2]],
+                        id,
+                        &pos,
+                        &var,
+                        &mut prims,
+                        &mut arena,
+                        &mut st,
+                    );
+                }
+                (prims, arena, st)
+            })
+            .collect();
+        let mut prims = Vec::new();
+        let mut arena = Vec::new();
+        for (p, a, st) in parts {
+            let off = arena.len() as u32;
+            prims.extend(p.into_iter().map(|mut q| {
+                q.var += off;
+                q
+            }));
+            arena.extend_from_slice(&a);
+            stats.trivially_rejected += st.trivially_rejected;
+            stats.clipped += st.clipped;
+            stats.degenerate += st.degenerate;
+            stats.culled += st.culled;
+            stats.rasterized += st.rasterized;
+        }
+        // Binning: per chunk of primitives, per tile, in order.
+        const BCHUNK: usize = 4096;
+        let bins: Vec<Vec<Vec<u32>>> = prims
+            .par_chunks(BCHUNK)
+            .enumerate()
+            .map(|(ci, chunk)| {
+                let mut b: Vec<Vec<u32>> = vec![Vec::new(); ntiles];
+                for (k, p) in chunk.iter().enumerate() {
+                    let r = p.setup.bbox.intersect(&scissor);
+                    if r.is_empty() {
+                        continue;
+                    }
+                    let t = TILE as i32;
+                    for ty in r.y0 / t..=r.y1 / t {
+                        for tx in r.x0 / t..=r.x1 / t {
+                            b[(ty as u32 * tiles_x + tx as u32) as usize]
+                                .push((ci * BCHUNK + k) as u32);
+                        }
+                    }
+                }
+                b
+            })
+            .collect();
+        // Rasterization: each tile alone, its primitives in order.
+        let frags: u64 = target
+            .tiles
+            .par_iter_mut()
+            .enumerate()
+            .map(|(ti, tile)| {
+                let mut count = 0u64;
+                let rect = PixelRect {
+                    x0: tile.x0 as i32,
+                    y0: tile.y0 as i32,
+                    x1: (tile.x0 + TILE - 1) as i32,
+                    y1: (tile.y0 + TILE - 1) as i32,
+                }
+                .intersect(&scissor);
+                if rect.is_empty() {
+                    return 0;
+                }
+                for chunk in &bins {
+                    for &pi in &chunk[ti] {
+                        count += raster_prim(
+                            &ctx,
+                            fs,
+                            tile,
+                            rect,
+                            &prims[pi as usize],
+                            &arena,
+                            &offsets,
+                            format,
+                        );
+                    }
+                }
+                count
+            })
+            .sum();
+        stats.fragments += frags;
+    }
+    Ok(stats)
+}
+
+/// Primitive assembly, clipping, projection, culling and setup of one input triangle.
+#[allow(clippy::too_many_arguments)]
+fn assemble(
+    ctx: &Ctx<'_>,
+    idx: [u32; 3],
+    id: u32,
+    pos: &[Vec4],
+    var: &[f32],
+    prims: &mut Vec<Prim>,
+    arena: &mut Vec<f32>,
+    st: &mut DrawStats,
+) {
+    let n = ctx.n;
+    let mut cv = [ClipVertex {
+        p: Vec4::ZERO,
+        v: [0.0; MAX_VARYINGS],
+    }; 3];
+    for k in 0..3 {
+        let i = idx[k] as usize;
+        cv[k].p = pos[i];
+        cv[k].v[..n].copy_from_slice(&var[i * n..(i + 1) * n]);
+    }
+    if cv.iter().any(|c| !c.p.is_finite()) {
+        st.degenerate += 1;
+        return;
+    }
+    // Flat varyings take the provoking vertex's value on all three vertices (so clipping
+    // interpolates equal values and keeps them exact).
+    let pv = match ctx.state.provoking {
+        ProvokingVertex::First => 0,
+        ProvokingVertex::Last => 2,
+    };
+    for (k, kind) in ctx.kinds.iter().enumerate() {
+        if *kind == Interpolation::Flat {
+            let v = cv[pv].v[k];
+            for c in &mut cv {
+                c.v[k] = v;
+            }
+        }
+    }
+    let fo = [0, 1, 2].map(|k| frustum_outcode(ctx.depth_mode, cv[k].p));
+    if fo[0] & fo[1] & fo[2] != 0 {
+        st.trivially_rejected += 1;
+        return;
+    }
+    let oc = [0, 1, 2].map(|k| ctx.planes.outcode(cv[k].p));
+    let mask = oc[0] | oc[1] | oc[2];
+    if mask == 0 {
+        emit(ctx, [cv[0], cv[1], cv[2]], id, prims, arena, st);
+        return;
+    }
+    st.clipped += 1;
+    let mut poly = [cv[0]; MAX_POLY];
+    let len = clip_triangle(&ctx.planes, mask, cv, n, &mut poly);
+    if len < 3 {
+        st.degenerate += 1;
+        return;
+    }
+    for k in 1..len - 1 {
+        emit(ctx, [poly[0], poly[k], poly[k + 1]], id, prims, arena, st);
+    }
+}
+
+/// Projects, culls and sets up one (clipped) triangle.
+fn emit(
+    ctx: &Ctx<'_>,
+    t: [ClipVertex; 3],
+    id: u32,
+    prims: &mut Vec<Prim>,
+    arena: &mut Vec<f32>,
+    st: &mut DrawStats,
+) {
+    let mut fixed = [[0i64; 2]; 3];
+    let mut z = [0.0f32; 3];
+    let mut q = [0.0f32; 3];
+    let y_down = ctx.state.fill == FillConvention::TopLeftYDown;
+    for k in 0..3 {
+        let p = t[k].p;
+        // Perspective divide (by division, not by a reciprocal, for accuracy).
+        let (xn, yn, zn) = (p.x / p.w, p.y / p.w, p.z / p.w);
+        let yn = if y_down { -yn } else { yn };
+        let (xw, yw) = match ctx.state.viewport_matrix {
+            ViewportMatrix::Gl => (
+                ctx.vx + (xn + 1.0) * (0.5 * ctx.vw),
+                ctx.vy + (yn + 1.0) * (0.5 * ctx.vh),
+            ),
+            // The course's matrix gives centres at integers; the rasterizer samples centres
+            // at k + ½, so the result is shifted by ½.
+            ViewportMatrix::Course => (
+                ctx.vx + (xn * (0.5 * ctx.vw) + 0.5 * (ctx.vw - 1.0)) + 0.5,
+                ctx.vy + (yn * (0.5 * ctx.vh) + 0.5 * (ctx.vh - 1.0)) + 0.5,
+            ),
+        };
+        let z01 = match ctx.depth_mode {
+            ClipDepth::NegOneToOne => 0.5 * zn + 0.5,
+            ClipDepth::ZeroToOne => zn,
+        };
+        z[k] = ctx.dmin + (ctx.dmax - ctx.dmin) * z01;
+        q[k] = 1.0 / p.w;
+        match (snap(xw), snap(yw)) {
+            (Some(x), Some(y)) if z[k].is_finite() && q[k].is_finite() => fixed[k] = [x, y],
+            _ => {
+                st.degenerate += 1;
+                return;
+            }
+        }
+    }
+    let area = signed_area2(fixed);
+    if area == 0 {
+        st.degenerate += 1;
+        return;
+    }
+    // Winding in NDC (y up): the row-coordinate area has the opposite sign when rows go down.
+    let ccw = if y_down { area < 0 } else { area > 0 };
+    let front = ccw == (ctx.state.front_face == FrontFace::Ccw);
+    let culled = match ctx.state.cull {
+        CullMode::None => false,
+        CullMode::Back => !front,
+        CullMode::Front => front,
+    };
+    if culled {
+        st.culled += 1;
+        return;
+    }
+    let Some(setup) = TriangleSetup::new(fixed, ctx.state.fill) else {
+        st.degenerate += 1;
+        return;
+    };
+    let order: [u8; 3] = if setup.swapped { [0, 2, 1] } else { [0, 1, 2] };
+    let var = arena.len() as u32;
+    for &k in &order {
+        arena.extend_from_slice(&t[k as usize].v[..ctx.n]);
+    }
+    st.rasterized += 1;
+    prims.push(Prim {
+        setup,
+        z: order.map(|k| z[k as usize]),
+        q: order.map(|k| q[k as usize]),
+        var,
+        order,
+        front,
+        id,
+    });
+}
+
+/// Barycentric coordinates (oriented order) at a sample position, from the exact edge
+/// functions.
+#[inline]
+fn barycentrics(s: &TriangleSetup, inv_area: f64, sx: i64, sy: i64) -> [f32; 3] {
+    let e = s.edge_values(sx, sy);
+    [
+        (e[0] as f64 * inv_area) as f32,
+        (e[1] as f64 * inv_area) as f32,
+        (e[2] as f64 * inv_area) as f32,
+    ]
+}
+
+/// Interpolates the varyings at barycentrics `l` (screen space), relative to vertex 0.
+#[inline]
+fn interpolate(kinds: &[Interpolation], p: &Prim, arena: &[f32], l: [f32; 3], out: &mut [f32]) {
+    let n = kinds.len();
+    if n == 0 {
+        return;
+    }
+    let base = p.var as usize;
+    let v0 = &arena[base..base + n];
+    let v1 = &arena[base + n..base + 2 * n];
+    let v2 = &arena[base + 2 * n..base + 3 * n];
+    // Perspective weights b_i = λ_i/w_i, normalised: s = Σ b_i s_i / Σ b_i.
+    let b = [l[0] * p.q[0], l[1] * p.q[1], l[2] * p.q[2]];
+    let inv = 1.0 / (b[0] + b[1] + b[2]);
+    let (p1, p2) = (b[1] * inv, b[2] * inv);
+    for k in 0..n {
+        out[k] = match kinds[k] {
+            Interpolation::Perspective => v0[k] + p1 * (v1[k] - v0[k]) + p2 * (v2[k] - v0[k]),
+            Interpolation::NoPerspective => v0[k] + l[1] * (v1[k] - v0[k]) + l[2] * (v2[k] - v0[k]),
+            Interpolation::Flat => v0[k],
+        };
+    }
+}
+
+/// Rasterizes one primitive into one tile; returns the number of fragments shaded.
+#[allow(clippy::too_many_arguments)]
+fn raster_prim<FS: FragmentShader>(
+    ctx: &Ctx<'_>,
+    fs: &FS,
+    tile: &mut Tile,
+    rect: PixelRect,
+    p: &Prim,
+    arena: &[f32],
+    offsets: &[[i64; 2]],
+    format: crate::target::DepthFormat,
+) -> u64 {
+    let ns = offsets.len();
+    let mut count = 0u64;
+    let mut shade = |bx: i32, by: i32, masks: &[u16; 16]| {
+        count += shade_block(ctx, fs, tile, p, arena, offsets, format, bx, by, masks);
+    };
+    if ns == 1 && offsets[0] == [SUBPIXEL_HALF, SUBPIXEL_HALF] {
+        for_each_block(
+            &p.setup,
+            rect,
+            offsets[0],
+            EdgeWidth::Auto,
+            &mut |bx, by, m| {
+                let mut masks = [0u16; 16];
+                for (k, mk) in masks.iter_mut().enumerate() {
+                    *mk = (m >> k) & 1;
+                }
+                shade(bx, by, &masks);
+            },
+        );
+    } else {
+        msaa_blocks(&p.setup, rect, offsets, &mut shade);
+    }
+    count
+}
+
+/// The multi-sample coverage walk: 4×4 blocks of `rect` with per-pixel sample masks.
+/// Blocks are rejected or accepted whole using the bounding box of the sample positions
+/// (conservative for rejection and acceptance, hence exact); the others are tested sample by
+/// sample in i64.
+fn msaa_blocks(
+    s: &TriangleSetup,
+    rect: PixelRect,
+    offsets: &[[i64; 2]],
+    emit: &mut dyn FnMut(i32, i32, &[u16; 16]),
+) {
+    // Samples may sit anywhere in the pixel: include pixels whose square touches the box.
+    let bb = PixelRect {
+        x0: s.bbox.x0 - 1,
+        y0: s.bbox.y0 - 1,
+        x1: s.bbox.x1 + 1,
+        y1: s.bbox.y1 + 1,
+    };
+    let rect = rect.intersect(&bb);
+    if rect.is_empty() {
+        return;
+    }
+    let ox0 = offsets.iter().map(|o| o[0]).min().unwrap_or(0);
+    let ox1 = offsets.iter().map(|o| o[0]).max().unwrap_or(0);
+    let oy0 = offsets.iter().map(|o| o[1]).min().unwrap_or(0);
+    let oy1 = offsets.iter().map(|o| o[1]).max().unwrap_or(0);
+    let full: u16 = if offsets.len() == 16 {
+        u16::MAX
+    } else {
+        (1u16 << offsets.len()) - 1
+    };
+    let mut by = rect.y0 & !3;
+    while by <= rect.y1 {
+        let mut bx = rect.x0 & !3;
+        while bx <= rect.x1 {
+            let sx = i64::from(bx) * SUBPIXEL_ONE + ox0;
+            let sy = i64::from(by) * SUBPIXEL_ONE + oy0;
+            let spanx = 3 * SUBPIXEL_ONE + ox1 - ox0;
+            let spany = 3 * SUBPIXEL_ONE + oy1 - oy0;
+            let e = s.edge_values(sx, sy);
+            let mut reject = false;
+            let mut accept = true;
+            for i in 0..3 {
+                let a = i64::from(s.edges[i].a) * spanx;
+                let b = i64::from(s.edges[i].b) * spany;
+                let e0 = e[i] - i64::from(s.edges[i].bias);
+                if e0 + a.max(0) + b.max(0) < 0 {
+                    reject = true;
+                }
+                if e0 + a.min(0) + b.min(0) < 0 {
+                    accept = false;
+                }
+            }
+            if !reject {
+                let mut masks = [0u16; 16];
+                let mut any = false;
+                for j in 0..4 {
+                    for i in 0..4 {
+                        let (x, y) = (bx + i, by + j);
+                        if x < rect.x0 || x > rect.x1 || y < rect.y0 || y > rect.y1 {
+                            continue;
+                        }
+                        let m = if accept {
+                            full
+                        } else {
+                            let mut m = 0u16;
+                            for (k, o) in offsets.iter().enumerate() {
+                                let px = i64::from(x) * SUBPIXEL_ONE + o[0];
+                                let py = i64::from(y) * SUBPIXEL_ONE + o[1];
+                                if s.covers(px, py) {
+                                    m |= 1 << k;
+                                }
+                            }
+                            m
+                        };
+                        masks[(4 * j + i) as usize] = m;
+                        any |= m != 0;
+                    }
+                }
+                if any {
+                    emit(bx, by, &masks);
+                }
+            }
+            bx += 4;
+        }
+        by += 4;
+    }
+}
+
+/// Depth test, shading, depth write and blending of the covered samples of one 4×4 block.
+#[allow(clippy::too_many_arguments)]
+fn shade_block<FS: FragmentShader>(
+    ctx: &Ctx<'_>,
+    fs: &FS,
+    tile: &mut Tile,
+    p: &Prim,
+    arena: &[f32],
+    offsets: &[[i64; 2]],
+    format: crate::target::DepthFormat,
+    bx: i32,
+    by: i32,
+    masks: &[u16; 16],
+) -> u64 {
+    let n = ctx.n;
+    let ns = offsets.len();
+    let s = &p.setup;
+    let inv_area = 1.0 / s.area as f64;
+    let derivs = fs.uses_derivatives();
+    let depth = ctx.state.depth;
+    let late_z = fs.writes_depth();
+    let mut count = 0u64;
+    // Varyings of the four pixels of a quad, and their derivatives.
+    let mut quad = [[0.0f32; MAX_VARYINGS]; 4];
+    let mut ddx = [0.0f32; MAX_VARYINGS];
+    let mut ddy = [0.0f32; MAX_VARYINGS];
+    let mut vary = [0.0f32; MAX_VARYINGS];
+    let zero = [0.0f32; MAX_VARYINGS];
+    let input_bary = |l: [f32; 3]| {
+        let mut b = [0.0f32; 3];
+        for k in 0..3 {
+            b[p.order[k] as usize] = l[k];
+        }
+        Vec3::from_array(b)
+    };
+    for qj in 0..2 {
+        for qi in 0..2 {
+            let qmask = [0, 1, 4, 5].map(|d| masks[(8 * qj + 2 * qi + d) as usize]);
+            if qmask.iter().all(|m| *m == 0) {
+                continue;
+            }
+            if derivs {
+                // Coarse derivatives from the quad's pixel centres (helpers included).
+                for (d, qv) in quad.iter_mut().enumerate() {
+                    let x = bx + 2 * qi + (d as i32 & 1);
+                    let y = by + 2 * qj + (d as i32 >> 1);
+                    let l = barycentrics(
+                        s,
+                        inv_area,
+                        i64::from(x) * SUBPIXEL_ONE + SUBPIXEL_HALF,
+                        i64::from(y) * SUBPIXEL_ONE + SUBPIXEL_HALF,
+                    );
+                    interpolate(ctx.kinds, p, arena, l, &mut qv[..n]);
+                }
+                for k in 0..n {
+                    ddx[k] = quad[1][k] - quad[0][k];
+                    ddy[k] = quad[2][k] - quad[0][k];
+                }
+            }
+            for d in 0..4 {
+                let m = qmask[d];
+                if m == 0 {
+                    continue;
+                }
+                let x = bx + 2 * qi + (d as i32 & 1);
+                let y = by + 2 * qj + (d as i32 >> 1);
+                let local = ((y as u32 - tile.y0) * TILE + (x as u32 - tile.x0)) as usize * ns;
+                // Early depth test per covered sample.
+                let mut pass = 0u16;
+                let mut codes = [0u32; 16];
+                let mut zs = [0.0f32; 16];
+                let mut lams = [[0.0f32; 3]; 16];
+                for (k, o) in offsets.iter().enumerate() {
+                    if m & (1 << k) == 0 {
+                        continue;
+                    }
+                    let l = barycentrics(
+                        s,
+                        inv_area,
+                        i64::from(x) * SUBPIXEL_ONE + o[0],
+                        i64::from(y) * SUBPIXEL_ONE + o[1],
+                    );
+                    let z = p.z[0] + l[1] * (p.z[1] - p.z[0]) + l[2] * (p.z[2] - p.z[0]);
+                    lams[k] = l;
+                    zs[k] = z;
+                    let code = format.encode(z);
+                    codes[k] = code;
+                    let ok = match depth {
+                        Some(ds) if !late_z => ds.func.passes(code, tile.depth[local + k]),
+                        _ => true,
+                    };
+                    if ok {
+                        pass |= 1 << k;
+                    }
+                }
+                if pass == 0 {
+                    continue;
+                }
+                let per_sample = ctx.state.sample_shading && ns > 1;
+                let mut shaded_once: Option<Option<crate::shader::FragmentOutput>> = None;
+                for k in 0..ns {
+                    if pass & (1 << k) == 0 {
+                        continue;
+                    }
+                    let out = if per_sample || shaded_once.is_none() {
+                        // Shade at the pixel centre (MSAA) or at the sample (super-sampling).
+                        let (l, sxy) = if per_sample {
+                            (lams[k], offsets[k])
+                        } else if ns == 1 {
+                            (lams[0], offsets[0])
+                        } else {
+                            let c = [SUBPIXEL_HALF, SUBPIXEL_HALF];
+                            (
+                                barycentrics(
+                                    s,
+                                    inv_area,
+                                    i64::from(x) * SUBPIXEL_ONE + c[0],
+                                    i64::from(y) * SUBPIXEL_ONE + c[1],
+                                ),
+                                c,
+                            )
+                        };
+                        interpolate(ctx.kinds, p, arena, l, &mut vary[..n]);
+                        let zc = p.z[0] + l[1] * (p.z[1] - p.z[0]) + l[2] * (p.z[2] - p.z[0]);
+                        let frag = FragmentInput {
+                            x: x as u32,
+                            y: y as u32,
+                            position: Vec2::new(
+                                (i64::from(x) * SUBPIXEL_ONE + sxy[0]) as f32 / SUBPIXEL_ONE as f32,
+                                (i64::from(y) * SUBPIXEL_ONE + sxy[1]) as f32 / SUBPIXEL_ONE as f32,
+                            ),
+                            depth: zc,
+                            varyings: &vary[..n],
+                            ddx: if derivs { &ddx[..n] } else { &zero[..n] },
+                            ddy: if derivs { &ddy[..n] } else { &zero[..n] },
+                            barycentric: input_bary(l),
+                            front_facing: p.front,
+                            primitive: p.id,
+                        };
+                        count += 1;
+                        let o = fs.shade(&frag);
+                        shaded_once = Some(o);
+                        o
+                    } else {
+                        shaded_once.flatten()
+                    };
+                    let Some(out) = out else { continue };
+                    let mut code = codes[k];
+                    if let Some(ds) = depth {
+                        if late_z {
+                            let zk = out.depth.unwrap_or(zs[k]);
+                            code = format.encode(zk);
+                            if !ds.func.passes(code, tile.depth[local + k]) {
+                                continue;
+                            }
+                        }
+                        if ds.write {
+                            tile.depth[local + k] = code;
+                        }
+                    }
+                    let dst = &mut tile.color[local + k];
+                    *dst = match &ctx.state.blend {
+                        Some(b) if !(out.color.w == 1.0 && b.opaque_passes_source()) => {
+                            b.blend(out.color, Vec4::from_array(*dst)).to_array()
+                        }
+                        _ => out.color.to_array(),
+                    };
+                }
+            }
+        }
+    }
+    count
+}

@@ -1,0 +1,260 @@
+//! The render target: a colour buffer (linear f32 RGBA) and a depth buffer, with one or more
+//! samples per pixel, stored in 64×64 tiles so that tiles can be rendered in parallel.
+//!
+//! Colour stays linear and unclamped (a float target); encoding to sRGB bytes is the caller's
+//! business (DESIGN.md: sRGB only at file boundaries). Depth is stored as `u32` codes whose
+//! integer order is the depth order for every [`DepthFormat`]: unorm codes directly, and the
+//! bit patterns of non-negative f32 (which sort like the floats).
+
+use glam::Vec4;
+
+use crate::error::RasterError;
+use crate::sample::SamplePattern;
+
+/// Tile size in pixels (a power of two, a multiple of 16 for the hierarchical walk).
+pub const TILE: u32 = 64;
+/// Largest accepted width or height of a render target.
+pub const MAX_DIMENSION: u32 = 1 << 15;
+/// Largest accepted number of samples (width × height × samples per pixel): 2^27, i.e. 2 GiB
+/// of colour; beyond that `RenderTarget::new` returns an error instead of aborting on
+/// allocation.
+pub const MAX_SAMPLES_TOTAL: u64 = 1 << 27;
+
+/// How depth values are stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum DepthFormat {
+    /// IEEE f32 in [0, 1] (use with reversed-Z for the best precision).
+    #[default]
+    F32,
+    /// 24-bit unsigned normalised: code `round(d·(2^24 − 1))`.
+    Unorm24,
+    /// 16-bit unsigned normalised: code `round(d·(2^16 − 1))`.
+    Unorm16,
+}
+
+impl DepthFormat {
+    /// Encodes a window depth `d` (clamped to [0, 1]; NaN becomes 0) as a code whose integer
+    /// order is the depth order.
+    #[inline]
+    pub fn encode(self, d: f32) -> u32 {
+        // NaN becomes 0 (clamp would keep it); adding +0 turns −0 into +0 so the bits sort.
+        let d = if d.is_nan() {
+            0.0
+        } else {
+            d.clamp(0.0, 1.0) + 0.0
+        };
+        match self {
+            DepthFormat::F32 => d.to_bits(),
+            DepthFormat::Unorm24 => (f64::from(d) * f64::from((1u32 << 24) - 1)).round() as u32,
+            DepthFormat::Unorm16 => (f64::from(d) * f64::from((1u32 << 16) - 1)).round() as u32,
+        }
+    }
+
+    /// Decodes a stored code back to a window depth in [0, 1].
+    pub fn decode(self, code: u32) -> f32 {
+        match self {
+            DepthFormat::F32 => f32::from_bits(code),
+            DepthFormat::Unorm24 => (f64::from(code) / f64::from((1u32 << 24) - 1)) as f32,
+            DepthFormat::Unorm16 => (f64::from(code) / f64::from((1u32 << 16) - 1)) as f32,
+        }
+    }
+}
+
+/// One 64×64 tile: samples of pixel `(lx, ly)` at `(ly·64 + lx)·samples + s`.
+#[derive(Debug, Clone)]
+pub struct Tile {
+    /// Column of the tile's first pixel.
+    pub x0: u32,
+    /// Row of the tile's first pixel.
+    pub y0: u32,
+    /// Linear RGBA per sample.
+    pub color: Vec<[f32; 4]>,
+    /// Depth codes per sample.
+    pub depth: Vec<u32>,
+}
+
+/// A colour + depth render target with `samples` samples per pixel, reusable across draws
+/// (clear it, draw many meshes, resolve).
+#[derive(Debug, Clone)]
+pub struct RenderTarget {
+    width: u32,
+    height: u32,
+    pattern: SamplePattern,
+    offsets: Vec<[i64; 2]>,
+    depth_format: DepthFormat,
+    tiles_x: u32,
+    tiles_y: u32,
+    pub(crate) tiles: Vec<Tile>,
+}
+
+impl RenderTarget {
+    /// A target of `width × height` pixels, one sample per pixel at the pixel centre, cleared
+    /// to transparent black and depth 1.
+    ///
+    /// # Errors
+    /// As [`RenderTarget::with_samples`].
+    pub fn new(width: u32, height: u32, depth_format: DepthFormat) -> Result<Self, RasterError> {
+        Self::with_samples(width, height, depth_format, SamplePattern::Single)
+    }
+
+    /// A target with the sample positions of `pattern` in every pixel. A 0×0 target is valid
+    /// (every draw into it is a no-op).
+    ///
+    /// # Errors
+    /// [`RasterError::TargetTooLarge`] when a dimension exceeds [`MAX_DIMENSION`] or the
+    /// sample count exceeds [`MAX_SAMPLES_TOTAL`]; [`RasterError::InvalidSamplePattern`] for a
+    /// pattern without samples or with more than 16.
+    pub fn with_samples(
+        width: u32,
+        height: u32,
+        depth_format: DepthFormat,
+        pattern: SamplePattern,
+    ) -> Result<Self, RasterError> {
+        let offsets = pattern.offsets()?;
+        if width > MAX_DIMENSION
+            || height > MAX_DIMENSION
+            || u64::from(width) * u64::from(height) * offsets.len() as u64 > MAX_SAMPLES_TOTAL
+        {
+            return Err(RasterError::TargetTooLarge { width, height });
+        }
+        let tiles_x = width.div_ceil(TILE);
+        let tiles_y = height.div_ceil(TILE);
+        let per_tile = (TILE * TILE) as usize * offsets.len();
+        let mut tiles = Vec::with_capacity((tiles_x * tiles_y) as usize);
+        for ty in 0..tiles_y {
+            for tx in 0..tiles_x {
+                tiles.push(Tile {
+                    x0: tx * TILE,
+                    y0: ty * TILE,
+                    color: vec![[0.0; 4]; per_tile],
+                    depth: vec![depth_format.encode(1.0); per_tile],
+                });
+            }
+        }
+        Ok(RenderTarget {
+            width,
+            height,
+            pattern,
+            offsets,
+            depth_format,
+            tiles_x,
+            tiles_y,
+            tiles,
+        })
+    }
+
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Samples per pixel.
+    pub fn samples(&self) -> usize {
+        self.offsets.len()
+    }
+
+    /// The sample pattern.
+    pub fn pattern(&self) -> SamplePattern {
+        self.pattern
+    }
+
+    /// Sample positions inside a pixel, in sub-pixels from its top-left corner (row
+    /// coordinates).
+    pub fn sample_offsets(&self) -> &[[i64; 2]] {
+        &self.offsets
+    }
+
+    /// The depth format.
+    pub fn depth_format(&self) -> DepthFormat {
+        self.depth_format
+    }
+
+    /// Number of tiles across and down.
+    pub fn tile_counts(&self) -> (u32, u32) {
+        (self.tiles_x, self.tiles_y)
+    }
+
+    /// Sets every sample's colour.
+    pub fn clear_color(&mut self, c: Vec4) {
+        for t in &mut self.tiles {
+            t.color.fill(c.to_array());
+        }
+    }
+
+    /// Sets every sample's depth (window depth, clamped to [0, 1]; use 0 with reversed-Z).
+    pub fn clear_depth(&mut self, d: f32) {
+        let code = self.depth_format.encode(d);
+        for t in &mut self.tiles {
+            t.depth.fill(code);
+        }
+    }
+
+    /// The storage index of sample `s` of pixel `(x, y)`: (tile, index in tile).
+    fn locate(&self, x: u32, y: u32, s: usize) -> (usize, usize) {
+        let tile = (y / TILE * self.tiles_x + x / TILE) as usize;
+        let local = ((y % TILE) * TILE + x % TILE) as usize;
+        (tile, local * self.offsets.len() + s)
+    }
+
+    /// The colour of one sample; `None` outside the target.
+    pub fn sample_color(&self, x: u32, y: u32, s: usize) -> Option<Vec4> {
+        if x >= self.width || y >= self.height || s >= self.offsets.len() {
+            return None;
+        }
+        let (t, i) = self.locate(x, y, s);
+        Some(Vec4::from_array(self.tiles[t].color[i]))
+    }
+
+    /// The window depth of one sample; `None` outside the target.
+    pub fn sample_depth(&self, x: u32, y: u32, s: usize) -> Option<f32> {
+        if x >= self.width || y >= self.height || s >= self.offsets.len() {
+            return None;
+        }
+        let (t, i) = self.locate(x, y, s);
+        Some(self.depth_format.decode(self.tiles[t].depth[i]))
+    }
+
+    /// The resolved colour of a pixel: the course's average `(1/n)·Σ I(x_k, y_k)` over its
+    /// samples (the box filter of supersampling and MSAA resolve); `None` outside the target.
+    pub fn pixel(&self, x: u32, y: u32) -> Option<Vec4> {
+        if x >= self.width || y >= self.height {
+            return None;
+        }
+        let n = self.offsets.len();
+        let (t, i) = self.locate(x, y, 0);
+        let mut sum = Vec4::ZERO;
+        for c in &self.tiles[t].color[i..i + n] {
+            sum += Vec4::from_array(*c);
+        }
+        Some(sum / n as f32)
+    }
+
+    /// The resolved image, row-major from row 0 (the top row with
+    /// [`FillConvention::TopLeftYDown`](crate::FillConvention), the bottom row with
+    /// `GlBottomUp`), linear RGBA.
+    pub fn resolve(&self) -> Vec<Vec4> {
+        let mut out = Vec::with_capacity((self.width * self.height) as usize);
+        for y in 0..self.height {
+            for x in 0..self.width {
+                out.push(self.pixel(x, y).unwrap_or(Vec4::ZERO));
+            }
+        }
+        out
+    }
+
+    /// The depth of sample 0 of every pixel, row-major.
+    pub fn depth_image(&self) -> Vec<f32> {
+        let mut out = Vec::with_capacity((self.width * self.height) as usize);
+        for y in 0..self.height {
+            for x in 0..self.width {
+                out.push(self.sample_depth(x, y, 0).unwrap_or(1.0));
+            }
+        }
+        out
+    }
+}
