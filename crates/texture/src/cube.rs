@@ -259,7 +259,10 @@ impl CubeMap {
             Filter::Linear => {
                 let (uu, vv) = (u - 0.5, v - 0.5);
                 let (i0, j0) = (floor_index(uu), floor_index(vv));
-                let (a, b) = (uu - uu.floor(), vv - vv.floor());
+                let (a, b) = (
+                    (uu - i0 as f32).clamp(0.0, 1.0),
+                    (vv - j0 as f32).clamp(0.0, 1.0),
+                );
                 let mut t = [
                     self.seamless_texel(f, d, i0, j0),
                     self.seamless_texel(f, d, i0 + 1, j0),

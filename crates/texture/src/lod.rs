@@ -53,7 +53,9 @@ pub fn footprint_lengths(dst_dx: Vec2, dst_dy: Vec2, width: usize, height: usize
     let (w, h) = (width as f64, height as f64);
     let (ux, vx) = (dst_dx.x as f64 * w, dst_dx.y as f64 * h);
     let (uy, vy) = (dst_dy.x as f64 * w, dst_dy.y as f64 * h);
-    (ux.hypot(vx), uy.hypot(vy))
+    // Plain √(a² + b²): f64 squares cannot overflow for f32 inputs (≤ 2^256), and `hypot`'s
+    // extra care costs ~10× more.
+    ((ux * ux + vx * vx).sqrt(), (uy * uy + vy * vy).sqrt())
 }
 
 /// GL's scale factor `ρ` (eq. 8.7) in level-0 texels.

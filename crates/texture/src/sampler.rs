@@ -190,7 +190,9 @@ pub(crate) fn filter_level<T: Texel>(l: &Level<'_, T>, s: &Sampler, st: Vec2, f:
         Filter::Linear => {
             let (uu, vv) = (u - 0.5, v - 0.5);
             let (i0, j0) = (floor_index(uu), floor_index(vv));
-            let (a, b) = (uu - uu.floor(), vv - vv.floor());
+            // The clamp keeps the weights convex for coordinates beyond the ±2^30 saturation.
+            let a = (uu - i0 as f32).clamp(0.0, 1.0);
+            let b = (vv - j0 as f32).clamp(0.0, 1.0);
             let t00 = fetch(l, s, i0, j0);
             let t10 = fetch(l, s, i0 + 1, j0);
             let t01 = fetch(l, s, i0, j0 + 1);

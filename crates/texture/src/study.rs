@@ -110,21 +110,35 @@ pub fn filters() -> Vec<(&'static str, Sampler)> {
     ]
 }
 
-/// Renders the plane through `sampler`: one lookup per pixel at its centre, row-major from the
-/// top row. Pixels above the horizon are transparent black.
-pub fn render(scene: &GrazingPlane, tex: &Texture2D, sampler: &Sampler) -> Vec<Vec4> {
+/// A pixel's footprint: `(s, t)` and its window derivatives, `None` above the horizon.
+pub type Footprint = Option<(Vec2, Vec2, Vec2)>;
+
+/// The footprints of every pixel centre, row-major from the top row (computed once so that
+/// timing a filter measures lookups, not the camera's trigonometry).
+pub fn footprints(scene: &GrazingPlane) -> Vec<Footprint> {
     let mut out = Vec::with_capacity(scene.width * scene.height);
     for y in 0..scene.height {
         for x in 0..scene.width {
-            out.push(
-                match scene.st_and_derivatives(x as f64 + 0.5, y as f64 + 0.5) {
-                    Some((st, dx, dy)) => tex.sample(sampler, st, dx, dy),
-                    None => Vec4::ZERO,
-                },
-            );
+            out.push(scene.st_and_derivatives(x as f64 + 0.5, y as f64 + 0.5));
         }
     }
     out
+}
+
+/// One lookup per footprint through `sampler`; pixels above the horizon are transparent black.
+pub fn render_footprints(fp: &[Footprint], tex: &Texture2D, sampler: &Sampler) -> Vec<Vec4> {
+    fp.iter()
+        .map(|f| match f {
+            Some((st, dx, dy)) => tex.sample(sampler, *st, *dx, *dy),
+            None => Vec4::ZERO,
+        })
+        .collect()
+}
+
+/// Renders the plane through `sampler`: one lookup per pixel at its centre, row-major from the
+/// top row. Pixels above the horizon are transparent black.
+pub fn render(scene: &GrazingPlane, tex: &Texture2D, sampler: &Sampler) -> Vec<Vec4> {
+    render_footprints(&footprints(scene), tex, sampler)
 }
 
 /// The pixel reconstruction filter of a reference image.

@@ -33,6 +33,8 @@ fn mirror(a: i32) -> i32 {
 pub fn wrap_index(mode: WrapMode, i: i32, size: i32) -> Option<i32> {
     debug_assert!(size >= 1);
     match mode {
+        // In-range indices (the common case) skip the integer division.
+        WrapMode::Repeat if (0..size).contains(&i) => Some(i),
         WrapMode::Repeat => Some(i.rem_euclid(size)),
         WrapMode::MirroredRepeat => {
             // 2·size cannot overflow: sizes are at most 2^24.
@@ -45,10 +47,17 @@ pub fn wrap_index(mode: WrapMode, i: i32, size: i32) -> Option<i32> {
 
 /// `⌊x⌋` as a texel index, saturating far outside the range any texture uses (NaN → 0), so
 /// that wild coordinates never overflow the `+1` of a bilinear footprint.
+///
+/// Written with a truncating conversion instead of `f32::floor`, which on baseline x86-64
+/// (no SSE4.1 `roundss`) is a libm call: measured 20 → 14 ns per level-0 nearest lookup.
 #[inline]
 pub(crate) fn floor_index(x: f32) -> i32 {
-    // ±2^30 leaves room for `i + 1` and for `2·size` arithmetic in every wrap mode.
-    (x.floor() as i32).clamp(-(1 << 30), 1 << 30)
+    // ±2^30 leaves room for `i + 1` and for `2·size` arithmetic in every wrap mode; NaN
+    // passes the clamp and converts to 0.
+    const LIM: f32 = (1u32 << 30) as f32;
+    let c = x.clamp(-LIM, LIM);
+    let i = c as i32;
+    if (i as f32) > c { i - 1 } else { i }
 }
 
 #[cfg(test)]
@@ -105,5 +114,19 @@ mod tests {
         assert_eq!(floor_index(1e30), 1 << 30);
         assert_eq!(floor_index(-1e30), -(1 << 30));
         assert_eq!(floor_index(-0.5), -1);
+        for x in [
+            -3.0f32,
+            -2.5,
+            -1e-30,
+            -0.0,
+            0.0,
+            0.99,
+            1.0,
+            7.5,
+            1e7 + 1.0,
+            -1e7 - 1.0,
+        ] {
+            assert_eq!(floor_index(x), x.floor() as i32, "{x}");
+        }
     }
 }
