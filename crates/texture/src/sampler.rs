@@ -347,6 +347,13 @@ fn ewa_level<T: Texel, L: Levels<T>>(
     let s1 = floor_index(c.x + 2.0 * inv_det * u_sqrt);
     let t0 = floor_index((c.y - 2.0 * inv_det * v_sqrt).ceil());
     let t1 = floor_index(c.y + 2.0 * inv_det * v_sqrt);
+    // The box holds ≈ 4·max_aniso texels at the level pbrt's rule picks; only a max_lod clamp
+    // (or a NaN) can make it huge. Past 2^16 texels, fall back to trilinear at this level
+    // rather than loop for seconds.
+    let span = |a: i32, b: i32| (b as i64 - a as i64 + 1).max(0);
+    if span(s0, s1) * span(t0, t1) > 1 << 16 {
+        return filter_lambda(img, s, st, level as f32);
+    }
     let lut = ewa_lut();
     let mut sum = T::ZERO;
     let mut sum_w = 0.0f32;

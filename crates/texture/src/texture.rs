@@ -598,4 +598,75 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn texture_lod_bias_and_clamps_shift_levels() {
+        // Distinct levels: a fine checker (level 0) averages to grey from level 4 on, so any
+        // λ change below 4 is visible. The bias adds to λ; min/max clamp it (GL eq. 8.6).
+        let t = crate::procedural::checkerboard_texture(64, 32, Vec4::ONE, Vec4::ZERO).unwrap();
+        let st = Vec2::new(0.3, 0.7);
+        let plain = Sampler::trilinear();
+        let biased = Sampler {
+            lod: crate::lod::LodParams {
+                bias: 1.5,
+                ..Default::default()
+            },
+            ..plain
+        };
+        assert_eq!(
+            t.sample_lod(&biased, st, 0.25),
+            t.sample_lod(&plain, st, 1.75)
+        );
+        let clamped = Sampler {
+            lod: crate::lod::LodParams {
+                bias: 0.0,
+                min_lod: 0.5,
+                max_lod: 1.25,
+            },
+            ..plain
+        };
+        assert_eq!(
+            t.sample_lod(&clamped, st, -3.0),
+            t.sample_lod(&plain, st, 0.5)
+        );
+        assert_eq!(
+            t.sample_lod(&clamped, st, 9.0),
+            t.sample_lod(&plain, st, 1.25)
+        );
+        assert_ne!(
+            t.sample_lod(&plain, st, 0.5),
+            t.sample_lod(&plain, st, 1.25)
+        );
+    }
+
+    #[test]
+    fn texture_is_send_and_sync() {
+        // Shared read-only between render threads; the lazy pyramid is a OnceLock.
+        fn check<T: Send + Sync>() {}
+        check::<Texture2D>();
+        check::<crate::cube::CubeMap>();
+    }
+
+    #[test]
+    fn texture_ewa_with_max_lod_clamp_stays_bounded() {
+        // max_lod = 0 forces a 4096-texel-wide ellipse onto level 0: the guard falls back to
+        // trilinear instead of summing ~10^7 texels; the result is still a texel average.
+        let t = crate::procedural::checkerboard_texture(256, 16, Vec4::ONE, Vec4::ZERO).unwrap();
+        let s = Sampler {
+            lod: crate::lod::LodParams {
+                max_lod: 0.0,
+                ..Default::default()
+            },
+            ..Sampler::ewa(8.0)
+        };
+        let v = t.sample(
+            &s,
+            Vec2::splat(0.5),
+            Vec2::new(16.0, 0.0),
+            Vec2::new(0.0, 16.0),
+        );
+        // λ = 0 is magnification for this sampler: the fallback is level-0 bilinear exactly.
+        let expect = t.sample_level(&s, Vec2::splat(0.5), 0, Filter::Linear);
+        assert_eq!(v, expect);
+    }
 }
