@@ -51,6 +51,7 @@ pub mod shading;
 #[cfg(test)]
 mod testing;
 
+pub use bsdf::{Bsdf, BsdfSample, Ggx, Lobe, TransportMode};
 pub use frame::ShadingFrame;
 pub use light::{AreaLight, AreaSampling, Attenuation, Emitter, Light, LightSample, shade_phong};
 pub use phong::{Phong, PhongTerms, SpecularModel};

@@ -239,7 +239,7 @@ impl Phong {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::testing::integrate_sphere;
+    use crate::testing::{integrate_axisymmetric, integrate_sphere};
 
     #[test]
     fn phong_course_colour_examples() {
@@ -314,21 +314,23 @@ mod tests {
     fn phong_brdf_normalised() {
         // With r along the normal, the cosine-weighted integral of each lobe is exactly k:
         // ∫ (n+2)/(2π) cosⁿθ cos θ dω = 1, and the exact Blinn–Phong factor likewise (its
-        // derivation integrates cosⁿ(θ/2) cos θ). The integration rule (2000² midpoint cells in
-        // (φ, cos θ)) has error ≈ 1e-5 for n ≤ 100 (halving the grid changes the result by
-        // < 3e-5), so 1e-3 is the tolerance with margin.
+        // derivation integrates cosⁿ(θ/2) cos θ). With v on the normal both lobes are symmetric
+        // about it, so the integral is 1D: 2π ∫ f cos θ d(cos θ), midpoint rule on 1e5 cells.
+        // Its error for the sharpest lobe (n = 100, f'' ≈ n² near the peak) is
+        // ≈ h²/24·∫|f''| ≈ (2e-5)²/24 · 1e4 ≈ 2e-7, far under the 1e-3.
         for model in [SpecularModel::Phong, SpecularModel::BlinnPhong] {
             for n in [0.0, 1.0, 5.0, 20.0, 100.0] {
                 let p = Phong::new(Vec3::ZERO, Vec3::ZERO, Vec3::ONE, n)
                     .unwrap_or_default()
                     .with_model(model);
-                let albedo = integrate_sphere(2000, |l| p.brdf(Vec3::Z, l, Vec3::Z).x * l.z);
+                let albedo =
+                    integrate_axisymmetric(100_000, |l| p.brdf(Vec3::Z, l, Vec3::Z).x * l.z);
                 assert!((albedo - 1.0).abs() < 1e-3, "{model:?} n = {n}: {albedo}");
             }
         }
         // Lambert: ∫ k_d/π cos θ dω = k_d.
         let p = Phong::new(Vec3::ZERO, Vec3::splat(0.6), Vec3::ZERO, 1.0).unwrap_or_default();
-        let albedo = integrate_sphere(2000, |l| p.brdf(Vec3::Z, l, Vec3::Z).x * l.z);
+        let albedo = integrate_axisymmetric(100_000, |l| p.brdf(Vec3::Z, l, Vec3::Z).x * l.z);
         assert!((albedo - 0.6).abs() < 1e-3);
     }
 

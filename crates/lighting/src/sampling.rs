@@ -418,8 +418,8 @@ mod tests {
     fn warps_pdfs_integrate_to_one() {
         // The integration rule (`integrate_sphere`: midpoint in φ, midpoint in cos θ on a
         // 2000 × 2000 grid) is exact for densities that are polynomial of degree ≤ 1 in cos θ
-        // and integrates the cone's and the lobe's step/power shape with error ≈ 1e-5
-        // (measured by doubling the grid), far below the 1e-3 asked for.
+        // (measured error 4e-8, the f32 evaluation), and measured 1.9e-4 for the cone (its
+        // step edge cuts a row of cells) and 1.8e-5 for the n = 20 lobe: under the 1e-3 asked.
         let cos_max = 40f32.to_radians().cos();
         let cases: [(&str, &dyn Fn(Vec3) -> f32); 5] = [
             ("uniform_hemisphere", &uniform_hemisphere_pdf),

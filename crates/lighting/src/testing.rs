@@ -483,6 +483,40 @@ pub fn integrate_sphere(n: usize, f: impl Fn(Vec3) -> f32) -> f64 {
     sum * (2.0 / n as f64) * (std::f64::consts::TAU / n as f64)
 }
 
+/// `∫ f dω` over one hemisphere (`upper`: `z ≥ 0`) by the midpoint rule on `n` cells in
+/// `cos θ ∈ [0, 1]` and `2n` in φ: the same points as [`integrate_sphere`]`(2n, ..)` has there,
+/// at half the cost, for integrands that vanish on the other side.
+pub fn integrate_hemisphere(n: usize, upper: bool, f: impl Fn(Vec3) -> f32) -> f64 {
+    let sign = if upper { 1.0 } else { -1.0 };
+    let mut sum = 0.0;
+    for j in 0..n {
+        let z = (j as f64 + 0.5) / n as f64;
+        let s = (1.0 - z * z).max(0.0).sqrt();
+        for i in 0..2 * n {
+            let phi = (i as f64 + 0.5) * std::f64::consts::TAU / (2 * n) as f64;
+            let w = Vec3::new(
+                (s * phi.cos()) as f32,
+                (s * phi.sin()) as f32,
+                (sign * z) as f32,
+            );
+            sum += f(w) as f64;
+        }
+    }
+    sum * (1.0 / n as f64) * (std::f64::consts::TAU / (2 * n) as f64)
+}
+
+/// `∫ f dω` over the sphere for an integrand symmetric about `+z`: `2π ∫ f(θ) d(cos θ)` by the
+/// midpoint rule on `n` cells, evaluated at `φ = 0`.
+pub fn integrate_axisymmetric(n: usize, f: impl Fn(Vec3) -> f32) -> f64 {
+    let mut sum = 0.0;
+    for j in 0..n {
+        let z = -1.0 + (j as f64 + 0.5) * 2.0 / n as f64;
+        let s = (1.0 - z * z).max(0.0).sqrt();
+        sum += f(Vec3::new(s as f32, 0.0, z as f32)) as f64;
+    }
+    sum * (2.0 / n as f64) * std::f64::consts::TAU
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
