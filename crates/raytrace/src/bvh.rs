@@ -99,6 +99,14 @@ impl SlabRay {
     }
 }
 
+/// Relative slack on `t_max` when culling boxes: a primitive hit at exactly the current best
+/// `t` (a ray through a vertex shared by several triangles) lies on its box's boundary, where
+/// the computed entry may round a few ulps above that `t`. Culling only beyond
+/// `t_max·(1 + 2⁻¹⁸)` keeps such ties visible, so the tie rule sees the same candidates as
+/// brute force. It only costs visiting boxes within 64 ulps of the best hit; hits themselves
+/// are still decided by the primitive tests against the exact `t_max`.
+pub const TIE_SLACK: f32 = 1.0 / (1u32 << 18) as f32;
+
 /// Widening factor of the exit distance, `2γ₃`.
 const EXIT_WIDEN: f32 = 2.0 * 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
 
@@ -124,7 +132,7 @@ fn slab<const SAFE: bool>(min: Vec3A, max: Vec3A, r: &SlabRay, t_max: f32) -> f3
     // truly behind the origin (and the max keeps ±∞ free of ∞ − ∞).
     let tf = tf.max(tf * (1.0 + EXIT_WIDEN));
     let entry = tn.max_element().max(0.0);
-    let exit = tf.min_element().min(t_max);
+    let exit = tf.min_element().min(t_max + t_max * TIE_SLACK);
     if entry <= exit { entry } else { f32::INFINITY }
 }
 
@@ -241,7 +249,7 @@ impl Bvh {
             loop {
                 match stack.pop() {
                     None => return,
-                    Some((i, t)) if t <= t_max => {
+                    Some((i, t)) if t <= t_max + t_max * TIE_SLACK => {
                         node = i;
                         break;
                     }

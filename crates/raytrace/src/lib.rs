@@ -22,6 +22,7 @@
 //! half-integers, row 0 at the top of the image; linear colour.
 
 pub mod bvh;
+pub mod bvh4;
 pub mod camera;
 pub mod error;
 pub mod mesh;

@@ -11,13 +11,14 @@
 //! and counted in [`MeshGeometry::skipped_degenerate`] (they have no normal and no ray can
 //! hit them: the watertight test's `det` is 0 there).
 
-use glam::{Vec2, Vec3, Vec3A};
+use glam::{Vec2, Vec3};
 use infographe_math::geometry::cross;
 
 use crate::bvh::{BuildQuality, Bvh, SlabRay, closer};
+use crate::bvh4::{Bvh4, Ray4};
 use crate::error::RaytraceError;
 use crate::ray::{Ray, SurfaceHit};
-use crate::triangle::{TriangleHit, TriangleRay, intersect_triangle, triangle_hit_point};
+use crate::triangle::{TriangleHit, TriangleRay, intersect_triangle_arrays, triangle_hit_point};
 
 /// An indexed triangle mesh; triangles wound counter-clockwise seen from the front, so
 /// that `(p1 − p0) × (p2 − p0)` is the outward normal.
@@ -81,6 +82,32 @@ impl TriangleMesh {
         Ok(())
     }
 
+    /// One step of 1:4 midpoint subdivision (positions only; normals and UVs are dropped).
+    /// Edge midpoints are shared between the two triangles of an edge, so a closed mesh stays
+    /// closed (and watertight for the ray test). Used to build the million-triangle benchmark
+    /// mesh from the bunny.
+    pub fn subdivide_midpoint(&self) -> TriangleMesh {
+        let mut positions = self.positions.clone();
+        let mut midpoints = std::collections::HashMap::new();
+        let mut mid = |a: u32, b: u32, positions: &mut Vec<Vec3>| -> u32 {
+            let key = (a.min(b), a.max(b));
+            *midpoints.entry(key).or_insert_with(|| {
+                positions.push(0.5 * (positions[a as usize] + positions[b as usize]));
+                (positions.len() - 1) as u32
+            })
+        };
+        let mut indices = Vec::with_capacity(self.indices.len() * 4);
+        for &[a, b, c] in &self.indices {
+            let (ab, bc, ca) = (
+                mid(a, b, &mut positions),
+                mid(b, c, &mut positions),
+                mid(c, a, &mut positions),
+            );
+            indices.extend_from_slice(&[[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
+        }
+        TriangleMesh::new(positions, indices)
+    }
+
     /// The three vertex positions of triangle `t`.
     pub fn triangle(&self, t: usize) -> [Vec3; 3] {
         self.indices[t].map(|i| self.positions[i as usize])
@@ -95,8 +122,10 @@ pub struct MeshGeometry {
     pub mesh: TriangleMesh,
     /// The BVH over the non-degenerate triangles.
     pub bvh: Bvh,
+    /// The same tree collapsed 4-wide (the fast path for rays with finite `1/d`).
+    bvh4: Bvh4,
     /// Triangle vertices in BVH slot order: `packed[slot] = (p0, p1, p2)`.
-    packed: Vec<[Vec3A; 3]>,
+    packed: Vec<[[f32; 3]; 3]>,
     /// Original triangle index of each slot.
     slot_triangle: Vec<u32>,
     /// How many zero-area triangles were left out.
@@ -143,13 +172,15 @@ impl MeshGeometry {
         let slot_triangle: Vec<u32> = bvh.primitives.iter().map(|&k| kept[k as usize]).collect();
         let packed = slot_triangle
             .iter()
-            .map(|&t| mesh.triangle(t as usize).map(Vec3A::from))
+            .map(|&t| mesh.triangle(t as usize).map(|p| p.to_array()))
             .collect();
         let mut bvh = bvh;
         bvh.primitives = (0..slot_triangle.len() as u32).collect();
+        let bvh4 = Bvh4::from_binary(&bvh);
         Ok(Self {
             mesh,
             bvh,
+            bvh4,
             packed,
             slot_triangle,
             skipped_degenerate: skipped,
@@ -168,12 +199,10 @@ impl MeshGeometry {
             return None;
         }
         let tr = TriangleRay::new(ray);
-        let sr = SlabRay::new(ray.origin, ray.direction);
         let mut best: Option<MeshHit> = None;
         let (mut best_t, mut best_tri) = (f32::INFINITY, u32::MAX);
-        self.bvh.traverse_closest(&sr, t_max, |slot, t_max| {
-            let [p0, p1, p2] = self.packed[slot as usize];
-            if let Some(h) = intersect_triangle(&tr, p0, p1, p2, *t_max) {
+        let leaf = |slot: u32, t_max: &mut f32| {
+            if let Some(h) = intersect_triangle_arrays(&tr, &self.packed[slot as usize], *t_max) {
                 let tri = self.slot_triangle[slot as usize];
                 if closer(h.t, tri, best_t, best_tri) {
                     (best_t, best_tri) = (h.t, tri);
@@ -184,7 +213,13 @@ impl MeshGeometry {
                     });
                 }
             }
-        });
+        };
+        match Ray4::new(ray.origin, ray.direction) {
+            Some(r4) if self.bvh4.fits_stack() => self.bvh4.traverse_closest(&r4, t_max, leaf),
+            _ => self
+                .bvh
+                .traverse_closest(&SlabRay::new(ray.origin, ray.direction), t_max, leaf),
+        }
         best
     }
 
@@ -196,8 +231,8 @@ impl MeshGeometry {
         let tr = TriangleRay::new(ray);
         let mut best: Option<MeshHit> = None;
         let mut t_best = t_max;
-        for (slot, [p0, p1, p2]) in self.packed.iter().enumerate() {
-            if let Some(h) = intersect_triangle(&tr, *p0, *p1, *p2, t_best) {
+        for (slot, p) in self.packed.iter().enumerate() {
+            if let Some(h) = intersect_triangle_arrays(&tr, p, t_best) {
                 let tri = self.slot_triangle[slot];
                 let (bt, bi) = best.map_or((f32::INFINITY, u32::MAX), |b| (b.hit.t, b.triangle));
                 if closer(h.t, tri, bt, bi) {
@@ -219,11 +254,15 @@ impl MeshGeometry {
             return false;
         }
         let tr = TriangleRay::new(ray);
-        let sr = SlabRay::new(ray.origin, ray.direction);
-        self.bvh.traverse_any(&sr, t_max, |slot| {
-            let [p0, p1, p2] = self.packed[slot as usize];
-            intersect_triangle(&tr, p0, p1, p2, t_max).is_some()
-        })
+        let leaf = |slot: u32| {
+            intersect_triangle_arrays(&tr, &self.packed[slot as usize], t_max).is_some()
+        };
+        match Ray4::new(ray.origin, ray.direction) {
+            Some(r4) if self.bvh4.fits_stack() => self.bvh4.traverse_any(&r4, t_max, leaf),
+            _ => self
+                .bvh
+                .traverse_any(&SlabRay::new(ray.origin, ray.direction), t_max, leaf),
+        }
     }
 
     /// The full surface record of a mesh hit: point with error bound, geometric and shading
@@ -413,10 +452,12 @@ mod tests {
         let g = MeshGeometry::new(TriangleMesh::new(p, t)).unwrap();
         let mut hits = 0;
         for _ in 0..5000 {
-            let ray = Ray::new(
-                rng.vector(15.0),
-                rng.unit_vector() * rng.log_uniform(0.1, 10.0),
-            );
+            // Every fourth ray axis-parallel (infinite 1/d: the binary traversal's path).
+            let mut d = rng.unit_vector() * rng.log_uniform(0.1, 10.0);
+            if rng.f32() < 0.25 {
+                d = Vec3::new(d.x, 0.0, 0.0);
+            }
+            let ray = Ray::new(rng.vector(15.0), d);
             let t_max = if rng.f32() < 0.3 {
                 rng.f32() * 20.0
             } else {
@@ -428,6 +469,49 @@ mod tests {
             assert_eq!(g.occluded(&ray, t_max), b.is_some());
             hits += usize::from(a.is_some());
         }
-        assert!(hits > 1000, "{hits}");
+        assert!(hits > 700, "{hits}");
+    }
+
+    #[test]
+    fn mesh_bunny_bvh_and_bvh4_equal_brute_force() {
+        // The embedded bunny: rays aimed at vertices (shared by ~6 triangles each, the tie
+        // rule's hardest case) and random rays from around it.
+        let g = MeshGeometry::new(crate::testing::bunny()).unwrap();
+        assert_eq!((g.triangle_count(), g.skipped_degenerate), (3674, 0));
+        let (lo, hi) = g.bounds().unwrap();
+        let mut rng = SplitMix(4);
+        for k in 0..4000 {
+            let o = 0.5 * (lo + hi) + (hi - lo) * rng.vector(1.0);
+            let d = if k % 2 == 0 {
+                g.mesh.positions[(rng.next_u64() % g.mesh.positions.len() as u64) as usize] - o
+            } else {
+                rng.unit_vector()
+            };
+            let ray = Ray::new(o, d);
+            assert_eq!(
+                g.intersect_fast(&ray, f32::INFINITY),
+                g.intersect_brute_force(&ray, f32::INFINITY)
+            );
+        }
+    }
+
+    #[test]
+    fn mesh_subdivided_sphere_stays_watertight() {
+        let (p, t) = uv_sphere(Vec3::new(1e3, 0.0, 0.0), 1.0, 6, 8);
+        let g = MeshGeometry::new(
+            TriangleMesh::new(p, t)
+                .subdivide_midpoint()
+                .subdivide_midpoint(),
+        )
+        .unwrap();
+        assert_eq!(g.triangle_count(), 16 * (2 * 8 * 6 - 2 * 8));
+        let mut rng = SplitMix(8);
+        for _ in 0..5000 {
+            let o = Vec3::new(1e3, 0.0, 0.0) + 0.3 * rng.vector(1.0);
+            assert!(
+                g.intersect_fast(&Ray::new(o, rng.unit_vector()), f32::INFINITY)
+                    .is_some()
+            );
+        }
     }
 }

@@ -3,9 +3,10 @@
 //!
 //! Steps: translate the vertices to the ray origin; permute the axes so that `z` is the
 //! largest `|d|` component; shear so that the ray becomes the `+z` axis; evaluate the three
-//! 2D edge functions with Kahan's difference of products, **recomputing them in f64 when one
-//! is exactly zero** (the f32 result cannot tell which side a point on the edge is on); accept
-//! when all three have the same sign. The shared edge of two triangles gets edge functions of
+//! 2D edge functions with an **exact sign**: pbrt uses Kahan's difference of products and
+//! recomputes in f64 when one is exactly zero; here they are always evaluated in f64, where
+//! the products of f32 values are exact and the difference rounds once (same signs as pbrt's,
+//! faster without hardware FMA); accept when all three have the same sign. The shared edge of two triangles gets edge functions of
 //! opposite signs evaluated from the *same* numbers, so a ray through the edge hits at least
 //! one of them: no cracks. Then `t` is compared as `t·det` without dividing, and hits with
 //! `t ≤ Δt`, the rounding-error bound on `t`, are rejected (that bound, not an epsilon, is
@@ -15,7 +16,7 @@
 //! every triangle the ray meets; the arithmetic per triangle is the same as pbrt's.
 
 use glam::{Vec3, Vec3A};
-use infographe_math::float::{difference_of_products, gamma};
+use infographe_math::float::gamma;
 
 use crate::ray::{PointErr, Ray};
 
@@ -23,7 +24,7 @@ use crate::ray::{PointErr, Ray};
 #[derive(Debug, Clone, Copy)]
 pub struct TriangleRay {
     /// The ray origin (the vertices are translated by it before anything else).
-    pub origin: Vec3A,
+    o: [f32; 3],
     kx: usize,
     ky: usize,
     kz: usize,
@@ -50,7 +51,7 @@ impl TriangleRay {
         let ky = if kx == 2 { 0 } else { kx + 1 };
         let (dx, dy, dz) = (d[kx], d[ky], d[kz]);
         Self {
-            origin: ray.origin.into(),
+            o: ray.origin.to_array(),
             kx,
             ky,
             kz,
@@ -87,12 +88,23 @@ pub fn intersect_triangle(
     p2: Vec3A,
     t_max: f32,
 ) -> Option<TriangleHit> {
+    intersect_triangle_arrays(tr, &[p0.to_array(), p1.to_array(), p2.to_array()], t_max)
+}
+
+/// [`intersect_triangle`] on vertices stored as plain arrays (the packed mesh layout): the
+/// permuted components are then ordinary indexed loads.
+#[inline(always)]
+pub fn intersect_triangle_arrays(
+    tr: &TriangleRay,
+    p: &[[f32; 3]; 3],
+    t_max: f32,
+) -> Option<TriangleHit> {
     // Translate vertices to the ray origin, then permute and shear.
-    let (a, b, c) = (p0 - tr.origin, p1 - tr.origin, p2 - tr.origin);
     let (kx, ky, kz) = (tr.kx, tr.ky, tr.kz);
-    let (mut p0x, mut p0y, mut p0z) = (a[kx], a[ky], a[kz]);
-    let (mut p1x, mut p1y, mut p1z) = (b[kx], b[ky], b[kz]);
-    let (mut p2x, mut p2y, mut p2z) = (c[kx], c[ky], c[kz]);
+    let (ox, oy, oz) = (tr.o[kx], tr.o[ky], tr.o[kz]);
+    let (mut p0x, mut p0y, mut p0z) = (p[0][kx] - ox, p[0][ky] - oy, p[0][kz] - oz);
+    let (mut p1x, mut p1y, mut p1z) = (p[1][kx] - ox, p[1][ky] - oy, p[1][kz] - oz);
+    let (mut p2x, mut p2y, mut p2z) = (p[2][kx] - ox, p[2][ky] - oy, p[2][kz] - oz);
     p0x += tr.sx * p0z;
     p0y += tr.sy * p0z;
     p1x += tr.sx * p1z;
@@ -100,22 +112,26 @@ pub fn intersect_triangle(
     p2x += tr.sx * p2z;
     p2y += tr.sy * p2z;
 
-    // Edge functions, with the f64 fallback when one is exactly zero.
-    let mut e0 = difference_of_products(p1x, p2y, p1y, p2x);
-    let mut e1 = difference_of_products(p2x, p0y, p2y, p0x);
-    let mut e2 = difference_of_products(p0x, p1y, p0y, p1x);
-    if e0 == 0.0 || e1 == 0.0 || e2 == 0.0 {
-        let (p0x, p0y) = (f64::from(p0x), f64::from(p0y));
-        let (p1x, p1y) = (f64::from(p1x), f64::from(p1y));
-        let (p2x, p2y) = (f64::from(p2x), f64::from(p2y));
-        e0 = (p1x * p2y - p1y * p2x) as f32;
-        e1 = (p2x * p0y - p2y * p0x) as f32;
-        e2 = (p0x * p1y - p0y * p1x) as f32;
-    }
-    if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+    // Edge functions in f64: the products of f32 values are exact there and the difference
+    // rounds once, so each sign is exact (0 only when the exact value is 0). That is what
+    // pbrt's Kahan difference of products plus its f64 fallback on 0 achieves; without
+    // hardware FMA in the baseline x86-64 target, `mul_add` is a libm call and the f64 form
+    // measured 2x faster on the bunny. Signs and det are decided in f64, the rest in f32.
+    let edge = |ax: f32, ay: f32, bx: f32, by: f32| {
+        f64::from(ax) * f64::from(by) - f64::from(ay) * f64::from(bx)
+    };
+    let (e0d, e1d, e2d) = (
+        edge(p1x, p1y, p2x, p2y),
+        edge(p2x, p2y, p0x, p0y),
+        edge(p0x, p0y, p1x, p1y),
+    );
+    if (e0d < 0.0 || e1d < 0.0 || e2d < 0.0) && (e0d > 0.0 || e1d > 0.0 || e2d > 0.0) {
         return None;
     }
+    let (e0, e1, e2) = (e0d as f32, e1d as f32, e2d as f32);
     let det = e0 + e1 + e2;
+    // det rounds to 0 only for a ray on the triangle's plane or a triangle below the f32
+    // range seen from this origin (coordinates under ~1e-19): no hit either way.
     if det == 0.0 {
         return None;
     }

@@ -1,0 +1,211 @@
+//! Rays per second of the BVH against Embree on the same mesh and rays, in the same run.
+//!
+//! `cargo run --release -p infographe-raytrace --example raybench [-- --quick]` builds the
+//! bunny and its 4× midpoint subdivision (940k triangles), traces camera rays (a 1024²
+//! pinhole view of the whole model) and random rays (origins uniform in the bounding box,
+//! directions uniform on the sphere), closest hit and occlusion, single-threaded, writes the
+//! mesh and rays to `target/raybench/`, runs `reference/embree_bench.py` on them (needs
+//! `pip install embreex`), and prints both throughputs, their ratio and the share of rays on
+//! which both report the same triangle.
+
+// A measurement tool: its output is the table.
+#![allow(clippy::print_stdout)]
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use glam::Vec3;
+use infographe_raytrace::bvh::BuildQuality;
+use infographe_raytrace::camera::{Camera, Projection};
+use infographe_raytrace::mesh::{MeshGeometry, TriangleMesh};
+use infographe_raytrace::ray::Ray;
+
+fn parse_obj(text: &str) -> TriangleMesh {
+    let (mut p, mut f) = (Vec::new(), Vec::new());
+    for line in text.lines() {
+        let mut it = line.split_whitespace();
+        match it.next() {
+            Some("v") => {
+                let v: Vec<f32> = it.take(3).map(|x| x.parse().unwrap_or(0.0)).collect();
+                p.push(Vec3::new(v[0], v[1], v[2]));
+            }
+            Some("f") => {
+                let idx: Vec<u32> = it
+                    .filter_map(|x| x.split('/').next()?.parse::<u32>().ok())
+                    .map(|i| i - 1)
+                    .collect();
+                for k in 1..idx.len().saturating_sub(1) {
+                    f.push([idx[0], idx[k], idx[k + 1]]);
+                }
+            }
+            _ => {}
+        }
+    }
+    TriangleMesh::new(p, f)
+}
+
+struct SplitMix(u64);
+impl SplitMix {
+    fn f32(&mut self) -> f32 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
+fn camera_rays(lo: Vec3, hi: Vec3, n: u32) -> Vec<Ray> {
+    let c = 0.5 * (lo + hi);
+    let r = 0.5 * (hi - lo).length();
+    let eye = c + Vec3::new(0.3, 0.2, 1.0).normalize() * (2.6 * r);
+    let cam = Camera::new(
+        Projection::Perspective { fov_y_deg: 45.0 },
+        eye,
+        c,
+        Vec3::Y,
+        (n, n),
+        (0.01, 100.0),
+    )
+    .expect("camera");
+    (0..n * n).map(|k| cam.pixel_ray(k % n, k / n)).collect()
+}
+
+fn random_rays(lo: Vec3, hi: Vec3, n: usize) -> Vec<Ray> {
+    let mut rng = SplitMix(12345);
+    (0..n)
+        .map(|_| {
+            let o = lo + (hi - lo) * Vec3::new(rng.f32(), rng.f32(), rng.f32());
+            let d = loop {
+                let v = Vec3::new(rng.f32(), rng.f32(), rng.f32()) * 2.0 - Vec3::ONE;
+                if v.length_squared() > 1e-4 && v.length_squared() <= 1.0 {
+                    break v.normalize();
+                }
+            };
+            Ray::new(o, d)
+        })
+        .collect()
+}
+
+fn write_u32s(path: &Path, header: &[u32], floats: &[f32], ints: &[u32]) {
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path).expect("create"));
+    for v in header.iter().chain(ints.iter().take(0)) {
+        f.write_all(&v.to_le_bytes()).expect("write");
+    }
+    for v in floats {
+        f.write_all(&v.to_le_bytes()).expect("write");
+    }
+    for v in ints {
+        f.write_all(&v.to_le_bytes()).expect("write");
+    }
+}
+
+fn best_of<T>(k: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut best = f64::INFINITY;
+    let mut out = None;
+    for _ in 0..k {
+        let t = Instant::now();
+        out = Some(f());
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    (best, out.expect("k > 0"))
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let dir = PathBuf::from("target/raybench");
+    std::fs::create_dir_all(&dir).expect("mkdir");
+    let bunny = parse_obj(include_str!("../data/bunny.obj"));
+    let mut big = bunny.clone();
+    for _ in 0..4 {
+        big = big.subdivide_midpoint();
+    }
+    let meshes: Vec<(&str, TriangleMesh)> = if quick {
+        vec![("bunny", bunny)]
+    } else {
+        vec![("bunny", bunny), ("bunny940k", big)]
+    };
+    let n_side = if quick { 512 } else { 1024 };
+    println!(
+        "| mesh | rays | n | ours closest Mrays/s | Embree | ratio | ours occluded | Embree | ratio | same prim | build ms ours / Embree |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    for (name, mesh) in meshes {
+        let t = Instant::now();
+        let g = MeshGeometry::with_quality(mesh.clone(), BuildQuality::Medium).expect("mesh");
+        let build_ms = t.elapsed().as_secs_f64() * 1e3;
+        let floats: Vec<f32> = mesh.positions.iter().flat_map(|p| p.to_array()).collect();
+        let ints: Vec<u32> = mesh.indices.iter().flatten().copied().collect();
+        write_u32s(
+            &dir.join(format!("mesh_{name}.bin")),
+            &[mesh.positions.len() as u32, mesh.indices.len() as u32],
+            &floats,
+            &ints,
+        );
+        let (lo, hi) = g.bounds().expect("non-empty");
+        for (kind, rays) in [
+            ("camera", camera_rays(lo, hi, n_side)),
+            ("random", random_rays(lo, hi, (n_side * n_side) as usize)),
+        ] {
+            let set = format!("{name}__{kind}");
+            let floats: Vec<f32> = rays
+                .iter()
+                .flat_map(|r| r.origin.to_array())
+                .chain(rays.iter().flat_map(|r| r.direction.to_array()))
+                .collect();
+            write_u32s(
+                &dir.join(format!("rays_{set}.bin")),
+                &[rays.len() as u32],
+                &floats,
+                &[],
+            );
+            let n = rays.len() as f64;
+            let (tc, prims) = best_of(3, || {
+                rays.iter()
+                    .map(|r| {
+                        g.intersect_fast(r, f32::INFINITY)
+                            .map_or(-1, |h| h.triangle as i32)
+                    })
+                    .collect::<Vec<i32>>()
+            });
+            let (to, _) = best_of(3, || {
+                rays.iter().filter(|r| g.occluded(r, f32::INFINITY)).count()
+            });
+            let out = std::process::Command::new("python3")
+                .arg("crates/raytrace/reference/embree_bench.py")
+                .arg(&dir)
+                .arg(&set)
+                .output();
+            let (ec, eo, eb, agree) = match out {
+                Ok(o) if o.status.success() => {
+                    let s = String::from_utf8_lossy(&o.stdout);
+                    let v: Vec<f64> = s
+                        .split_whitespace()
+                        .skip(1)
+                        .filter_map(|x| x.parse().ok())
+                        .collect();
+                    let theirs: Vec<i32> = std::fs::read(dir.join(format!("prim_{set}.bin")))
+                        .map(|b| {
+                            b.chunks_exact(4)
+                                .map(|c| i32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                                .collect()
+                        })
+                        .unwrap_or_default();
+                    let same = prims.iter().zip(&theirs).filter(|(a, b)| a == b).count();
+                    (v[0], v[1], v[2], same as f64 / n)
+                }
+                _ => (f64::NAN, f64::NAN, f64::NAN, f64::NAN),
+            };
+            let (oc, oo) = (n / tc / 1e6, n / to / 1e6);
+            println!(
+                "| {name} ({} tris) | {kind} | {} | {oc:.2} | {ec:.2} | {:.2} | {oo:.2} | {eo:.2} | {:.2} | {:.5} | {build_ms:.1} / {eb:.1} |",
+                mesh.indices.len(),
+                rays.len(),
+                oc / ec,
+                oo / eo,
+                agree
+            );
+        }
+    }
+}
