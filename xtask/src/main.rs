@@ -5,6 +5,7 @@
 //!   examples evaluated by the library.
 //! - `cargo xtask gradients [--out DIR]`: colour interpolation strips, one PNG per space.
 //! - `cargo xtask runge [--out DIR]`: the Runge-phenomenon plot (PNG).
+//! - `cargo xtask texture-study [--out DIR]`: the texture filters' time-vs-error study.
 //! - `cargo xtask ci`: what CI runs (fmt check, clippy with warnings denied, the tests).
 
 // The xtask is a command-line tool: printing is its output (the libraries never print).
@@ -13,6 +14,7 @@
 mod gradients;
 mod identities;
 mod runge;
+mod texture_study;
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};
@@ -44,6 +46,12 @@ enum Command {
         #[arg(long, default_value = "out/runge")]
         out: std::path::PathBuf,
     },
+    /// Texture filters on a grazing checkerboard plane against a 256-sample reference: table and PNGs.
+    TextureStudy {
+        /// Output folder (created if missing).
+        #[arg(long, default_value = "out/texture-study")]
+        out: std::path::PathBuf,
+    },
     /// Run what CI runs: `cargo fmt --check`, clippy with warnings denied, the tests.
     Ci,
 }
@@ -53,6 +61,7 @@ fn main() -> Result<()> {
         Command::Identities { cases } => identities::run(cases),
         Command::Gradients { out } => gradients::run(&out),
         Command::Runge { out } => runge::run(&out),
+        Command::TextureStudy { out } => texture_study::run(&out),
         Command::Ci => ci(),
     }
 }
