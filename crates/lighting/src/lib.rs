@@ -54,6 +54,7 @@ mod testing;
 pub use bsdf::{Bsdf, BsdfSample, Ggx, Lobe, TransportMode};
 pub use frame::ShadingFrame;
 pub use light::{AreaLight, AreaSampling, Attenuation, Emitter, Light, LightSample, shade_phong};
+pub use material::{Material, ShadingPoint, estimate_direct};
 pub use phong::{Phong, PhongTerms, SpecularModel};
 pub use shading::ShadingFrequency;
 
@@ -121,7 +122,6 @@ pub fn check_direction(what: &'static str, v: glam::Vec3) -> Result<glam::Vec3, 
 }
 
 /// Checks that a scalar is finite and in `[lo, hi]`.
-#[allow(dead_code)] // Used by the modules that follow in the next commit.
 pub(crate) fn check_range(
     what: &'static str,
     value: f32,
