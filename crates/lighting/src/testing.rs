@@ -20,30 +20,26 @@
 //! Test code may do I/O; the library never does.
 
 use glam::{Vec2, Vec3};
+use infographe_math::random::SplitMix64;
 use std::fmt::Write as _;
 
-/// splitmix64 (Steele, Lea, Flood 2014): a tiny, well-mixed seeded generator, so the tests
-/// need no `rand` and give the same numbers on every machine.
-pub struct Rng(u64);
+/// The project's seeded generator ([`infographe_math::random::SplitMix64`]) with the helpers
+/// these tests need, so the tests use no `rand` and give the same numbers on every machine.
+pub struct Rng(SplitMix64);
 
 impl Rng {
-    /// A generator with the given seed.
+    /// A generator with the given seed. The seed is first scrambled (multiplied by the golden
+    /// ratio constant and xored) so that the small seeds 1, 2, 3, ... of the tests start far
+    /// apart in the splitmix sequence.
     pub fn new(seed: u64) -> Self {
-        Rng(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ 0xd1b5_4a32_d192_ed03)
-    }
-
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
+        Rng(SplitMix64::new(
+            seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ 0xd1b5_4a32_d192_ed03,
+        ))
     }
 
     /// Uniform in `[0, 1)` with 24 random bits (every f32 of the form k·2⁻²⁴).
     pub fn next_f32(&mut self) -> f32 {
-        (self.next_u64() >> 40) as f32 * (1.0 / (1u64 << 24) as f32)
+        self.0.next_f32()
     }
 
     /// Two uniforms in `[0, 1)²`.
