@@ -89,12 +89,37 @@ pub fn frustum_outcode(depth: ClipDepth, p: Vec4) -> u32 {
     .outcode(p)
 }
 
-/// The intersection of edge `(inside, outside)` with a plane, computed from the inside vertex.
+/// The intersection of edge `(inside, outside)` with plane `k`, computed from the inside
+/// vertex. The coordinate that defines the plane is then set exactly on it (`x = −gx·w`, …):
+/// with huge inputs (|x| ~ 1e30) the interpolated coordinate can be off by ulp(1e30), far more
+/// than the guard band, and later planes would clip along a skewed edge.
 #[inline]
-fn intersect(a: &ClipVertex, da: f32, b: &ClipVertex, db: f32, n: usize) -> ClipVertex {
+fn intersect(
+    planes: &ClipPlanes,
+    k: usize,
+    a: &ClipVertex,
+    da: f32,
+    b: &ClipVertex,
+    db: f32,
+    n: usize,
+) -> ClipVertex {
     let t = da / (da - db);
+    let mut p = a.p + t * (b.p - a.p);
+    match k {
+        0 => {
+            p.z = match planes.depth {
+                ClipDepth::NegOneToOne => -p.w,
+                ClipDepth::ZeroToOne => 0.0,
+            }
+        }
+        1 => p.z = p.w,
+        2 => p.x = -planes.gx * p.w,
+        3 => p.x = planes.gx * p.w,
+        4 => p.y = -planes.gy * p.w,
+        _ => p.y = planes.gy * p.w,
+    }
     let mut out = ClipVertex {
-        p: a.p + t * (b.p - a.p),
+        p,
         v: [0.0; MAX_VARYINGS],
     };
     for k in 0..n {
@@ -140,9 +165,9 @@ pub fn clip_triangle(
             if in_i != in_j && m < MAX_POLY {
                 // Always from the inside vertex towards the outside one.
                 b[m] = if in_i {
-                    intersect(&a[i], d[i], &a[j], d[j], n)
+                    intersect(planes, k, &a[i], d[i], &a[j], d[j], n)
                 } else {
-                    intersect(&a[j], d[j], &a[i], d[i], n)
+                    intersect(planes, k, &a[j], d[j], &a[i], d[i], n)
                 };
                 m += 1;
             }
@@ -212,13 +237,9 @@ mod tests {
             // The new vertex of edge (a, b) appears in both outputs with identical bits.
             let shared: Vec<_> = p1.iter().filter(|v| p2.iter().any(|u| u == *v)).collect();
             assert!(!shared.is_empty(), "{p1:?} {p2:?}");
-            // New vertices lie on the near plane up to rounding: t, b − a, t·(b − a) and the sum
-            // are four roundings of terms bounded by |a| + |b|, and the check z + w two more,
-            // so |z + w| ≤ γ(6)·(|a.z| + |a.w| + |b.z| + |b.w|).
-            let bound = infographe_math::float::gamma(6)
-                * (a.p.z.abs() + a.p.w.abs() + b.p.z.abs() + b.p.w.abs());
+            // New vertices are put exactly on the near plane (z = −w).
             for v in &o1[..n1] {
-                assert!(v.p.z + v.p.w >= -bound, "{v:?}");
+                assert!(v.p.z + v.p.w >= 0.0, "{v:?}");
             }
         }
     }

@@ -782,3 +782,79 @@ fn shade_block<FS: FragmentShader>(
     }
     count
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sample::splitmix64;
+    use crate::state::Viewport;
+
+    #[test]
+    fn interpolation_reproduces_vertex_values() {
+        // At a vertex the exact edge functions are 0 or the area, so λ is exactly 0 or 1 and
+        // the plane relative to vertex 0 returns s₀ + 1·(sᵢ − s₀) (or s₀ for vertex 0): one
+        // subtraction and one addition of same-sign values of similar size, ≤ 1 ulp each, so
+        // within 2 ulp of sᵢ, for perspective-correct and noperspective varyings alike.
+        let state = PipelineState::default();
+        let kinds = [
+            Interpolation::Perspective,
+            Interpolation::Perspective,
+            Interpolation::NoPerspective,
+            Interpolation::NoPerspective,
+        ];
+        let vp = Viewport::full(64, 64);
+        let ctx = Ctx {
+            kinds: &kinds,
+            n: 4,
+            planes: ClipPlanes {
+                depth: ClipDepth::NegOneToOne,
+                gx: 1.0,
+                gy: 1.0,
+            },
+            depth_mode: ClipDepth::NegOneToOne,
+            state: &state,
+            vx: vp.x,
+            vy: vp.y,
+            vw: vp.width,
+            vh: vp.height,
+            dmin: 0.0,
+            dmax: 1.0,
+        };
+        let mut seed = 99u64;
+        let mut rnd = || {
+            seed = splitmix64(seed);
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut worst = 0u32;
+        for _ in 0..500 {
+            let mut tri = [ClipVertex {
+                p: Vec4::ZERO,
+                v: [0.0; MAX_VARYINGS],
+            }; 3];
+            for c in &mut tri {
+                // A pixel centre, at a random w.
+                let (x, y) = ((rnd() * 64.0).floor() + 0.5, (rnd() * 64.0).floor() + 0.5);
+                let w = 0.25 + 3.0 * rnd();
+                c.p = Vec4::new((x / 32.0 - 1.0) * w, (1.0 - y / 32.0) * w, 0.0, w);
+                for k in 0..4 {
+                    c.v[k] = (1 + k) as f32 + rnd();
+                }
+            }
+            let (mut prims, mut arena, mut st) = (Vec::new(), Vec::new(), DrawStats::default());
+            emit(&ctx, tri, 0, &mut prims, &mut arena, &mut st);
+            let Some(p) = prims.first() else { continue };
+            let inv_area = 1.0 / p.setup.area as f64;
+            for k in 0..3 {
+                let [sx, sy] = p.setup.v[k];
+                let l = barycentrics(&p.setup, inv_area, i64::from(sx), i64::from(sy));
+                let mut out = [0.0f32; 4];
+                interpolate(&kinds, p, &arena, l, &mut out);
+                let want = tri[p.order[k] as usize].v;
+                for c in 0..4 {
+                    worst = worst.max(infographe_math::float::ulps_between(out[c], want[c]));
+                }
+            }
+        }
+        assert!(worst <= 2, "worst {worst} ulp");
+    }
+}

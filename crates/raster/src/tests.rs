@@ -1,1 +1,1033 @@
-//! Pipeline tests.
+//! End-to-end tests of the pipeline (NUMERICS.md "Rasterization", "Interpolation and depth"):
+//! exactly-once coverage through projection and clipping, determinism across thread counts,
+//! perspective-correct interpolation against f64 ray casting, depth resolution and z-fighting,
+//! anti-aliasing convergence, and bad input.
+
+use glam::{DVec3, DVec4, Vec3, Vec4};
+use infographe_math::camera::{
+    DepthMapping, DepthStorage, depth_resolution, perspective_gl, perspective_gl_f64,
+    perspective_reversed_z, view_distance, window_depth,
+};
+
+use crate::sample::splitmix64;
+use crate::*;
+
+/// A test vertex: clip position and four attributes.
+#[derive(Debug, Clone, Copy)]
+struct V {
+    p: Vec4,
+    a: [f32; 4],
+}
+
+fn v(p: Vec4, a: [f32; 4]) -> V {
+    V { p, a }
+}
+
+/// Deterministic uniform numbers in [0, 1).
+struct Rng(u64);
+impl Rng {
+    fn f(&mut self) -> f32 {
+        self.0 = splitmix64(self.0);
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
+/// A vertex shader passing the position through and declaring `kinds` from `a`.
+fn pass_vs(kinds: &[Interpolation]) -> VertexFn<V, impl Fn(&V, &mut [f32]) -> Vec4 + Sync> {
+    VertexFn::new(kinds, |x: &V, out: &mut [f32]| {
+        out.copy_from_slice(&x.a[..out.len()]);
+        x.p
+    })
+}
+
+/// Renders with additive blending of (1, 0, 0, 0) per fragment: red = coverage count.
+fn coverage_count(t: &mut RenderTarget, st: &PipelineState, verts: &[V], idx: &[u32]) -> Vec<f32> {
+    let st = PipelineState {
+        blend: Some(BlendState::additive()),
+        depth: None,
+        ..*st
+    };
+    let fs = FragmentFn::new(|_| Some(Vec4::new(1.0, 0.0, 0.0, 0.0)));
+    t.clear_color(Vec4::ZERO);
+    draw(t, &st, &pass_vs(&[]), &fs, verts, idx).unwrap();
+    t.resolve().iter().map(|c| c.x).collect()
+}
+
+#[test]
+fn fill_rule_projected_rotated_quads_exactly_once() {
+    // VK-GL-CTS style: a grid of quads split in two, rotated, each vertex given a random
+    // w ∈ [0.1, 4] (clip = ndc·w, so the projected position is unchanged).
+    let (w, h) = (96u32, 80u32);
+    let mut t = RenderTarget::new(w, h, DepthFormat::F32).unwrap();
+    let mut r = Rng(3);
+    for rot in [0.0f32, 0.1, 0.7, 1.3] {
+        let n = 7;
+        let (s, c) = rot.sin_cos();
+        let mut verts = Vec::new();
+        for j in 0..=n {
+            for i in 0..=n {
+                let x = -0.8 + 1.6 * i as f32 / n as f32;
+                let y = -0.8 + 1.6 * j as f32 / n as f32;
+                let (x, y) = (c * x - s * y, s * x + c * y);
+                let wv = 0.1 + 3.9 * r.f();
+                verts.push(v(Vec4::new(x * wv, y * wv, 0.0, wv), [0.0; 4]));
+            }
+        }
+        let mut idx = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                let a = j * (n + 1) + i;
+                idx.extend_from_slice(&[a, a + 1, a + n + 2, a, a + n + 2, a + n + 1]);
+            }
+        }
+        for fill in [FillConvention::TopLeftYDown, FillConvention::GlBottomUp] {
+            let st = PipelineState {
+                fill,
+                ..PipelineState::default()
+            };
+            let cnt = coverage_count(&mut t, &st, &verts, &idx);
+            let mut covered = 0;
+            for (k, c) in cnt.iter().enumerate() {
+                assert!(
+                    *c == 0.0 || *c == 1.0,
+                    "rot {rot}: pixel {k} covered {c} times"
+                );
+                covered += usize::from(*c == 1.0);
+            }
+            // The rotated square covers (1.6·48)·(1.6·40) ≈ 4915 pixels; its boundary pixels
+            // (≈ 4·70) may go either way.
+            assert!((covered as f64 - 4915.0).abs() < 300.0, "{covered}");
+        }
+    }
+}
+
+#[test]
+fn fill_rule_clipped_full_screen_quad_exactly_once() {
+    // A quad on the plane z_eye = −1 + 0.9·x_eye (tilted in x): it covers the whole screen of
+    // a 90° camera and crosses the near plane (z_eye > 0 at x_eye > 1.1), so both triangles
+    // are clipped against near, and against the guard band or the frustum sides.
+    let proj = perspective_gl(90.0, 1.0, 0.1, 100.0).unwrap();
+    let corner = |x: f32, y: f32| v(proj * Vec4::new(x, y, -1.0 + 0.9 * x, 1.0), [0.0; 4]);
+    let verts = [
+        corner(-100.0, -100.0),
+        corner(100.0, -100.0),
+        corner(100.0, 100.0),
+        corner(-100.0, 100.0),
+    ];
+    let idx = [0, 1, 2, 0, 2, 3];
+    let mut t = RenderTarget::new(70, 50, DepthFormat::F32).unwrap();
+    for guard_band in [true, false] {
+        for fill in [FillConvention::TopLeftYDown, FillConvention::GlBottomUp] {
+            let st = PipelineState {
+                fill,
+                guard_band,
+                ..PipelineState::default()
+            };
+            let cnt = coverage_count(&mut t, &st, &verts, &idx);
+            assert!(cnt.iter().all(|c| *c == 1.0), "guard {guard_band} {fill:?}");
+        }
+    }
+    let st = PipelineState {
+        depth: None,
+        ..PipelineState::default()
+    };
+    let fs = FragmentFn::new(|_| Some(Vec4::ONE));
+    let stats = draw(&mut t, &st, &pass_vs(&[]), &fs, &verts, &idx).unwrap();
+    assert_eq!(stats.clipped, 2);
+    assert!(stats.rasterized > 2);
+}
+
+#[test]
+fn fill_rule_mesh_across_near_plane_exactly_once() {
+    // A random-ish mesh of a tilted floor running behind the eye: shared edges cross the near
+    // plane, and the clipper must produce identical vertices for both neighbours.
+    let proj = perspective_gl(70.0, 1.0, 0.5, 50.0).unwrap();
+    let mut r = Rng(9);
+    let n = 10u32;
+    let mut verts = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            let interior = i > 0 && i < n && j > 0 && j < n;
+            let jit = |r: &mut Rng| if interior { 0.6 * (r.f() - 0.5) } else { 0.0 };
+            let x = -10.0 + 2.0 * i as f32 + jit(&mut r);
+            let z = 5.0 - 2.0 * j as f32 + jit(&mut r);
+            verts.push(v(proj * Vec4::new(x, -1.0 - 0.05 * x, z, 1.0), [0.0; 4]));
+        }
+    }
+    let mut idx = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            let a = j * (n + 1) + i;
+            idx.extend_from_slice(&[a, a + 1, a + n + 2, a, a + n + 2, a + n + 1]);
+        }
+    }
+    let mut t = RenderTarget::new(64, 64, DepthFormat::F32).unwrap();
+    let cnt = coverage_count(&mut t, &PipelineState::default(), &verts, &idx);
+    assert!(cnt.iter().all(|c| *c == 0.0 || *c == 1.0));
+    // The floor fills the lower part of the picture: the bottom row is fully covered.
+    assert!(cnt[63 * 64..].iter().all(|c| *c == 1.0));
+}
+
+/// A busy scene: overlapping random triangles with depth, colour varyings and "over".
+fn busy_scene() -> (Vec<V>, Vec<u32>) {
+    let mut r = Rng(21);
+    let mut verts = Vec::new();
+    for _ in 0..3000 {
+        let c = Vec3::new(2.4 * r.f() - 1.2, 2.4 * r.f() - 1.2, 2.0 * r.f() - 1.0);
+        for _ in 0..3 {
+            let w = 0.5 + r.f();
+            let p = c + 0.3 * Vec3::new(r.f() - 0.5, r.f() - 0.5, r.f() - 0.5);
+            verts.push(v(
+                (p * w).extend(w),
+                [r.f(), r.f(), r.f(), 0.3 + 0.7 * r.f()],
+            ));
+        }
+    }
+    let idx = (0..verts.len() as u32).collect();
+    (verts, idx)
+}
+
+fn render_busy(threads: usize, pattern: SamplePattern) -> (Vec<u32>, DrawStats) {
+    let (verts, idx) = busy_scene();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut t = RenderTarget::with_samples(150, 130, DepthFormat::Unorm24, pattern).unwrap();
+        let st = PipelineState {
+            blend: Some(BlendState::over()),
+            depth: Some(DepthState {
+                func: CompareFunc::LessEqual,
+                write: true,
+            }),
+            ..PipelineState::default()
+        };
+        let vs = pass_vs(&[Interpolation::Perspective; 4]);
+        let fs = FragmentFn::new(|f| Some(Vec4::from_slice(f.varyings)));
+        let stats = draw(&mut t, &st, &vs, &fs, &verts, &idx).unwrap();
+        let mut bits: Vec<u32> = t
+            .resolve()
+            .iter()
+            .flat_map(|c| c.to_array().map(f32::to_bits))
+            .collect();
+        bits.extend(t.depth_image().iter().map(|d| d.to_bits()));
+        (bits, stats)
+    })
+}
+
+#[test]
+fn determinism_one_and_two_threads_bit_identical() {
+    for pattern in [SamplePattern::Single, SamplePattern::Standard(4)] {
+        let (a, sa) = render_busy(1, pattern);
+        let (b, sb) = render_busy(2, pattern);
+        assert_eq!(sa, sb);
+        assert!(
+            a == b,
+            "framebuffers differ between 1 and 2 threads ({pattern:?})"
+        );
+        assert!(sa.fragments > 10_000);
+    }
+}
+
+#[test]
+fn perspective_correct_matches_f64_ray_casting() {
+    // A textured plane tilted 60° away from the camera. The reference casts an f64 ray
+    // through each pixel centre against the triangles the rasterizer actually draws: the
+    // vertices' window positions snapped to 1/256 pixel and lifted back to eye space at their
+    // own depths (snapping moves the vertex in the image plane only).
+    let (w, h) = (160u32, 120u32);
+    let proj = perspective_gl_f64(60.0, w as f64 / h as f64, 0.5, 100.0).unwrap();
+    let eye = [
+        (DVec3::new(-2.0, -1.0, -3.0), [0.0, 0.0]),
+        (DVec3::new(2.0, -1.0, -3.0), [1.0, 0.0]),
+        (DVec3::new(2.0, 1.0, -8.0), [1.0, 1.0]),
+        (DVec3::new(-2.0, 1.0, -8.0), [0.0, 1.0]),
+    ];
+    let to_window = |p: DVec3| {
+        let c = proj * p.extend(1.0);
+        let n = c.truncate() / c.w;
+        (
+            DVec3::new(
+                (n.x + 1.0) * 0.5 * w as f64,
+                (1.0 - n.y) * 0.5 * h as f64,
+                n.z,
+            ),
+            c.w,
+        )
+    };
+    let inv = proj.inverse();
+    let snapped: Vec<(DVec3, [f64; 2])> = eye
+        .iter()
+        .map(|(p, uv)| {
+            let (win, cw) = to_window(*p);
+            let sx = (win.x * 256.0).round() / 256.0;
+            let sy = (win.y * 256.0).round() / 256.0;
+            let ndc = DVec4::new(
+                2.0 * sx / w as f64 - 1.0,
+                1.0 - 2.0 * sy / h as f64,
+                win.z,
+                1.0,
+            );
+            let e = inv * (ndc * cw);
+            (e.truncate() / e.w, *uv)
+        })
+        .collect();
+    let proj32 = proj.as_mat4();
+    let verts: Vec<V> = snapped
+        .iter()
+        .map(|(p, uv)| {
+            v(
+                proj32 * p.as_vec3().extend(1.0),
+                [uv[0] as f32, uv[1] as f32, 0.0, 0.0],
+            )
+        })
+        .collect();
+    let idx = [0, 1, 2, 0, 2, 3];
+    let mut t = RenderTarget::new(w, h, DepthFormat::F32).unwrap();
+    let vs = pass_vs(&[Interpolation::Perspective, Interpolation::Perspective]);
+    let fs = FragmentFn::new(|f| Some(Vec4::new(f.varyings[0], f.varyings[1], 0.0, 1.0)));
+    t.clear_color(Vec4::splat(-1.0));
+    draw(&mut t, &PipelineState::default(), &vs, &fs, &verts, &idx).unwrap();
+    let mut max_err = 0.0f64;
+    let mut count = 0;
+    for y in 0..h {
+        for x in 0..w {
+            let c = t.pixel(x, y).unwrap();
+            if c.w != 1.0 {
+                continue;
+            }
+            // Ray from the eye through the pixel centre.
+            let ndc = DVec4::new(
+                2.0 * (x as f64 + 0.5) / w as f64 - 1.0,
+                1.0 - 2.0 * (y as f64 + 0.5) / h as f64,
+                0.0,
+                1.0,
+            );
+            let q = inv * ndc;
+            let dir = (q.truncate() / q.w).normalize();
+            // Intersect with the plane of the snapped quad's first triangle, then take uv from
+            // the barycentrics in whichever triangle contains the hit.
+            let best = [[0usize, 1, 2], [0, 2, 3]].iter().find_map(|tri| {
+                let [a, b, cc] = tri.map(|i| snapped[i]);
+                let nrm = (b.0 - a.0).cross(cc.0 - a.0);
+                let tt = nrm.dot(a.0) / nrm.dot(dir);
+                let hit = dir * tt;
+                let bary = infographe_math::geometry::barycentric_3d(hit, a.0, b.0, cc.0).ok()?;
+                (bary.min_element() >= -1e-9)
+                    .then(|| [0, 1].map(|k| bary.x * a.1[k] + bary.y * b.1[k] + bary.z * cc.1[k]))
+            });
+            let Some(uv) = best else { continue };
+            max_err = max_err
+                .max((uv[0] - c.x as f64).abs())
+                .max((uv[1] - c.y as f64).abs());
+            count += 1;
+        }
+    }
+    assert!(count > 4000, "{count}");
+    // Target 1e-5 relative to the uv range [0, 1] (the bound); measured 1.4e-7 over
+    // 4588 pixels (f32 barycentrics and one division: a few ulp of 1).
+    assert!(max_err < 1e-5, "max uv error {max_err:e}");
+}
+
+#[test]
+fn interpolation_barycentric_bilinear_plane_agree() {
+    // The course's claim: barycentric, bilinear (scanline) and plane interpolation are the
+    // same function. f64, random triangles and points; agreement to 1e-12 (each method is a
+    // handful of operations on O(1) values, cancellation bounded by the triangle's condition;
+    // measured 3.3e-16).
+    let mut r = Rng(2);
+    for _ in 0..500 {
+        let p: Vec<[f64; 2]> = (0..3)
+            .map(|_| [r.f() as f64 * 10.0, r.f() as f64 * 10.0])
+            .collect();
+        let f = [r.f() as f64, r.f() as f64, r.f() as f64];
+        let area = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
+            0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]))
+        };
+        let a = area(p[0], p[1], p[2]);
+        if a.abs() < 5.0 {
+            continue;
+        }
+        let (u, w) = (r.f() as f64, r.f() as f64);
+        let (u, w) = if u + w > 1.0 {
+            (1.0 - u, 1.0 - w)
+        } else {
+            (u, w)
+        };
+        let q = [
+            p[0][0] + u * (p[1][0] - p[0][0]) + w * (p[2][0] - p[0][0]),
+            p[0][1] + u * (p[1][1] - p[0][1]) + w * (p[2][1] - p[0][1]),
+        ];
+        // Barycentric: a₁ = A(P₂P₃P)/A, ...
+        let bary =
+            (area(p[1], p[2], q) * f[0] + area(p[2], p[0], q) * f[1] + area(p[0], p[1], q) * f[2])
+                / a;
+        // Plane: f = αx + βy + γ through the three points (Cramer).
+        let det =
+            (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]);
+        let alpha =
+            ((f[1] - f[0]) * (p[2][1] - p[0][1]) - (f[2] - f[0]) * (p[1][1] - p[0][1])) / det;
+        let beta =
+            ((p[1][0] - p[0][0]) * (f[2] - f[0]) - (p[2][0] - p[0][0]) * (f[1] - f[0])) / det;
+        let plane = f[0] + alpha * (q[0] - p[0][0]) + beta * (q[1] - p[0][1]);
+        // Bilinear (the course's scanline form): along the horizontal line through q, lerp on
+        // the two edges it crosses, then between them.
+        let mut cross = Vec::new();
+        for (i, j) in [(0, 1), (1, 2), (2, 0)] {
+            let (a, b) = (p[i], p[j]);
+            if (a[1] - q[1]) * (b[1] - q[1]) <= 0.0 && a[1] != b[1] {
+                let t = (q[1] - a[1]) / (b[1] - a[1]);
+                cross.push((a[0] + t * (b[0] - a[0]), f[i] + t * (f[j] - f[i])));
+            }
+        }
+        cross.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let (l, rr) = (cross[0], cross[cross.len() - 1]);
+        let bil = if rr.0 > l.0 {
+            l.1 + (q[0] - l.0) / (rr.0 - l.0) * (rr.1 - l.1)
+        } else {
+            l.1
+        };
+        assert!(
+            (bary - plane).abs() < 1e-12 && (bary - bil).abs() < 1e-12,
+            "{bary} {plane} {bil}"
+        );
+    }
+}
+
+#[test]
+fn interpolation_noperspective_and_flat() {
+    let (w, h) = (32u32, 32u32);
+    let mut t = RenderTarget::new(w, h, DepthFormat::F32).unwrap();
+    // Full-screen triangle pair with varied w; varying 0 = window x / W (noperspective), 1 =
+    // flat index of the provoking vertex.
+    let ws = [0.5f32, 2.0, 1.0, 3.0];
+    let corners = [(-1.0f32, -1.0f32), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+    let verts: Vec<V> = (0..4)
+        .map(|k| {
+            let (x, y) = corners[k];
+            v(
+                Vec4::new(x * ws[k], y * ws[k], 0.0, ws[k]),
+                [(x + 1.0) / 2.0, k as f32, 0.0, 0.0],
+            )
+        })
+        .collect();
+    let vs = pass_vs(&[Interpolation::NoPerspective, Interpolation::Flat]);
+    let fs = FragmentFn::new(|f| Some(Vec4::new(f.varyings[0], f.varyings[1], f.position.x, 1.0)));
+    for (pv, want) in [
+        (ProvokingVertex::Last, [2.0, 3.0]),
+        (ProvokingVertex::First, [0.0, 0.0]),
+    ] {
+        let st = PipelineState {
+            provoking: pv,
+            depth: None,
+            ..PipelineState::default()
+        };
+        draw(&mut t, &st, &vs, &fs, &verts, &[0, 1, 2, 0, 2, 3]).unwrap();
+        for y in 0..h {
+            for x in 0..w {
+                let c = t.pixel(x, y).unwrap();
+                // Screen-linear x/W at the centre: one plane evaluation, a few ulp of 1.
+                assert!((c.x - c.z / w as f32).abs() < 1e-6, "{c:?}");
+                // Lower-right triangle (0,1,2) vs upper-left (0,2,3): x > y in NDC ⇔ the
+                // pixel's column exceeds its row mirrored.
+                let lower_right = (x as f32 + 0.5) > (h - 1 - y) as f32 + 0.5;
+                let f = if lower_right { want[0] } else { want[1] };
+                if (x as f32 + 0.5) != (h - 1 - y) as f32 + 0.5 {
+                    assert_eq!(c.y, f, "({x},{y})");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn derivatives_from_quads_match_gradient() {
+    // u = window x / W (noperspective) and v = 3·window y / H: ddx = (1/W, 0), ddy = (0, 3/H)
+    // up to the rounding of a difference of two O(1) values (≤ 2 ulp of 1 = 2.4e-7).
+    let (w, h) = (40u32, 36u32);
+    let mut t = RenderTarget::new(w, h, DepthFormat::F32).unwrap();
+    let verts = [
+        v(Vec4::new(-1.0, 1.0, 0.0, 1.0), [0.0, 0.0, 0.0, 0.0]),
+        v(Vec4::new(3.0, 1.0, 0.0, 1.0), [2.0, 0.0, 0.0, 0.0]),
+        v(Vec4::new(-1.0, -3.0, 0.0, 1.0), [0.0, 6.0, 0.0, 0.0]),
+    ];
+    let vs = pass_vs(&[Interpolation::NoPerspective, Interpolation::NoPerspective]);
+    let fs =
+        FragmentFn::with_derivatives(|f| Some(Vec4::new(f.ddx[0], f.ddx[1], f.ddy[0], f.ddy[1])));
+    draw(
+        &mut t,
+        &PipelineState::default(),
+        &vs,
+        &fs,
+        &verts,
+        &[0, 1, 2],
+    )
+    .unwrap();
+    for c in t.resolve() {
+        let want = Vec4::new(1.0 / w as f32, 0.0, 0.0, 3.0 / h as f32);
+        assert!((c - want).abs().max_element() < 5e-7, "{c:?}");
+    }
+}
+
+/// Measured code-bucket width in view distance at `z` against the formula.
+#[test]
+fn depth_resolution_measured_matches_formula() {
+    let (n, f) = (0.1f64, 1000.0f64);
+    let cases = [
+        (
+            DepthMapping::Standard,
+            DepthFormat::Unorm24,
+            DepthStorage::Unorm { bits: 24 },
+            Some(f),
+        ),
+        (
+            DepthMapping::Standard,
+            DepthFormat::Unorm16,
+            DepthStorage::Unorm { bits: 16 },
+            Some(f),
+        ),
+        (
+            DepthMapping::Standard,
+            DepthFormat::F32,
+            DepthStorage::F32,
+            Some(f),
+        ),
+        (
+            DepthMapping::Reversed,
+            DepthFormat::F32,
+            DepthStorage::F32,
+            None,
+        ),
+    ];
+    for z in [1.0f64, 10.0, 100.0] {
+        for (mapping, fmt, storage, far) in cases {
+            let d = window_depth(mapping, z, n, far) as f32;
+            let code = fmt.encode(d);
+            // The view distances of two consecutive codes.
+            let z0 = view_distance(mapping, f64::from(fmt.decode(code)), n, far);
+            let z1 = view_distance(mapping, f64::from(fmt.decode(code + 1)), n, far);
+            let measured = (z1 - z0).abs();
+            let formula = depth_resolution(mapping, storage, z, n, far);
+            // First-order formula vs a finite step: the relative difference is O(Δz/z), below
+            // 1% whenever Δz < 1% of z (measured ≤ 0.11%); unorm16 at z = 100 (Δz ≈ 1.5, 1.5%
+            // of z, measured difference 1.5%) is outside the first-order regime and skipped.
+            if formula / z < 0.01 {
+                assert!(
+                    (measured / formula - 1.0).abs() < 0.01,
+                    "{mapping:?} {fmt:?} z={z}: {measured} vs {formula}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn depth_two_planes_nearer_wins_each_format() {
+    // Two parallel planes tilted 45° about x, at view depth ≈ z and z + s with s = 5·Δz(z):
+    // the nearer one must win on ≥ 99.9% of pixels whatever the drawing order.
+    let (w, h) = (64u32, 64u32);
+    let (n, f) = (0.1f32, 1000.0f32);
+    let z = 50.0f64;
+    struct Case {
+        fmt: DepthFormat,
+        storage: DepthStorage,
+        reversed: bool,
+    }
+    let cases = [
+        Case {
+            fmt: DepthFormat::F32,
+            storage: DepthStorage::F32,
+            reversed: false,
+        },
+        Case {
+            fmt: DepthFormat::Unorm24,
+            storage: DepthStorage::Unorm { bits: 24 },
+            reversed: false,
+        },
+        Case {
+            fmt: DepthFormat::Unorm16,
+            storage: DepthStorage::Unorm { bits: 16 },
+            reversed: false,
+        },
+        Case {
+            fmt: DepthFormat::F32,
+            storage: DepthStorage::F32,
+            reversed: true,
+        },
+    ];
+    for c in cases {
+        let (mapping, far, proj, st) = if c.reversed {
+            (
+                DepthMapping::Reversed,
+                None,
+                perspective_reversed_z(40.0, 1.0, n, None).unwrap(),
+                PipelineState {
+                    clip_depth: ClipDepth::ZeroToOne,
+                    depth: Some(DepthState::reversed()),
+                    ..PipelineState::default()
+                },
+            )
+        } else {
+            (
+                DepthMapping::Standard,
+                Some(f64::from(f)),
+                perspective_gl(40.0, 1.0, n, f).unwrap(),
+                PipelineState::default(),
+            )
+        };
+        // Δz over the plane's depth range z·(1 ± 0.35): use the largest (at the far end).
+        let dz = depth_resolution(mapping, c.storage, z * 1.4, f64::from(n), far);
+        let s = (5.0 * dz) as f32;
+        let plane = |off: f32, col: f32| -> Vec<V> {
+            let zc = -(z as f32) - off;
+            [
+                (-30.0f32, -30.0f32),
+                (30.0, -30.0),
+                (30.0, 30.0),
+                (-30.0, 30.0),
+            ]
+            .iter()
+            .map(|(x, y)| {
+                v(
+                    proj * Vec4::new(*x, *y, zc + 0.5 * *y, 1.0),
+                    [col, 0.0, 0.0, 0.0],
+                )
+            })
+            .collect()
+        };
+        let near = plane(0.0, 1.0);
+        let farp = plane(s, 2.0);
+        let vs = pass_vs(&[Interpolation::Flat]);
+        let fs = FragmentFn::new(|fr| Some(Vec4::new(fr.varyings[0], 0.0, 0.0, 1.0)));
+        for order in [[&farp, &near], [&near, &farp]] {
+            let mut t = RenderTarget::new(w, h, c.fmt).unwrap();
+            t.clear_depth(if c.reversed { 0.0 } else { 1.0 });
+            for m in order {
+                draw(&mut t, &st, &vs, &fs, m, &[0, 1, 2, 0, 2, 3]).unwrap();
+            }
+            let img = t.resolve();
+            let wins = img.iter().filter(|p| p.x == 1.0).count();
+            let drawn = img.iter().filter(|p| p.x != 0.0).count();
+            assert!(drawn == (w * h) as usize);
+            assert!(
+                wins as f64 >= 0.999 * drawn as f64,
+                "{:?} rev {}: {wins}/{drawn}",
+                c.fmt,
+                c.reversed
+            );
+        }
+    }
+}
+
+#[test]
+fn depth_z_fighting_when_planes_closer_than_resolution() {
+    // The other side of the previous test: planes s = Δz/8 apart in unorm16 collide on codes,
+    // so the later-drawn plane wins a large share of the pixels with LEQUAL (z-fighting).
+    let (n, f) = (0.1f32, 1000.0f32);
+    let z = 50.0f64;
+    let proj = perspective_gl(40.0, 1.0, n, f).unwrap();
+    let dz = depth_resolution(
+        DepthMapping::Standard,
+        DepthStorage::Unorm { bits: 16 },
+        z,
+        0.1,
+        Some(1000.0),
+    );
+    let s = (dz / 8.0) as f32;
+    let plane = |off: f32, col: f32| -> Vec<V> {
+        let zc = -(z as f32) - off;
+        [
+            (-30.0f32, -30.0f32),
+            (30.0, -30.0),
+            (30.0, 30.0),
+            (-30.0, 30.0),
+        ]
+        .iter()
+        .map(|(x, y)| {
+            v(
+                proj * Vec4::new(*x, *y, zc + 0.5 * *y, 1.0),
+                [col, 0.0, 0.0, 0.0],
+            )
+        })
+        .collect()
+    };
+    let vs = pass_vs(&[Interpolation::Flat]);
+    let fs = FragmentFn::new(|fr| Some(Vec4::new(fr.varyings[0], 0.0, 0.0, 1.0)));
+    let st = PipelineState {
+        depth: Some(DepthState {
+            func: CompareFunc::LessEqual,
+            write: true,
+        }),
+        ..PipelineState::default()
+    };
+    let mut t = RenderTarget::new(64, 64, DepthFormat::Unorm16).unwrap();
+    draw(&mut t, &st, &vs, &fs, &plane(0.0, 1.0), &[0, 1, 2, 0, 2, 3]).unwrap();
+    draw(&mut t, &st, &vs, &fs, &plane(s, 2.0), &[0, 1, 2, 0, 2, 3]).unwrap();
+    let far_wins = t.resolve().iter().filter(|p| p.x == 2.0).count();
+    // With s = Δz/8 about 7 in 8 pixels see equal codes; measured 3520 of 4096.
+    assert!(far_wins > 2048, "{far_wins}");
+}
+
+#[test]
+fn aa_half_plane_coverage_converges_to_area() {
+    // A half-plane (a huge triangle) with a random edge through a 16×16 target: the resolved
+    // coverage of every pixel against the exact area fraction of the pixel square inside the
+    // half-plane (computed by polygon clipping in f64). The mean error falls with the number
+    // of samples. Bounds are the measured means (seed 8, 40 edges) plus ~30%: Single 0.192,
+    // D3D 2× 0.124, 4× 0.073, 8× 0.046, 16× 0.033, 4×4 grid 0.022, jittered 4×4 0.034.
+    let mut r = Rng(8);
+    let patterns: [(SamplePattern, f64); 7] = [
+        (SamplePattern::Single, 0.25),
+        (SamplePattern::Standard(2), 0.16),
+        (SamplePattern::Standard(4), 0.095),
+        (SamplePattern::Standard(8), 0.06),
+        (SamplePattern::Standard(16), 0.043),
+        (SamplePattern::Grid(4), 0.029),
+        (SamplePattern::Jittered { k: 4, seed: 1 }, 0.044),
+    ];
+    let edges: Vec<(f64, f64)> = (0..40)
+        .map(|_| {
+            (
+                r.f() as f64 * std::f64::consts::TAU,
+                4.0 * r.f() as f64 - 2.0,
+            )
+        })
+        .collect();
+    let mut prev = f64::INFINITY;
+    for (k, (pattern, bound)) in patterns.iter().enumerate() {
+        let mut t = RenderTarget::with_samples(16, 16, DepthFormat::F32, *pattern).unwrap();
+        let (mut err, mut cnt) = (0.0f64, 0usize);
+        for &(ang, d) in &edges {
+            // Half-plane {p : (p − c)·n ≤ d} in window pixels, c = (8, 8).
+            let nrm = (ang.cos(), ang.sin());
+            let p0 = (8.0 + d * nrm.0, 8.0 + d * nrm.1);
+            let tang = (-nrm.1, nrm.0);
+            let far = 1000.0;
+            let win = [
+                (p0.0 + far * tang.0, p0.1 + far * tang.1),
+                (p0.0 - far * tang.0, p0.1 - far * tang.1),
+                (p0.0 - far * nrm.0, p0.1 - far * nrm.1),
+            ];
+            let verts: Vec<V> = win
+                .iter()
+                .map(|(x, y)| {
+                    v(
+                        Vec4::new((*x as f32) / 8.0 - 1.0, 1.0 - (*y as f32) / 8.0, 0.0, 1.0),
+                        [0.0; 4],
+                    )
+                })
+                .collect();
+            t.clear_color(Vec4::ZERO);
+            let fs = FragmentFn::new(|_| Some(Vec4::ONE));
+            let st = PipelineState {
+                depth: None,
+                ..PipelineState::default()
+            };
+            draw(&mut t, &st, &pass_vs(&[]), &fs, &verts, &[0, 1, 2]).unwrap();
+            for y in 0..16 {
+                for x in 0..16 {
+                    let a = pixel_area_inside(x as f64, y as f64, p0, nrm);
+                    if a > 0.0 && a < 1.0 {
+                        err += (f64::from(t.pixel(x, y).unwrap().x) - a).abs();
+                        cnt += 1;
+                    }
+                }
+            }
+        }
+        let mean = err / cnt as f64;
+        assert!(mean < *bound, "{pattern:?}: mean edge-pixel error {mean}");
+        if k <= 4 {
+            assert!(mean < prev, "{pattern:?} not better than fewer samples");
+            prev = mean;
+        }
+    }
+}
+
+/// Area of the pixel square `[x, x+1] × [y, y+1]` inside `{p : (p − p0)·n ≤ 0}`.
+fn pixel_area_inside(x: f64, y: f64, p0: (f64, f64), n: (f64, f64)) -> f64 {
+    let sq = [(x, y), (x + 1.0, y), (x + 1.0, y + 1.0), (x, y + 1.0)];
+    let d = |p: (f64, f64)| (p.0 - p0.0) * n.0 + (p.1 - p0.1) * n.1;
+    let mut poly = Vec::new();
+    for i in 0..4 {
+        let (a, b) = (sq[i], sq[(i + 1) % 4]);
+        let (da, db) = (d(a), d(b));
+        if da <= 0.0 {
+            poly.push(a);
+        }
+        if (da <= 0.0) != (db <= 0.0) {
+            let t = da / (da - db);
+            poly.push((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)));
+        }
+    }
+    let mut area = 0.0;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        area += a.0 * b.1 - b.0 * a.1;
+    }
+    area.abs() / 2.0
+}
+
+#[test]
+fn early_z_skips_hidden_fragments_and_discard_keeps_depth() {
+    let mut t = RenderTarget::new(32, 32, DepthFormat::F32).unwrap();
+    let quad = |z: f32, c: f32| -> Vec<V> {
+        [(-1.0f32, -1.0f32), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+            .iter()
+            .map(|(x, y)| v(Vec4::new(*x, *y, z, 1.0), [c, 0.0, 0.0, 0.0]))
+            .collect()
+    };
+    let vs = pass_vs(&[Interpolation::Flat]);
+    let fs = FragmentFn::new(|f| Some(Vec4::new(f.varyings[0], 0.0, 0.0, 1.0)));
+    let idx = [0, 1, 2, 0, 2, 3];
+    let st = PipelineState::default();
+    let s1 = draw(&mut t, &st, &vs, &fs, &quad(0.0, 1.0), &idx).unwrap();
+    assert_eq!(s1.fragments, 1024);
+    // Behind: every fragment fails the early test, none is shaded.
+    let s2 = draw(&mut t, &st, &vs, &fs, &quad(0.5, 2.0), &idx).unwrap();
+    assert_eq!(s2.fragments, 0);
+    // In front but discarding the left half: the discarded half keeps the old depth and colour.
+    let fs_d = FragmentFn::new(|f| (f.x >= 16).then(|| Vec4::new(3.0, 0.0, 0.0, 1.0)));
+    draw(&mut t, &st, &vs, &fs_d, &quad(-0.5, 3.0), &idx).unwrap();
+    assert_eq!(t.pixel(3, 5).unwrap().x, 1.0);
+    assert_eq!(t.sample_depth(3, 5, 0), Some(0.5));
+    assert_eq!(t.pixel(20, 5).unwrap().x, 3.0);
+    assert_eq!(t.sample_depth(20, 5, 0), Some(0.25));
+}
+
+#[test]
+fn gl_bottom_up_mirrors_y_down_and_course_viewport_matches_gl() {
+    let (verts, idx) = busy_scene();
+    let vs = pass_vs(&[Interpolation::Perspective; 4]);
+    let fs = FragmentFn::new(|f| Some(Vec4::from_slice(f.varyings)));
+    let render = |st: PipelineState| {
+        let mut t = RenderTarget::new(64, 48, DepthFormat::F32).unwrap();
+        draw(&mut t, &st, &vs, &fs, &verts[..600], &idx[..600]).unwrap();
+        t.resolve()
+    };
+    let down = render(PipelineState::default());
+    let up = render(PipelineState {
+        fill: FillConvention::GlBottomUp,
+        ..PipelineState::default()
+    });
+    let course = render(PipelineState {
+        viewport_matrix: ViewportMatrix::Course,
+        ..PipelineState::default()
+    });
+    // Row r of the y-down image is row H−1−r of the bottom-up one, and the course's matrix
+    // selects the same pixels as OpenGL's. Coverage must agree exactly (the window
+    // coordinates here round alike); colours may differ by a few ulp because mirroring flips
+    // the winding, which reorders the vertices the interpolation is relative to.
+    for y in 0..48 {
+        for x in 0..64 {
+            let (d, u, c) = (down[y * 64 + x], up[(47 - y) * 64 + x], course[y * 64 + x]);
+            assert_eq!(d == Vec4::ZERO, u == Vec4::ZERO, "({x},{y})");
+            assert_eq!(d == Vec4::ZERO, c == Vec4::ZERO, "({x},{y})");
+            // Colours in [0, 1] interpolated by two different orderings: a few ulp of 1.
+            assert!((d - u).abs().max_element() < 1e-6 && (d - c).abs().max_element() < 1e-6);
+        }
+    }
+}
+
+#[test]
+fn opaque_over_equals_no_blending_and_trivial_accept_skips_clipping() {
+    let (verts, idx) = busy_scene();
+    let opaque: Vec<V> = verts
+        .iter()
+        .map(|x| V {
+            a: [x.a[0], x.a[1], x.a[2], 1.0],
+            ..*x
+        })
+        .collect();
+    let vs = pass_vs(&[Interpolation::Perspective; 4]);
+    let fs = FragmentFn::new(|f| Some(Vec4::from_slice(f.varyings)));
+    let mut a = RenderTarget::new(64, 64, DepthFormat::F32).unwrap();
+    let mut b = a.clone();
+    let st = PipelineState::default();
+    draw(&mut a, &st, &vs, &fs, &opaque, &idx).unwrap();
+    draw(
+        &mut b,
+        &PipelineState {
+            blend: Some(BlendState::over()),
+            ..st
+        },
+        &vs,
+        &fs,
+        &opaque,
+        &idx,
+    )
+    .unwrap();
+    assert!(a.resolve() == b.resolve());
+    // Small triangles well inside the frustum: nothing is clipped.
+    let inside: Vec<V> = (0..30)
+        .map(|k| {
+            v(
+                Vec4::new(
+                    0.01 * k as f32,
+                    0.02 * (k % 7) as f32,
+                    0.1,
+                    1.0 + (k % 3) as f32,
+                ),
+                [0.0; 4],
+            )
+        })
+        .collect();
+    let s = draw(&mut a, &st, &vs, &fs, &inside, &(0..30).collect::<Vec<_>>()).unwrap();
+    assert_eq!(s.clipped, 0);
+}
+
+#[test]
+fn culling_back_and_front_faces() {
+    let mut t = RenderTarget::new(16, 16, DepthFormat::F32).unwrap();
+    let ccw = [
+        v(Vec4::new(-1.0, -1.0, 0.0, 1.0), [0.0; 4]),
+        v(Vec4::new(1.0, -1.0, 0.0, 1.0), [0.0; 4]),
+        v(Vec4::new(0.0, 1.0, 0.0, 1.0), [0.0; 4]),
+    ];
+    let vs = pass_vs(&[]);
+    let fs = FragmentFn::new(|f| {
+        Some(if f.front_facing {
+            Vec4::ONE
+        } else {
+            Vec4::ZERO
+        })
+    });
+    for fill in [FillConvention::TopLeftYDown, FillConvention::GlBottomUp] {
+        for (cull, idx, drawn) in [
+            (CullMode::Back, [0u32, 1, 2], true),
+            (CullMode::Back, [0, 2, 1], false),
+            (CullMode::Front, [0, 1, 2], false),
+            (CullMode::Front, [0, 2, 1], true),
+        ] {
+            let st = PipelineState {
+                cull,
+                fill,
+                ..PipelineState::default()
+            };
+            let s = draw(&mut t, &st, &vs, &fs, &ccw, &idx).unwrap();
+            assert_eq!(s.culled, u64::from(!drawn), "{cull:?} {idx:?} {fill:?}");
+        }
+    }
+}
+
+#[test]
+fn bad_input_is_handled() {
+    let vs = pass_vs(&[]);
+    let fs = FragmentFn::new(|_| Some(Vec4::ONE));
+    let st = PipelineState::default();
+    let mut t = RenderTarget::new(32, 32, DepthFormat::F32).unwrap();
+    let tri = |a: Vec4, b: Vec4, c: Vec4| [v(a, [0.0; 4]), v(b, [0.0; 4]), v(c, [0.0; 4])];
+    let ok = Vec4::new(0.5, 0.5, 0.0, 1.0);
+    // NaN and infinite positions: dropped, counted as degenerate.
+    for bad in [
+        Vec4::new(f32::NAN, 0.0, 0.0, 1.0),
+        Vec4::new(0.0, f32::INFINITY, 0.0, 1.0),
+        Vec4::new(0.0, 0.0, 0.0, f32::NAN),
+    ] {
+        let s = draw(
+            &mut t,
+            &st,
+            &vs,
+            &fs,
+            &tri(bad, ok, Vec4::new(-0.5, 0.5, 0.0, 1.0)),
+            &[0, 1, 2],
+        )
+        .unwrap();
+        assert_eq!((s.degenerate, s.fragments), (1, 0));
+    }
+    // Zero area.
+    let s = draw(
+        &mut t,
+        &st,
+        &vs,
+        &fs,
+        &tri(ok, ok, Vec4::new(-0.5, 0.5, 0.0, 1.0)),
+        &[0, 1, 2],
+    )
+    .unwrap();
+    assert_eq!((s.degenerate, s.fragments), (1, 0));
+    // Huge triangle (clip coordinates 1e30): clipped, fills the screen once.
+    let huge = tri(
+        Vec4::new(-1e30, -1e30, 0.0, 1.0),
+        Vec4::new(1e30, -1e30, 0.0, 1.0),
+        Vec4::new(0.0, 1e30, 0.0, 1.0),
+    );
+    let s = draw(
+        &mut t,
+        &PipelineState { depth: None, ..st },
+        &vs,
+        &fs,
+        &huge,
+        &[0, 1, 2],
+    )
+    .unwrap();
+    assert_eq!(s.fragments, 1024);
+    // Empty mesh, index errors.
+    assert_eq!(draw(&mut t, &st, &vs, &fs, &[], &[]).unwrap().fragments, 0);
+    assert_eq!(
+        draw(&mut t, &st, &vs, &fs, &huge, &[0, 1]),
+        Err(RasterError::IndexCount(2))
+    );
+    assert_eq!(
+        draw(&mut t, &st, &vs, &fs, &huge, &[0, 1, 3]),
+        Err(RasterError::IndexOutOfRange { index: 3, len: 3 })
+    );
+    // Viewports: 0×0 draws nothing; absurd or non-finite ones are errors.
+    let vp = |w: f32, h: f32| PipelineState {
+        viewport: Some(Viewport {
+            width: w,
+            height: h,
+            ..Viewport::full(0, 0)
+        }),
+        ..st
+    };
+    assert_eq!(
+        draw(&mut t, &vp(0.0, 0.0), &vs, &fs, &huge, &[0, 1, 2])
+            .unwrap()
+            .fragments,
+        0
+    );
+    assert!(matches!(
+        draw(&mut t, &vp(1e6, 10.0), &vs, &fs, &huge, &[0, 1, 2]),
+        Err(RasterError::InvalidViewport(_))
+    ));
+    assert!(matches!(
+        draw(&mut t, &vp(f32::NAN, 10.0), &vs, &fs, &huge, &[0, 1, 2]),
+        Err(RasterError::InvalidViewport(_))
+    ));
+    assert!(matches!(
+        draw(&mut t, &vp(-4.0, 10.0), &vs, &fs, &huge, &[0, 1, 2]),
+        Err(RasterError::InvalidViewport(_))
+    ));
+    // Targets: 0×0 is valid and empty, beyond 2^15 is an error.
+    let mut empty = RenderTarget::new(0, 0, DepthFormat::F32).unwrap();
+    assert_eq!(
+        draw(&mut empty, &st, &vs, &fs, &huge, &[0, 1, 2])
+            .unwrap()
+            .fragments,
+        0
+    );
+    assert!(matches!(
+        RenderTarget::new(40_000, 4, DepthFormat::F32),
+        Err(RasterError::TargetTooLarge { .. })
+    ));
+    assert!(matches!(
+        RenderTarget::new(20_000, 20_000, DepthFormat::F32),
+        Err(RasterError::TargetTooLarge { .. })
+    ));
+    assert!(
+        RenderTarget::with_samples(4, 4, DepthFormat::F32, SamplePattern::Standard(3)).is_err()
+    );
+    // Behind the eye entirely (w < 0 everywhere): nothing drawn, no panic.
+    let behind = tri(
+        Vec4::new(0.0, 0.0, 0.5, -1.0),
+        Vec4::new(1.0, 0.0, 0.5, -1.0),
+        Vec4::new(0.0, 1.0, 0.5, -2.0),
+    );
+    assert_eq!(
+        draw(&mut t, &st, &vs, &fs, &behind, &[0, 1, 2])
+            .unwrap()
+            .fragments,
+        0
+    );
+}
