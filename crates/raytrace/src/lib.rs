@@ -17,6 +17,8 @@
 //! - [`camera`]: pinhole matching the rasterizer's `look_at`·`perspective_gl` pixel for
 //!   pixel, orthographic, thin lens.
 //! - [`render`]: deterministic parallel tile rendering with a progress callback.
+//! - [`integrators`]: ray casting with Phong, Whitted (shadows, mirrors, Fresnel refraction),
+//!   direct lighting from area lights by sampling points on the light.
 //!
 //! Conventions: right-handed world, column vectors, f32 fast path; framebuffer pixel centres at
 //! half-integers, row 0 at the top of the image; linear colour.
@@ -25,6 +27,7 @@ pub mod bvh;
 pub mod bvh4;
 pub mod camera;
 pub mod error;
+pub mod integrators;
 pub mod mesh;
 pub mod ray;
 pub mod render;
