@@ -10,7 +10,9 @@
 //! - [`phong`]: L'ÉQUATION D'ÉCLAIRAGE `Iₐkₐ + Σₚ Iₚ (k_d (n·lₚ) + k_s (rₚ·v)ⁿ)`, each term
 //!   separately (the Ambient / Diffuse / Specular picture), Blinn–Phong, and the energy
 //!   normalisation for physically based use.
-//! - [`material`]: one parameter set ([`Material`]) that both renderers read.
+//! - [`material`]: one parameter set ([`Material`]) that both renderers read, and
+//!   [`estimate_direct`], the next-event estimate `f·Lᵢ·|cos θᵢ|·V/pdf` both can call with their
+//!   own visibility (the rasterizer's classic equation is [`shade_phong`]).
 //! - [`shading`]: QUAND UTILISER UN MODÈLE D'ÉCLAIRAGE? as a value ([`ShadingFrequency`]).
 //! - [`optics`]: mirror reflection, Snell–Descartes refraction with total internal reflection,
 //!   exact dielectric Fresnel and Schlick's approximation.
