@@ -305,8 +305,9 @@ mod tests {
     use super::*;
     use crate::testing::{Chi2Test, Rng, chi2_detectable_rms, integrate_sphere};
 
-    /// Number of χ² tests in this file, for the Šidák correction of α = 0.01.
-    const TESTS: u32 = 7;
+    /// Number of χ² checks in this file (5 direction warps, 2 disks, the triangle), for the
+    /// Šidák correction of α = 0.01.
+    const TESTS: u32 = 8;
 
     /// Samples per χ² test. With the 101 × 50 spherical histogram (≤ 5050 cells, fewer where
     /// the density vanishes) this is 2000 expected hits per steradian-sized region, and the
