@@ -18,6 +18,7 @@ use std::time::Instant;
 use glam::Vec3;
 use infographe_raytrace::bvh::BuildQuality;
 use infographe_raytrace::camera::{Camera, Projection};
+use infographe_raytrace::kdtree::KdTree;
 use infographe_raytrace::mesh::{MeshGeometry, TriangleMesh};
 use infographe_raytrace::ray::Ray;
 
@@ -208,4 +209,38 @@ fn main() {
             );
         }
     }
+    // BVH vs the SAH kd-tree (the course's BSP tree for rays) on the bunny, same rays.
+    let bunny = parse_obj(include_str!("../data/bunny.obj"));
+    let tris: Vec<[Vec3; 3]> = (0..bunny.indices.len())
+        .map(|t| bunny.triangle(t))
+        .collect();
+    let t = Instant::now();
+    let kd = KdTree::build(&tris);
+    let kd_ms = t.elapsed().as_secs_f64() * 1e3;
+    let t = Instant::now();
+    let g = MeshGeometry::new(bunny).expect("mesh");
+    let bvh_ms = t.elapsed().as_secs_f64() * 1e3;
+    let (lo, hi) = g.bounds().expect("non-empty");
+    println!();
+    println!("| bunny, 1 thread | build ms | camera Mrays/s | random Mrays/s |");
+    println!("|---|---|---|---|");
+    let cam = camera_rays(lo, hi, n_side);
+    let rnd = random_rays(lo, hi, (n_side * n_side) as usize);
+    let rate = |f: &dyn Fn(&Ray) -> bool, rays: &[Ray]| {
+        let (t, _) = best_of(3, || rays.iter().filter(|r| f(r)).count());
+        rays.len() as f64 / t / 1e6
+    };
+    let bvh_hit = |r: &Ray| g.intersect_fast(r, f32::INFINITY).is_some();
+    let kd_hit = |r: &Ray| kd.intersect(r, f32::INFINITY).is_some();
+    println!(
+        "| BVH4 (obvhs PLOC) | {bvh_ms:.1} | {:.2} | {:.2} |",
+        rate(&bvh_hit, &cam),
+        rate(&bvh_hit, &rnd)
+    );
+    println!(
+        "| SAH kd-tree ({} nodes) | {kd_ms:.1} | {:.2} | {:.2} |",
+        kd.node_count(),
+        rate(&kd_hit, &cam),
+        rate(&kd_hit, &rnd)
+    );
 }

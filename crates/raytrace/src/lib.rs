@@ -28,6 +28,7 @@ pub mod bvh4;
 pub mod camera;
 pub mod error;
 pub mod integrators;
+pub mod kdtree;
 pub mod mesh;
 pub mod ray;
 pub mod render;
