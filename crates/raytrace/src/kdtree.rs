@@ -118,12 +118,10 @@ impl KdTree {
                 events.push(Event {
                     t: a[axis],
                     end: false,
-                    prim: p,
                 });
                 events.push(Event {
                     t: b[axis],
                     end: true,
-                    prim: p,
                 });
             }
             events.sort_by(|a, b| a.t.total_cmp(&b.t).then(a.end.cmp(&b.end)));
