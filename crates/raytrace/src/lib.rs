@@ -16,6 +16,7 @@
 //!   transpose) over a top-level BVH.
 //! - [`camera`]: pinhole matching the rasterizer's `look_at`·`perspective_gl` pixel for
 //!   pixel, orthographic, thin lens.
+//! - [`cornell`]: the project's Cornell box (Mitsuba 3's) as a test and benchmark scene.
 //! - [`render`]: deterministic parallel tile rendering with a progress callback.
 //! - [`integrators`]: ray casting with Phong, Whitted (shadows, mirrors, Fresnel refraction),
 //!   direct lighting from area lights by sampling points on the light.
@@ -26,6 +27,7 @@
 pub mod bvh;
 pub mod bvh4;
 pub mod camera;
+pub mod cornell;
 pub mod error;
 pub mod integrators;
 pub mod kdtree;
