@@ -199,6 +199,9 @@ pub fn draw<VS: VertexShader, FS: FragmentShader>(
     let ntiles = (tiles_x * tiles_y) as usize;
     let offsets: Vec<[i64; 2]> = target.sample_offsets().to_vec();
     let format = target.depth_format();
+    // The single-sample fast path applies to the default pattern only, so that
+    // `SamplePattern::Grid(1)` (the same centre sample) runs the general path for comparison.
+    let single = target.pattern() == crate::sample::SamplePattern::Single;
     for (bi, batch) in indices.chunks(3 * BATCH).enumerate() {
         let base_id = (bi * BATCH) as u32;
         // Setup, in parallel chunks, concatenated in order.
@@ -292,6 +295,7 @@ pub fn draw<VS: VertexShader, FS: FragmentShader>(
                             &arena,
                             &offsets,
                             format,
+                            single,
                         );
                     }
                 }
@@ -495,13 +499,25 @@ fn raster_prim<FS: FragmentShader>(
     arena: &[f32],
     offsets: &[[i64; 2]],
     format: crate::target::DepthFormat,
+    single: bool,
 ) -> u64 {
-    let ns = offsets.len();
     let mut count = 0u64;
+    if single && !fs.uses_derivatives() && !fs.writes_depth() {
+        for_each_block(
+            &p.setup,
+            rect,
+            offsets[0],
+            EdgeWidth::Auto,
+            &mut |bx, by, m| {
+                count += shade_block_single(ctx, fs, tile, p, arena, format, bx, by, m);
+            },
+        );
+        return count;
+    }
     let mut shade = |bx: i32, by: i32, masks: &[u16; 16]| {
         count += shade_block(ctx, fs, tile, p, arena, offsets, format, bx, by, masks);
     };
-    if ns == 1 && offsets[0] == [SUBPIXEL_HALF, SUBPIXEL_HALF] {
+    if single {
         for_each_block(
             &p.setup,
             rect,
@@ -517,6 +533,106 @@ fn raster_prim<FS: FragmentShader>(
         );
     } else {
         msaa_blocks(&p.setup, rect, offsets, &mut shade);
+    }
+    count
+}
+
+/// The single-sample fast path of [`shade_block`] (no derivatives, early depth): the exact
+/// edge functions are stepped in i64 across the block instead of recomputed, giving the same
+/// barycentrics bit for bit (a test compares it with the general path).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn shade_block_single<FS: FragmentShader>(
+    ctx: &Ctx<'_>,
+    fs: &FS,
+    tile: &mut Tile,
+    p: &Prim,
+    arena: &[f32],
+    format: crate::target::DepthFormat,
+    bx: i32,
+    by: i32,
+    m: u16,
+) -> u64 {
+    let n = ctx.n;
+    let s = &p.setup;
+    let inv_area = 1.0 / s.area as f64;
+    let e0 = s.edge_values(
+        i64::from(bx) * SUBPIXEL_ONE + SUBPIXEL_HALF,
+        i64::from(by) * SUBPIXEL_ONE + SUBPIXEL_HALF,
+    );
+    let stepx = s.edges.map(|e| i64::from(e.a) * SUBPIXEL_ONE);
+    let stepy = s.edges.map(|e| i64::from(e.b) * SUBPIXEL_ONE);
+    let (dz1, dz2) = (p.z[1] - p.z[0], p.z[2] - p.z[0]);
+    let depth = ctx.state.depth;
+    let zero = [0.0f32; MAX_VARYINGS];
+    let mut vary = [0.0f32; MAX_VARYINGS];
+    let mut count = 0u64;
+    let lx0 = (bx as u32 - tile.x0) as usize;
+    let ly0 = (by as u32 - tile.y0) as usize;
+    for j in 0..4 {
+        if (m >> (4 * j)) & 0xF == 0 {
+            continue;
+        }
+        let mut e = [0i64; 3];
+        for k in 0..3 {
+            e[k] = e0[k] + stepy[k] * j as i64;
+        }
+        let row = (ly0 + j) * TILE as usize + lx0;
+        for i in 0..4 {
+            if m & (1 << (4 * j + i)) != 0 {
+                let l = [
+                    (e[0] as f64 * inv_area) as f32,
+                    (e[1] as f64 * inv_area) as f32,
+                    (e[2] as f64 * inv_area) as f32,
+                ];
+                let z = p.z[0] + l[1] * dz1 + l[2] * dz2;
+                let code = format.encode(z);
+                let idx = row + i;
+                let pass = match depth {
+                    Some(ds) => ds.func.passes(code, tile.depth[idx]),
+                    None => true,
+                };
+                if pass {
+                    interpolate(ctx.kinds, p, arena, l, &mut vary[..n]);
+                    let x = bx + i as i32;
+                    let y = by + j as i32;
+                    let mut b = [0.0f32; 3];
+                    for k in 0..3 {
+                        b[p.order[k] as usize] = l[k];
+                    }
+                    let frag = FragmentInput {
+                        x: x as u32,
+                        y: y as u32,
+                        position: Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
+                        depth: z,
+                        varyings: &vary[..n],
+                        ddx: &zero[..n],
+                        ddy: &zero[..n],
+                        barycentric: Vec3::from_array(b),
+                        front_facing: p.front,
+                        primitive: p.id,
+                    };
+                    count += 1;
+                    if let Some(out) = fs.shade(&frag) {
+                        if let Some(ds) = depth {
+                            if ds.write {
+                                tile.depth[idx] = code;
+                            }
+                        }
+                        let dst = &mut tile.color[idx];
+                        *dst = match &ctx.state.blend {
+                            Some(bs) if !(out.color.w == 1.0 && bs.opaque_passes_source()) => {
+                                bs.blend(out.color, Vec4::from_array(*dst)).to_array()
+                            }
+                            _ => out.color.to_array(),
+                        };
+                    }
+                }
+            }
+            for k in 0..3 {
+                e[k] += stepx[k];
+            }
+        }
     }
     count
 }

@@ -217,6 +217,15 @@ fn render_busy(threads: usize, pattern: SamplePattern) -> (Vec<u32>, DrawStats) 
 }
 
 #[test]
+fn single_sample_fast_path_equals_general_path() {
+    // `Grid(1)` has the same single centre sample but runs the general per-sample path.
+    let (a, sa) = render_busy(2, SamplePattern::Single);
+    let (b, sb) = render_busy(2, SamplePattern::Grid(1));
+    assert_eq!(sa, sb);
+    assert!(a == b);
+}
+
+#[test]
 fn determinism_one_and_two_threads_bit_identical() {
     for pattern in [SamplePattern::Single, SamplePattern::Standard(4)] {
         let (a, sa) = render_busy(1, pattern);

@@ -1,0 +1,216 @@
+//! Criterion benches of infographe-raster on the issue's workloads, at 1920×1080, single
+//! thread and two threads (this machine's core count):
+//!
+//! - `small_tris`: 1M triangles of ~10 px each, depth test (unorm24, LESS), flat colour.
+//! - `fill_depth`: screen-sized triangles (each half the screen), depth test, every fragment
+//!   passing (drawn far to near), flat colour: fill rate.
+//! - `fill_over`: the same with the course's "over" blending (α = 0.5).
+//! - `textured_trilinear`: a full-screen quad sampling a 1024² mipmapped checkerboard with
+//!   trilinear filtering, derivatives from 2×2 quads.
+//!
+//! Throughput is reported per triangle (`small_tris`) or per pixel (the others). Mesa
+//! llvmpipe on this machine (issue 7), 2 threads (1 thread): 2.0 M tri/s (1.37), 0.92 Gpx/s
+//! (0.54), 0.62 Gpx/s (0.36), 125 Mpx/s (61).
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use glam::{Vec2, Vec4};
+use infographe_raster::*;
+use infographe_texture::{Sampler, Texture2D};
+
+const W: u32 = 1920;
+const H: u32 = 1080;
+
+/// SplitMix64 as a seeded uniform generator.
+struct Rng(u64);
+impl Rng {
+    fn f(&mut self) -> f32 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
+/// 1M right triangles with legs of 4.5 px (area ≈ 10 px), random position, depth, rotation.
+fn small_triangles() -> Vec<Vec4> {
+    let mut r = Rng(1);
+    let mut v = Vec::with_capacity(3_000_000);
+    for _ in 0..1_000_000 {
+        let (cx, cy, z) = (r.f() * W as f32, r.f() * H as f32, 2.0 * r.f() - 1.0);
+        let a = r.f() * std::f32::consts::TAU;
+        let (s, c) = a.sin_cos();
+        for (dx, dy) in [(0.0, 0.0), (4.5, 0.0), (0.0, 4.5)] {
+            let (x, y) = (cx + c * dx - s * dy, cy + s * dx + c * dy);
+            v.push(Vec4::new(
+                2.0 * x / W as f32 - 1.0,
+                1.0 - 2.0 * y / H as f32,
+                z,
+                1.0,
+            ));
+        }
+    }
+    v
+}
+
+/// `n` screen-sized triangles: quads covering the screen, from far (z = 0.9) to near.
+fn screen_triangles(n: usize) -> Vec<Vec4> {
+    let mut v = Vec::new();
+    for k in 0..n / 2 {
+        let z = 0.9 - 1.8 * k as f32 / (n / 2) as f32;
+        let q = [
+            (-1.0, -1.0),
+            (1.0, -1.0),
+            (1.0, 1.0),
+            (-1.0, -1.0),
+            (1.0, 1.0),
+            (-1.0, 1.0),
+        ];
+        v.extend(q.iter().map(|(x, y)| Vec4::new(*x, *y, z, 1.0)));
+    }
+    v
+}
+
+fn pools() -> Vec<(usize, rayon::ThreadPool)> {
+    [1usize, 2]
+        .iter()
+        .map(|&n| {
+            (
+                n,
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build()
+                    .unwrap(),
+            )
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
+    let fs = FragmentFn::new(|_| Some(Vec4::new(0.2, 0.5, 0.8, 1.0)));
+    let mut target = RenderTarget::new(W, H, DepthFormat::Unorm24).unwrap();
+
+    let small = small_triangles();
+    let small_idx: Vec<u32> = (0..small.len() as u32).collect();
+    let mut g = c.benchmark_group("small_tris");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(1_000_000));
+    for (n, pool) in pools() {
+        g.bench_function(format!("{n}_threads"), |b| {
+            b.iter(|| {
+                pool.install(|| {
+                    target.clear_depth(1.0);
+                    draw(
+                        &mut target,
+                        &PipelineState::default(),
+                        &vs,
+                        &fs,
+                        &small,
+                        &small_idx,
+                    )
+                    .unwrap()
+                })
+            })
+        });
+    }
+    g.finish();
+
+    // 100 screen-sized triangles per iteration (the per-pixel work of 1000, in a tenth of the
+    // time); every fragment passes the depth test.
+    let tris = screen_triangles(100);
+    let idx: Vec<u32> = (0..tris.len() as u32).collect();
+    let pixels = 100 * u64::from(W * H) / 2;
+    for (name, blend) in [
+        ("fill_depth", None),
+        ("fill_over", Some(BlendState::over())),
+    ] {
+        let fs_a = FragmentFn::new(|_| Some(Vec4::new(0.2, 0.5, 0.8, 0.5)));
+        let st = PipelineState {
+            blend,
+            depth: Some(DepthState {
+                func: CompareFunc::Less,
+                write: blend.is_none(),
+            }),
+            ..PipelineState::default()
+        };
+        let mut g = c.benchmark_group(name);
+        g.sample_size(10);
+        g.throughput(Throughput::Elements(pixels));
+        for (n, pool) in pools() {
+            g.bench_function(format!("{n}_threads"), |b| {
+                b.iter(|| {
+                    pool.install(|| {
+                        target.clear_depth(1.0);
+                        draw(&mut target, &st, &vs, &fs_a, &tris, &idx).unwrap()
+                    })
+                })
+            });
+        }
+        g.finish();
+    }
+
+    // Textured full-screen quad, trilinear, the texture minified ~1.9× horizontally.
+    let tex = infographe_texture::procedural::checkerboard_texture(
+        1024,
+        32,
+        Vec4::new(0.9, 0.9, 0.9, 1.0),
+        Vec4::new(0.1, 0.2, 0.3, 1.0),
+    )
+    .unwrap();
+    tex.build_mipmaps();
+    let sampler = Sampler::trilinear();
+    let quad: Vec<(Vec4, Vec2)> = [
+        (-1.0, -1.0, 0.0, 0.0),
+        (1.0, -1.0, 2.0, 0.0),
+        (1.0, 1.0, 2.0, 1.0),
+        (-1.0, 1.0, 0.0, 1.0),
+    ]
+    .iter()
+    .map(|(x, y, s, t)| (Vec4::new(*x, *y, 0.0, 1.0), Vec2::new(*s, *t)))
+    .collect();
+    let tvs = VertexFn::new(
+        &[Interpolation::Perspective; 2],
+        |v: &(Vec4, Vec2), out: &mut [f32]| {
+            out[0] = v.1.x;
+            out[1] = v.1.y;
+            v.0
+        },
+    );
+    let tfs = FragmentFn::with_derivatives(|f: &FragmentInput<'_>| {
+        let st = Vec2::new(f.varyings[0], f.varyings[1]);
+        Some(tex_sample(
+            &tex,
+            &sampler,
+            st,
+            Vec2::new(f.ddx[0], f.ddx[1]),
+            Vec2::new(f.ddy[0], f.ddy[1]),
+        ))
+    });
+    let mut g = c.benchmark_group("textured_trilinear");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(u64::from(W * H)));
+    for (n, pool) in pools() {
+        g.bench_function(format!("{n}_threads"), |b| {
+            b.iter(|| {
+                pool.install(|| {
+                    let st = PipelineState {
+                        depth: None,
+                        ..PipelineState::default()
+                    };
+                    draw(&mut target, &st, &tvs, &tfs, &quad, &[0, 1, 2, 0, 2, 3]).unwrap()
+                })
+            })
+        });
+    }
+    g.finish();
+}
+
+/// The texture lookup (GLSL `textureGrad`).
+#[inline]
+fn tex_sample(t: &Texture2D, s: &Sampler, st: Vec2, dx: Vec2, dy: Vec2) -> Vec4 {
+    t.sample(s, st, dx, dy)
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
