@@ -59,7 +59,7 @@ impl BuildQuality {
             BuildQuality::Slow => BvhBuildParams::slow_build(),
         };
         p.pre_split = false;
-        p.max_prims_per_leaf = p.max_prims_per_leaf.min(4);
+        p.max_prims_per_leaf = p.max_prims_per_leaf.min(2);
         p
     }
 }

@@ -12,6 +12,10 @@ use glam::{BVec4A, Vec3, Vec4};
 
 use crate::bvh::{Bvh, TIE_SLACK};
 
+/// Traversal stack entries: each level leaves at most 3 siblings pending, so depth < STACK/3
+/// fits (the 940k-triangle bunny has depth 13). Small, because it is zeroed for every ray.
+const STACK: usize = 48;
+
 /// Exit widening `2γ₃` (see [`crate::bvh`]).
 const EXIT_WIDEN: f32 = 2.0 * 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
 
@@ -177,7 +181,7 @@ impl Bvh4 {
             return;
         }
         // Each level pushes at most 3 siblings.
-        let mut stack = [(0u32, 0.0f32); 192];
+        let mut stack = [(0u32, 0.0f32); STACK];
         let mut sp = 0usize;
         let mut node = 0u32;
         loop {
@@ -231,7 +235,7 @@ impl Bvh4 {
         if self.nodes.is_empty() {
             return false;
         }
-        let mut stack = [0u32; 192];
+        let mut stack = [0u32; STACK];
         let mut sp = 0usize;
         let mut node = 0u32;
         loop {
@@ -258,9 +262,13 @@ impl Bvh4 {
         }
     }
 
-    /// Whether the tree is shallow enough for the fixed traversal stack (192 entries, 3 per
-    /// level); deeper trees use the binary traversal.
+    /// Depth of the wide tree (root = 1).
+    pub fn depth(&self) -> usize {
+        self.depth
+    }
+
+    /// Whether the tree is shallow enough for the fixed traversal stack.
     pub fn fits_stack(&self) -> bool {
-        self.depth * 3 < 192
+        self.depth * 3 < STACK
     }
 }

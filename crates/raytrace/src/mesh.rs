@@ -114,6 +114,20 @@ impl TriangleMesh {
     }
 }
 
+impl From<&infographe_texture::mesh::TriangleMesh> for TriangleMesh {
+    /// The project's shared mesh type (validated by its constructors) as a ray-tracing mesh:
+    /// positions, indices, and normals and UVs when present.
+    fn from(m: &infographe_texture::mesh::TriangleMesh) -> Self {
+        let opt = |v: &[Vec3]| (!v.is_empty()).then(|| v.to_vec());
+        Self {
+            positions: m.positions().to_vec(),
+            normals: opt(m.normals()),
+            uvs: (!m.uvs().is_empty()).then(|| m.uvs().to_vec()),
+            indices: m.indices().to_vec(),
+        }
+    }
+}
+
 /// A mesh ready for ray queries: its triangles gathered in BVH leaf order (no indirection in
 /// the hot loop) and its BVH.
 #[derive(Debug, Clone)]
@@ -185,6 +199,11 @@ impl MeshGeometry {
             slot_triangle,
             skipped_degenerate: skipped,
         })
+    }
+
+    /// Depths of the binary and 4-wide trees (statistics).
+    pub fn depths(&self) -> (usize, usize) {
+        (self.bvh.depth, self.bvh4.depth())
     }
 
     /// The number of triangles in the BVH.
@@ -513,5 +532,16 @@ mod tests {
                     .is_some()
             );
         }
+    }
+    #[test]
+    fn mesh_from_shared_texture_mesh_keeps_attributes() {
+        let mut grid =
+            infographe_texture::mesh::TriangleMesh::grid(3, 2, Vec2::new(2.0, 1.0)).unwrap();
+        grid.compute_normals();
+        let m = TriangleMesh::from(&grid);
+        assert_eq!(m.indices.len(), grid.triangle_count());
+        assert_eq!(m.normals.as_ref().map(Vec::len), Some(grid.vertex_count()));
+        let g = MeshGeometry::new(m).unwrap();
+        assert_eq!(g.skipped_degenerate, 0);
     }
 }

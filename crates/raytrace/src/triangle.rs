@@ -36,6 +36,7 @@ pub struct TriangleRay {
 impl TriangleRay {
     /// Precomputes the permutation and shear of `ray`. The direction must be non-zero and
     /// finite (see [`Ray::is_valid`]).
+    #[inline]
     pub fn new(ray: &Ray) -> Self {
         let d = ray.direction;
         let ad = d.abs();
