@@ -102,6 +102,18 @@ impl BlendState {
         }
     }
 
+    /// Whether this is the over operator's state (any constant).
+    #[inline]
+    fn is_over(&self) -> bool {
+        let o = BlendState::over();
+        self.color_equation == o.color_equation
+            && self.alpha_equation == o.alpha_equation
+            && self.src_color == o.src_color
+            && self.dst_color == o.dst_color
+            && self.src_alpha == o.src_alpha
+            && self.dst_alpha == o.dst_alpha
+    }
+
     /// Whether an opaque source (`S.α = 1`) makes the result exactly `S` (for finite `D`), so
     /// that blending can be skipped: both equations ADD, source factors in {ONE, SRC_ALPHA},
     /// destination factors in {ZERO, ONE_MINUS_SRC_ALPHA}.
@@ -120,6 +132,12 @@ impl BlendState {
     /// The blended value of source `s` over destination `d`.
     #[inline]
     pub fn blend(&self, s: Vec4, d: Vec4) -> Vec4 {
+        if self.is_over() {
+            // The same operations as the general path below, without the factor dispatch.
+            let rgb = s * Vec4::splat(s.w) + d * Vec4::splat(1.0 - s.w);
+            let a = s * Vec4::ONE + d * Vec4::ZERO;
+            return Vec4::new(rgb.x, rgb.y, rgb.z, a.w);
+        }
         let c = self.constant;
         let rgb_factor = |f: BlendFactor| -> Vec4 {
             match f {
@@ -243,6 +261,30 @@ mod tests {
             };
             // Dyadic values: exact products.
             assert_eq!(st.blend(s, d), s * want, "{f:?}");
+        }
+    }
+
+    #[test]
+    fn over_fast_path_equals_general_formula() {
+        // The general path with the over factors, written out, against `blend` (which takes
+        // the fast path): bit-identical for random inputs.
+        let mut z = 1u64;
+        let mut r = || {
+            z = crate::sample::splitmix64(z);
+            (z >> 40) as f32 / (1u64 << 24) as f32
+        };
+        for _ in 0..1000 {
+            let s = Vec4::new(r(), r(), r(), r());
+            let d = Vec4::new(r(), r(), r(), r());
+            let mut general = BlendState::over();
+            // SrcAlphaSaturate for alpha with ONE... the general dispatch: use ConstantAlpha
+            // with a constant alpha of 1 so `is_over` is false but the factors are equal.
+            general.src_alpha = BlendFactor::ConstantAlpha;
+            general.constant = Vec4::ONE;
+            assert_eq!(
+                BlendState::over().blend(s, d).to_array().map(f32::to_bits),
+                general.blend(s, d).to_array().map(f32::to_bits)
+            );
         }
     }
 

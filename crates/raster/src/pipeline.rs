@@ -502,14 +502,21 @@ fn raster_prim<FS: FragmentShader>(
     single: bool,
 ) -> u64 {
     let mut count = 0u64;
-    if single && !fs.uses_derivatives() && !fs.writes_depth() {
+    if single && !fs.writes_depth() {
         for_each_block(
             &p.setup,
             rect,
             offsets[0],
             EdgeWidth::Auto,
             &mut |bx, by, m| {
-                count += shade_block_single(ctx, fs, tile, p, arena, format, bx, by, m);
+                let full = if m == u16::MAX {
+                    shade_full_block(ctx, fs, tile, p, arena, format, bx, by)
+                } else {
+                    None
+                };
+                count += full.unwrap_or_else(|| {
+                    shade_block_single(ctx, fs, tile, p, arena, format, bx, by, m)
+                });
             },
         );
         return count;
@@ -537,9 +544,10 @@ fn raster_prim<FS: FragmentShader>(
     count
 }
 
-/// The single-sample fast path of [`shade_block`] (no derivatives, early depth): the exact
-/// edge functions are stepped in i64 across the block instead of recomputed, giving the same
-/// barycentrics bit for bit (a test compares it with the general path).
+/// The single-sample fast path of [`shade_block`] (early depth): the exact edge functions
+/// are stepped in i64 across the block instead of recomputed, giving the same barycentrics bit
+/// for bit (a test compares it with the general path). Pixels are visited in 2×2 quads; with
+/// derivatives the quad's four varyings are computed once and reused for shading.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn shade_block_single<FS: FragmentShader>(
@@ -564,77 +572,221 @@ fn shade_block_single<FS: FragmentShader>(
     let stepy = s.edges.map(|e| i64::from(e.b) * SUBPIXEL_ONE);
     let (dz1, dz2) = (p.z[1] - p.z[0], p.z[2] - p.z[0]);
     let depth = ctx.state.depth;
+    let derivs = fs.uses_derivatives();
+    let blend = ctx.state.blend;
     let zero = [0.0f32; MAX_VARYINGS];
-    let mut vary = [0.0f32; MAX_VARYINGS];
+    let mut quad = [[0.0f32; MAX_VARYINGS]; 4];
+    let mut ddx = [0.0f32; MAX_VARYINGS];
+    let mut ddy = [0.0f32; MAX_VARYINGS];
     let mut count = 0u64;
     let lx0 = (bx as u32 - tile.x0) as usize;
     let ly0 = (by as u32 - tile.y0) as usize;
-    for j in 0..4 {
-        if (m >> (4 * j)) & 0xF == 0 {
-            continue;
-        }
-        let mut e = [0i64; 3];
-        for k in 0..3 {
-            e[k] = e0[k] + stepy[k] * j as i64;
-        }
-        let row = (ly0 + j) * TILE as usize + lx0;
-        for i in 0..4 {
-            if m & (1 << (4 * j + i)) != 0 {
-                let l = [
-                    (e[0] as f64 * inv_area) as f32,
-                    (e[1] as f64 * inv_area) as f32,
-                    (e[2] as f64 * inv_area) as f32,
-                ];
-                let z = p.z[0] + l[1] * dz1 + l[2] * dz2;
-                let code = format.encode(z);
-                let idx = row + i;
-                let pass = match depth {
-                    Some(ds) => ds.func.passes(code, tile.depth[idx]),
-                    None => true,
-                };
-                if pass {
-                    interpolate(ctx.kinds, p, arena, l, &mut vary[..n]);
-                    let x = bx + i as i32;
-                    let y = by + j as i32;
-                    let mut b = [0.0f32; 3];
-                    for k in 0..3 {
-                        b[p.order[k] as usize] = l[k];
-                    }
-                    let frag = FragmentInput {
-                        x: x as u32,
-                        y: y as u32,
-                        position: Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
-                        depth: z,
-                        varyings: &vary[..n],
-                        ddx: &zero[..n],
-                        ddy: &zero[..n],
-                        barycentric: Vec3::from_array(b),
-                        front_facing: p.front,
-                        primitive: p.id,
-                    };
-                    count += 1;
-                    if let Some(out) = fs.shade(&frag) {
-                        if let Some(ds) = depth {
-                            if ds.write {
-                                tile.depth[idx] = code;
-                            }
-                        }
-                        let dst = &mut tile.color[idx];
-                        *dst = match &ctx.state.blend {
-                            Some(bs) if !(out.color.w == 1.0 && bs.opaque_passes_source()) => {
-                                bs.blend(out.color, Vec4::from_array(*dst)).to_array()
-                            }
-                            _ => out.color.to_array(),
-                        };
-                    }
+    for qj in 0..2usize {
+        for qi in 0..2usize {
+            let qm = (m >> (8 * qj + 2 * qi)) & 0x33;
+            if qm == 0 {
+                continue;
+            }
+            // λ at the quad's four pixel centres, from exact stepped edge functions.
+            let mut lam = [[0.0f32; 3]; 4];
+            for (d, l) in lam.iter_mut().enumerate() {
+                let (i, j) = ((2 * qi + (d & 1)) as i64, (2 * qj + (d >> 1)) as i64);
+                for k in 0..3 {
+                    let e = e0[k] + stepx[k] * i + stepy[k] * j;
+                    l[k] = (e as f64 * inv_area) as f32;
                 }
             }
-            for k in 0..3 {
-                e[k] += stepx[k];
+            if derivs {
+                for d in 0..4 {
+                    interpolate(ctx.kinds, p, arena, lam[d], &mut quad[d][..n]);
+                }
+                for k in 0..n {
+                    ddx[k] = quad[1][k] - quad[0][k];
+                    ddy[k] = quad[2][k] - quad[0][k];
+                }
+            }
+            for d in 0..4 {
+                if qm & (1 << ((d & 1) + 4 * (d >> 1))) == 0 {
+                    continue;
+                }
+                let l = lam[d];
+                let z = p.z[0] + l[1] * dz1 + l[2] * dz2;
+                let code = format.encode(z);
+                let (i, j) = (2 * qi + (d & 1), 2 * qj + (d >> 1));
+                let idx = (ly0 + j) * TILE as usize + lx0 + i;
+                if let Some(ds) = depth {
+                    if !ds.func.passes(code, tile.depth[idx]) {
+                        continue;
+                    }
+                }
+                if !derivs {
+                    interpolate(ctx.kinds, p, arena, l, &mut quad[d][..n]);
+                }
+                let x = bx + i as i32;
+                let y = by + j as i32;
+                let mut b = [0.0f32; 3];
+                for k in 0..3 {
+                    b[p.order[k] as usize] = l[k];
+                }
+                let frag = FragmentInput {
+                    x: x as u32,
+                    y: y as u32,
+                    position: Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
+                    depth: z,
+                    varyings: &quad[d][..n],
+                    ddx: if derivs { &ddx[..n] } else { &zero[..n] },
+                    ddy: if derivs { &ddy[..n] } else { &zero[..n] },
+                    barycentric: Vec3::from_array(b),
+                    front_facing: p.front,
+                    primitive: p.id,
+                };
+                count += 1;
+                if let Some(out) = fs.shade(&frag) {
+                    if let Some(ds) = depth {
+                        if ds.write {
+                            tile.depth[idx] = code;
+                        }
+                    }
+                    let dst = &mut tile.color[idx];
+                    *dst = match &blend {
+                        Some(bs) if !(out.color.w == 1.0 && bs.opaque_passes_source()) => {
+                            bs.blend(out.color, Vec4::from_array(*dst)).to_array()
+                        }
+                        _ => out.color.to_array(),
+                    };
+                }
             }
         }
     }
     count
+}
+
+/// A fully covered 4×4 block, single sample, early depth: the same values as
+/// [`shade_block_single`] bit for bit, computed in arrays the compiler vectorises. The exact
+/// edge functions are summed in f64, which is exact (hence equal to the i64 sums converted)
+/// while they stay below 2^52; otherwise `None` sends the block to the scalar path.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn shade_full_block<FS: FragmentShader>(
+    ctx: &Ctx<'_>,
+    fs: &FS,
+    tile: &mut Tile,
+    p: &Prim,
+    arena: &[f32],
+    format: crate::target::DepthFormat,
+    bx: i32,
+    by: i32,
+) -> Option<u64> {
+    let n = ctx.n;
+    let s = &p.setup;
+    let e0 = s.edge_values(
+        i64::from(bx) * SUBPIXEL_ONE + SUBPIXEL_HALF,
+        i64::from(by) * SUBPIXEL_ONE + SUBPIXEL_HALF,
+    );
+    const LIMIT: i64 = 1 << 52;
+    let mut lam = [[0.0f32; 16]; 3];
+    let inv_area = 1.0 / s.area as f64;
+    for k in 0..3 {
+        let (sx, sy) = (
+            i64::from(s.edges[k].a) * SUBPIXEL_ONE,
+            i64::from(s.edges[k].b) * SUBPIXEL_ONE,
+        );
+        if e0[k].abs() + 3 * (sx.abs() + sy.abs()) >= LIMIT {
+            return None;
+        }
+        let (e, sx, sy) = (e0[k] as f64, sx as f64, sy as f64);
+        for t in 0..16 {
+            let (i, j) = ((t & 3) as f64, (t >> 2) as f64);
+            lam[k][t] = ((e + i * sx + j * sy) * inv_area) as f32;
+        }
+    }
+    let (dz1, dz2) = (p.z[1] - p.z[0], p.z[2] - p.z[0]);
+    let mut z = [0.0f32; 16];
+    for t in 0..16 {
+        z[t] = p.z[0] + lam[1][t] * dz1 + lam[2][t] * dz2;
+    }
+    let mut code = [0u32; 16];
+    format.encode_16(&z, &mut code);
+    let lx0 = (bx as u32 - tile.x0) as usize;
+    let ly0 = (by as u32 - tile.y0) as usize;
+    let base = ly0 * TILE as usize + lx0;
+    let mut pass = [true; 16];
+    if let Some(ds) = ctx.state.depth {
+        for t in 0..16 {
+            pass[t] = ds.func.passes(
+                code[t],
+                tile.depth[base + (t >> 2) * TILE as usize + (t & 3)],
+            );
+        }
+    }
+    let derivs = fs.uses_derivatives();
+    let mut vary = [[0.0f32; MAX_VARYINGS]; 16];
+    let mut ddx = [[0.0f32; MAX_VARYINGS]; 4];
+    let mut ddy = [[0.0f32; MAX_VARYINGS]; 4];
+    if n > 0 {
+        for t in 0..16 {
+            if pass[t] || derivs {
+                interpolate(
+                    ctx.kinds,
+                    p,
+                    arena,
+                    [lam[0][t], lam[1][t], lam[2][t]],
+                    &mut vary[t][..n],
+                );
+            }
+        }
+        if derivs {
+            for q in 0..4 {
+                let t0 = 8 * (q >> 1) + 2 * (q & 1);
+                for k in 0..n {
+                    ddx[q][k] = vary[t0 + 1][k] - vary[t0][k];
+                    ddy[q][k] = vary[t0 + 4][k] - vary[t0][k];
+                }
+            }
+        }
+    }
+    let write = ctx.state.depth.is_some_and(|d| d.write);
+    let blend = ctx.state.blend;
+    let mut count = 0u64;
+    for t in 0..16 {
+        if !pass[t] {
+            continue;
+        }
+        let (i, j) = ((t & 3) as i32, (t >> 2) as i32);
+        let (x, y) = (bx + i, by + j);
+        let q = ((t >> 3) << 1) | ((t & 3) >> 1);
+        let mut b = [0.0f32; 3];
+        for k in 0..3 {
+            b[p.order[k] as usize] = lam[k][t];
+        }
+        let frag = FragmentInput {
+            x: x as u32,
+            y: y as u32,
+            position: Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
+            depth: z[t],
+            varyings: &vary[t][..n],
+            ddx: &ddx[if derivs { q } else { 0 }][..n],
+            ddy: &ddy[if derivs { q } else { 0 }][..n],
+            barycentric: Vec3::from_array(b),
+            front_facing: p.front,
+            primitive: p.id,
+        };
+        count += 1;
+        if let Some(out) = fs.shade(&frag) {
+            let idx = base + j as usize * TILE as usize + i as usize;
+            if write {
+                tile.depth[idx] = code[t];
+            }
+            let dst = &mut tile.color[idx];
+            *dst = match &blend {
+                Some(bs) if !(out.color.w == 1.0 && bs.opaque_passes_source()) => {
+                    bs.blend(out.color, Vec4::from_array(*dst)).to_array()
+                }
+                _ => out.color.to_array(),
+            };
+        }
+    }
+    Some(count)
 }
 
 /// The multi-sample coverage walk: 4×4 blocks of `rect` with per-pixel sample masks.

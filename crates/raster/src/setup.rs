@@ -207,9 +207,10 @@ pub fn signed_area2(v: [[i64; 2]; 3]) -> i64 {
 /// Snaps a window coordinate (pixels, row coordinates) to the sub-pixel grid, rounding to
 /// nearest. Returns `None` for NaN and for values beyond [`MAX_FIXED_COORD`].
 pub fn snap(x: f32) -> Option<i64> {
-    let s = (f64::from(x) * SUBPIXEL_ONE as f64).round();
+    let s = f64::from(x) * SUBPIXEL_ONE as f64;
     if s.is_finite() && s.abs() <= MAX_FIXED_COORD as f64 {
-        Some(s as i64)
+        // Round half away from zero by truncating s ± ½ (exact in f64 below 2^52).
+        Some((s + 0.5f64.copysign(s)) as i64)
     } else {
         None
     }

@@ -45,8 +45,40 @@ impl DepthFormat {
         };
         match self {
             DepthFormat::F32 => d.to_bits(),
-            DepthFormat::Unorm24 => (f64::from(d) * f64::from((1u32 << 24) - 1)).round() as u32,
-            DepthFormat::Unorm16 => (f64::from(d) * f64::from((1u32 << 16) - 1)).round() as u32,
+            // Round to nearest by adding ½ and truncating (exact in f64 for these magnitudes,
+            // and free of the libm `round` call that baseline x86-64 would make).
+            DepthFormat::Unorm24 => (f64::from(d) * f64::from((1u32 << 24) - 1) + 0.5) as u32,
+            DepthFormat::Unorm16 => (f64::from(d) * f64::from((1u32 << 16) - 1) + 0.5) as u32,
+        }
+    }
+
+    /// [`DepthFormat::encode`] of 16 values at once (the same results, in a loop per format so
+    /// that it vectorises).
+    #[inline]
+    pub fn encode_16(self, d: &[f32; 16], out: &mut [u32; 16]) {
+        let clamp = |d: f32| {
+            if d.is_nan() {
+                0.0
+            } else {
+                d.clamp(0.0, 1.0) + 0.0
+            }
+        };
+        match self {
+            DepthFormat::F32 => {
+                for t in 0..16 {
+                    out[t] = clamp(d[t]).to_bits();
+                }
+            }
+            DepthFormat::Unorm24 => {
+                for t in 0..16 {
+                    out[t] = (f64::from(clamp(d[t])) * f64::from((1u32 << 24) - 1) + 0.5) as u32;
+                }
+            }
+            DepthFormat::Unorm16 => {
+                for t in 0..16 {
+                    out[t] = (f64::from(clamp(d[t])) * f64::from((1u32 << 16) - 1) + 0.5) as u32;
+                }
+            }
         }
     }
 

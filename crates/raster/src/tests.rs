@@ -188,6 +188,10 @@ fn busy_scene() -> (Vec<V>, Vec<u32>) {
 }
 
 fn render_busy(threads: usize, pattern: SamplePattern) -> (Vec<u32>, DrawStats) {
+    render_busy_with(threads, pattern, false)
+}
+
+fn render_busy_with(threads: usize, pattern: SamplePattern, derivs: bool) -> (Vec<u32>, DrawStats) {
     let (verts, idx) = busy_scene();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -204,8 +208,22 @@ fn render_busy(threads: usize, pattern: SamplePattern) -> (Vec<u32>, DrawStats) 
             ..PipelineState::default()
         };
         let vs = pass_vs(&[Interpolation::Perspective; 4]);
-        let fs = FragmentFn::new(|f| Some(Vec4::from_slice(f.varyings)));
-        let stats = draw(&mut t, &st, &vs, &fs, &verts, &idx).unwrap();
+        let shade = |f: &FragmentInput<'_>| {
+            Some(Vec4::from_slice(f.varyings) + Vec4::new(f.ddx[0], f.ddy[1], f.ddx[2], 0.0))
+        };
+        let stats = if derivs {
+            draw(
+                &mut t,
+                &st,
+                &vs,
+                &FragmentFn::with_derivatives(shade),
+                &verts,
+                &idx,
+            )
+            .unwrap()
+        } else {
+            draw(&mut t, &st, &vs, &FragmentFn::new(shade), &verts, &idx).unwrap()
+        };
         let mut bits: Vec<u32> = t
             .resolve()
             .iter()
@@ -218,11 +236,14 @@ fn render_busy(threads: usize, pattern: SamplePattern) -> (Vec<u32>, DrawStats) 
 
 #[test]
 fn single_sample_fast_path_equals_general_path() {
-    // `Grid(1)` has the same single centre sample but runs the general per-sample path.
-    let (a, sa) = render_busy(2, SamplePattern::Single);
-    let (b, sb) = render_busy(2, SamplePattern::Grid(1));
-    assert_eq!(sa, sb);
-    assert!(a == b);
+    // `Grid(1)` has the same single centre sample but runs the general per-sample path; the
+    // single-sample path has a scalar and a full-4×4-block variant, both exercised here.
+    for derivs in [false, true] {
+        let (a, sa) = render_busy_with(2, SamplePattern::Single, derivs);
+        let (b, sb) = render_busy_with(2, SamplePattern::Grid(1), derivs);
+        assert_eq!(sa, sb);
+        assert!(a == b, "derivatives {derivs}");
+    }
 }
 
 #[test]
