@@ -10,6 +10,9 @@
 //!   multiply-add for the error term; relative error ≤ 2u whatever the signs (Jeannerod, Louvet
 //!   & Muller 2013), where the naive form loses every digit under cancellation.
 //! - [`ulps_between`] / [`ulp`]: distances measured in units in the last place.
+//! - [`exponent_f64`] / [`ldexp_f64`] (and f32 twins): exact power-of-two rescaling, which the
+//!   robust routines use to keep products of huge or tiny coordinates from overflowing or
+//!   underflowing.
 //! - [`sin_cos_deg`]: sine and cosine of an angle in degrees with *exact* argument reduction, so
 //!   that multiples of 90° give exact 0/±1, 45° gives `sin == cos`, 30° gives exactly ½.
 //!
@@ -190,6 +193,85 @@ pub fn sum_of_products_f64(a: f64, b: f64, c: f64, d: f64) -> f64 {
     sop + err
 }
 
+/// `⌊log₂|x|⌋` of a finite non-zero f64, subnormals included (`exponent_f64(1.0) = 0`,
+/// `exponent_f64(0.75) = −1`, `exponent_f64(f64::MIN_POSITIVE / 4.0) = −1024`); 0 for ±0, ±∞ and
+/// NaN, which have no exponent to scale by.
+///
+/// With [`ldexp_f64`] it gives the exact power-of-two rescaling `x·2^(−exponent(x)) ∈ [1, 2)`
+/// that the robust routines use to keep products away from overflow and underflow: scaling by a
+/// power of two only changes the exponent field, so it rounds nothing while the result stays
+/// normal.
+pub fn exponent_f64(x: f64) -> i32 {
+    if x == 0.0 || !x.is_finite() {
+        return 0;
+    }
+    let bits = x.abs().to_bits();
+    let biased = (bits >> 52) as i32;
+    if biased == 0 {
+        // Subnormal: the value is mantissa·2⁻¹⁰⁷⁴, led by the mantissa's highest set bit.
+        let mantissa = bits & ((1u64 << 52) - 1);
+        63 - mantissa.leading_zeros() as i32 - 1074
+    } else {
+        biased - 1023
+    }
+}
+
+/// The f32 twin of [`exponent_f64`] (`exponent(f32::MIN_POSITIVE) = −126`, subnormals down to
+/// `−149`).
+pub fn exponent(x: f32) -> i32 {
+    if x == 0.0 || !x.is_finite() {
+        return 0;
+    }
+    let bits = x.abs().to_bits();
+    let biased = (bits >> 23) as i32;
+    if biased == 0 {
+        let mantissa = bits & ((1u32 << 23) - 1);
+        31 - mantissa.leading_zeros() as i32 - 149
+    } else {
+        biased - 127
+    }
+}
+
+/// `x·2ᵏ`, exact whenever the result is a normal float or zero (only the exponent changes).
+/// `k` may lie anywhere in `i32`: the scale is applied in steps of at most 2¹⁰⁰⁰, each of them
+/// a representable power of two, so that for example `ldexp_f64(f64::MIN_POSITIVE / 4.0, 1100)`
+/// is computed without the intermediate 2¹¹⁰⁰ overflowing. Overflow gives ±∞ and underflow ±0
+/// (or a rounded subnormal), as for any product.
+pub fn ldexp_f64(x: f64, k: i32) -> f64 {
+    /// 2ᵏ for `k ∈ [−1022, 1023]`, built from its bits.
+    fn pow2(k: i32) -> f64 {
+        f64::from_bits(((k + 1023) as u64) << 52)
+    }
+    let (mut x, mut k) = (x, k.clamp(-2200, 2200));
+    while k > 1000 {
+        x *= pow2(1000);
+        k -= 1000;
+    }
+    while k < -1000 {
+        x *= pow2(-1000);
+        k += 1000;
+    }
+    x * pow2(k)
+}
+
+/// The f32 twin of [`ldexp_f64`] (steps of at most 2¹⁰⁰).
+pub fn ldexp(x: f32, k: i32) -> f32 {
+    /// 2ᵏ for `k ∈ [−126, 127]`, built from its bits.
+    fn pow2(k: i32) -> f32 {
+        f32::from_bits(((k + 127) as u32) << 23)
+    }
+    let (mut x, mut k) = (x, k.clamp(-300, 300));
+    while k > 100 {
+        x *= pow2(100);
+        k -= 100;
+    }
+    while k < -100 {
+        x *= pow2(-100);
+        k += 100;
+    }
+    x * pow2(k)
+}
+
 /// `(sin, cos)` of an angle in **degrees**, with exact argument reduction.
 ///
 /// The reduction never rounds: `|deg| mod 360` is exact (fmod always is), and the distance to
@@ -272,6 +354,43 @@ pub fn sin_cos_deg_f32(deg: f32) -> (f32, f32) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn exponent_and_ldexp_exact_over_the_whole_range() {
+        // Every power of two, normal and subnormal, has its own exponent, and ldexp walks
+        // between any two of them exactly (results are powers of two: representable).
+        for k in -1074..=1023 {
+            let x = ldexp_f64(1.0, k);
+            assert_eq!(exponent_f64(x), k, "2^{k}");
+            assert_eq!(exponent_f64(-1.5 * x.max(f64::MIN_POSITIVE)), k.max(-1022));
+            assert_eq!(ldexp_f64(x, -k), 1.0, "2^{k}");
+        }
+        for k in -149..=127 {
+            let x = ldexp(1.0, k);
+            assert_eq!(exponent(x), k, "2^{k}");
+            assert_eq!(ldexp(x, -k), 1.0, "2^{k}");
+        }
+        // The scaled value lies in [1, 2) and the round trip is bit-exact for normal results.
+        for x in [3.0e-310, 1e-200, 0.3, 7.0, 1e150, f64::MAX] {
+            let e = exponent_f64(x);
+            let m = ldexp_f64(x, -e);
+            assert!((1.0..2.0).contains(&m), "{x}: {m}");
+            assert_eq!(ldexp_f64(m, e), x);
+        }
+        assert_eq!(exponent(f32::MAX), 127);
+        assert_eq!(
+            (
+                exponent_f64(0.0),
+                exponent_f64(f64::NAN),
+                exponent(f32::INFINITY)
+            ),
+            (0, 0, 0)
+        );
+        // Overflow and underflow behave as for a product; huge k does not wrap.
+        assert_eq!(ldexp_f64(1.0, 1024), f64::INFINITY);
+        assert_eq!(ldexp_f64(1.0, i32::MIN), 0.0);
+        assert_eq!(ldexp(-1.0, i32::MAX), f32::NEG_INFINITY);
+    }
 
     #[test]
     fn gamma_matches_definition() {
