@@ -39,6 +39,8 @@ pub mod shapes;
 pub mod triangle;
 
 #[cfg(test)]
+mod raster_compare;
+#[cfg(test)]
 mod testing;
 
 pub use error::RaytraceError;
