@@ -230,8 +230,9 @@ pub enum Description2d {
     ToInfinity,
 }
 
-/// The default relative tolerance of [`describe_2d`]: entries below `1e-12 · max|Lᵢⱼ|` are
-/// zero, and ratios within 1e-12 of each other equal. It is ~4500 ε, room for the roundings of a
+/// The default relative tolerance of [`describe_2d`]: projective entries below `1e-12·|w|`,
+/// linear-part entries below `1e-12 · max|Lᵢⱼ|` and a translation component below
+/// `1e-12·max|tᵢ|` are zero, and ratios within 1e-12 of each other equal. It is ~4500 ε, room for the roundings of a
 /// long product of matrices while still resolving any deliberate shear or scale difference.
 pub const DESCRIBE_TOLERANCE: f64 = 1e-12;
 
@@ -256,37 +257,33 @@ pub fn describe_2d_with_tolerance(
         return Err(HomogeneousError::NonFinite);
     }
     let row = m.row(2);
-    let scale = m.abs().to_cols_array().into_iter().fold(0.0, f64::max);
-    let tol = rel_tol * scale;
-    if row.x.abs() > tol || row.y.abs() > tol {
-        return Ok(Description2d::Projective { row });
+    // The projective entries multiply coordinates where w multiplies 1, so they are judged
+    // against w alone: p·x/w stays below rel_tol·‖x‖₁. The translation column and the linear
+    // part have other units (a length, a ratio) and play no part.
+    let (p_max, w) = (row.x.abs().max(row.y.abs()), row.z);
+    if w == 0.0 {
+        return Ok(if p_max == 0.0 {
+            Description2d::ToInfinity
+        } else {
+            Description2d::Projective { row }
+        });
     }
-    if row.z.abs() <= tol {
-        return Ok(Description2d::ToInfinity);
+    if p_max > rel_tol * w.abs() {
+        return Ok(Description2d::Projective { row });
     }
     // A homogeneous matrix and its non-zero multiples are the same map: divide by w so the
     // last row is (0, 0, 1).
-    let w = row.z;
     let n = m * (1.0 / w);
+    if !n.is_finite() {
+        return Err(HomogeneousError::NonFinite);
+    }
     let l = DMat2::from_cols(n.x_axis.truncate(), n.y_axis.truncate());
     let t = n.z_axis.truncate();
-    let t_scale = l
-        .abs()
-        .to_cols_array()
-        .into_iter()
-        .fold(t.abs().max_element(), f64::max);
-    let translation = DVec2::new(
-        if t.x.abs() <= rel_tol * t_scale {
-            0.0
-        } else {
-            t.x
-        },
-        if t.y.abs() <= rel_tol * t_scale {
-            0.0
-        } else {
-            t.y
-        },
-    );
+    // Rounding noise in one translation component is judged against the other component,
+    // never against the linear part (a length cannot be compared with a ratio).
+    let t_scale = t.abs().max_element();
+    let zero_noise = |x: f64| if x.abs() <= rel_tol * t_scale { 0.0 } else { x };
+    let translation = DVec2::new(zero_noise(t.x), zero_noise(t.y));
     Ok(Description2d::Affine {
         normalized_by: w,
         linear: classify_linear_2d(l, rel_tol),
@@ -413,14 +410,19 @@ impl Description2d {
     }
 }
 
-/// A number for a sentence: at most 6 decimals, trailing zeros and `-0` removed.
+/// A number for a sentence: rounded to 12 significant digits (so that the rounding noise of a
+/// computed angle or scale does not show, while 1e-7 and 2e12 keep their value), then printed
+/// in the shortest form that reads back as that rounded value — positional between 1e-4 and
+/// 1e6, scientific (`1e-7`, `2.5e12`) outside; `-0` is printed `0`.
 fn num(x: f64) -> String {
-    let s = format!("{x:.6}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_string()
+    if x == 0.0 {
+        return "0".to_string();
+    }
+    let r: f64 = format!("{x:.11e}").parse().unwrap_or(x);
+    if (1e-4..1e6).contains(&r.abs()) {
+        format!("{r}")
     } else {
-        s.to_string()
+        format!("{r:e}")
     }
 }
 
@@ -619,8 +621,9 @@ mod tests {
                 translation,
             } => {
                 assert_eq!(normalized_by, 0.5);
-                // atan2(2, 0) = π/2 exactly, halved and converted: within an ulp of 45.
-                assert!((line_angle_deg - 45.0).abs() < 1e-13);
+                // atan2(2, 0) is π/2 rounded, which to_degrees turns into exactly 90 (the rounding
+                // errors cancel), so the halved angle is exactly 45: asserted exactly.
+                assert_eq!(line_angle_deg, 45.0);
                 assert_eq!(scale, 2.0);
                 assert_eq!(translation, DVec2::ZERO);
             }
@@ -635,7 +638,9 @@ mod tests {
         for p in [DVec2::new(3.0, -2.0), DVec2::new(0.5, 7.0)] {
             assert_eq!(act(m, p), DVec2::new(2.0 * p.y, 2.0 * p.x));
             let via_description = d.apply(p).unwrap_or(DVec2::NAN);
-            assert!((via_description - act(m, p)).length() < 1e-14 * p.length());
+            // Exact: the decoded angle is exactly 45° (below), sin_cos_deg(90°) is exact, and
+            // the scale 2 and the coordinates are dyadic.
+            assert_eq!(via_description, act(m, p));
         }
     }
 
@@ -698,13 +703,8 @@ mod tests {
         // Random affine matrices (any kind, mostly "general"): the description's matrix equals
         // the normalised original. The SVD angles and values carry ~10 roundings on entries ≤ 4,
         // well under 1e-13.
-        let mut state = 0x1234_5678_9abc_def0u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64) * 4.0 - 2.0
-        };
+        let mut rng = crate::random::SplitMix64::new(0x1234_5678_9abc_def0);
+        let mut next = || rng.uniform(-2.0, 2.0);
         for _ in 0..500 {
             let m = DMat3::from_cols(
                 DVec3::new(next(), next(), 0.0),
@@ -820,5 +820,66 @@ mod tests {
         let l2 = DMat2::from_cols_array(&[1.0, 2.0, 3.0, 4.0]);
         let b2 = DVec2::new(5.0, 6.0);
         assert_eq!(split_augmented_2d(augmented_2d(l2, b2)), Some((l2, b2)));
+    }
+
+    /// The sentence describing a 2D homogeneous matrix (or the error's text).
+    fn sentence(m: DMat3) -> String {
+        describe_2d(m).map_or_else(|e| e.to_string(), |d| d.to_string())
+    }
+
+    #[test]
+    fn describe_2d_independent_of_translation_and_scale_size() {
+        // Review D2: a large translation or a large scale made the w entry look negligible
+        // ("a degenerate map sending every point to infinity"), and translations were zeroed
+        // relative to the linear part, although a length and a ratio cannot be compared.
+        let tr = |x: f64, y: f64| DMat3::from_translation(DVec2::new(x, y));
+        let sc = |k: f64| DMat3::from_scale(DVec2::splat(k));
+        assert_eq!(sentence(tr(2e12, 0.0)), "a translation by (2e12, 0)");
+        assert_eq!(
+            sentence(tr(1e300, 5e299)),
+            "a translation by (1e300, 5e299)"
+        );
+        // A component is zeroed only against the other component (both are lengths): −3 is
+        // 3e-12 of 1e12 and kept, but 3e-300 of 1e300, below the 1e-12 tolerance, and zeroed.
+        assert_eq!(sentence(tr(1e12, -3.0)), "a translation by (1e12, -3)");
+        assert_eq!(sentence(tr(1e300, -3.0)), "a translation by (1e300, 0)");
+        assert_eq!(
+            sentence(sc(1e13) * tr(5.0, 0.0)),
+            "a uniform scale by 1e13, then a translation by (5e13, 0)"
+        );
+        // A unit translation after a huge scale is still a translation.
+        assert_eq!(
+            sentence(tr(1.0, 0.0) * sc(1e13)),
+            "a uniform scale by 1e13, then a translation by (1, 0)"
+        );
+        // Rounding noise in one translation component is zeroed relative to the other.
+        assert_eq!(sentence(tr(2.0, 1e-17)), "a translation by (2, 0)");
+        assert_eq!(sentence(tr(1e-17, 0.0)), "a translation by (1e-17, 0)");
+        // Projective rows are judged against w alone: a tiny projective entry with a huge
+        // translation is still projective when it is not negligible against w.
+        let mut p = tr(1e12, 0.0);
+        p.x_axis.z = 1e-6;
+        assert!(matches!(
+            describe_2d(p),
+            Ok(Description2d::Projective { .. })
+        ));
+    }
+
+    #[test]
+    fn describe_2d_prints_significant_digits() {
+        // Review D2: fixed six decimals printed Scale(1e-7) as "a uniform scale by 0".
+        let sc = |k: f64| DMat3::from_scale(DVec2::splat(k));
+        assert_eq!(sentence(sc(1e-7)), "a uniform scale by 1e-7");
+        assert_eq!(sentence(sc(1.25e-9)), "a uniform scale by 1.25e-9");
+        assert_eq!(sentence(sc(123456.5)), "a uniform scale by 123456.5");
+        assert_eq!(
+            sentence(DMat3::from_scale(DVec2::new(3.0e-8, 2.0))),
+            "a non-uniform scale by (3e-8, 2)"
+        );
+        // Twelve significant digits: rounding noise of a computed angle does not show.
+        assert_eq!(num(29.999_999_999_999_996), "30");
+        assert_eq!(num(-0.0), "0");
+        assert_eq!(num(0.1 + 0.2), "0.3");
+        assert_eq!(num(1.0 / 3.0), "0.333333333333");
     }
 }
