@@ -15,13 +15,21 @@
 use infographe::math::Transform;
 use infographe::math::arbitrary;
 use infographe::math::identities::{self, Claim};
+use infographe::math::transform::Method;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRunner};
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+
+/// A runner with proptest's fixed default seed: the suite draws the same cases on every run
+/// and machine (the project's determinism rule); `cargo xtask identities --cases N` explores
+/// further with its own seed.
+fn runner_with(config: Config) -> TestRunner {
+    TestRunner::new_with_rng(config, TestRng::deterministic_rng(RngAlgorithm::ChaCha))
+}
 
 /// Runs one catalogue entry through proptest with its generators.
 fn check(name: &str) {
     let identity = identities::find(name).unwrap_or_else(|| panic!("no identity named {name}"));
-    let mut runner = TestRunner::new(Config {
+    let mut runner = runner_with(Config {
         cases: 512,
         failure_persistence: None,
         ..Config::default()
@@ -148,7 +156,7 @@ fn commutes_with_agrees_with_the_commutator() {
             axis: glam::DVec3::from_array(a)
         }),
     ];
-    let mut runner = TestRunner::new(Config {
+    let mut runner = runner_with(Config {
         cases: 2048,
         failure_persistence: None,
         ..Config::default()
@@ -156,19 +164,27 @@ fn commutes_with_agrees_with_the_commutator() {
     runner
         .run(&(factor.clone(), factor), |(a, b)| {
             let c = a.commutes_with(&b);
-            let (ma, mb) = (a.to_dmat4(), b.to_dmat4());
+            let ((ma, sa), (mb, sb)) = (a.to_dmat4_with_magnitude(), b.to_dmat4_with_magnitude());
             let diff = (ma * mb - mb * ma).to_cols_array();
-            let scale = (ma.abs() * mb.abs() + mb.abs() * ma.abs()).to_cols_array();
-            // Relative commutator size. A pair that commutes must have a commutator within
-            // the rounding of the products (64 ulps covers γ(16)·2 and the factors' own
-            // rounding); beyond that the answer must be "no". Below it the answer may be
-            // either: draws a hair from degenerate (angles 1e-9° off 180°) do not commute
-            // exactly, yet their commutator is below any tolerance.
+            // The commutator relative to a rounding magnitude: for a symbolic answer, the plain
+            // |A||B| (an exact "yes" must give a commutator of a few roundings of the entries);
+            // for a numeric one, the library's own model, where rotation entries are accurate
+            // to O(1) absolutely (see `to_dmat4_with_magnitude`).
+            let (la, lb) = match c.method {
+                Method::Symbolic => (ma.abs(), mb.abs()),
+                Method::Numeric => (sa, sb),
+            };
+            let scale = (la * lb + lb * la).to_cols_array();
             let rel = diff
                 .iter()
                 .zip(scale)
                 .map(|(d, s)| d.abs() / s.max(f64::MIN_POSITIVE))
                 .fold(0.0, f64::max);
+            // A pair that commutes must have a commutator within 64 ulps of that magnitude
+            // (γ(32) for the numeric bound; a few roundings for exact answers); beyond it the
+            // answer must be "no". Below it the answer may be either: draws a hair from
+            // degenerate (angles 1e-9° off 180°) do not commute exactly, yet their commutator
+            // is below any tolerance.
             if c.commutes {
                 prop_assert!(
                     rel <= 64.0 * f64::EPSILON,
@@ -209,4 +225,69 @@ fn catalogue_claims_match_the_course_verdicts() {
             "rotation_about_point_slide_typo",
         ]
     );
+}
+
+/// Hostile parameters (±0, subnormals, 1e±300, ±∞, NaN) through every operation of the
+/// notation: a typed error or a finite result, never a panic or a silent NaN. Results that
+/// claim success are checked for meaning: an inverse really inverts, a printed transform
+/// parses back.
+#[test]
+fn hostile_parameters_give_errors_not_garbage() {
+    use infographe::math::glam::DVec3;
+    let h = arbitrary::hostile;
+    let factor = prop_oneof![
+        (h(), h(), h()).prop_map(|(x, y, z)| Transform::tr(x, y, z)),
+        (h(), h(), h()).prop_map(|(a, b, c)| Transform::scale(a, b, c)),
+        (h(), h(), h(), h()).prop_map(|(d, x, y, z)| Transform::Rot {
+            deg: d,
+            axis: DVec3::new(x, y, z)
+        }),
+        (h(), h(), h()).prop_map(|(x, y, z)| Transform::Reflect(DVec3::new(x, y, z))),
+    ];
+    let expr = prop::collection::vec(factor, 1..4).prop_map(Transform::product);
+    let mut runner = runner_with(Config {
+        cases: 4096,
+        failure_persistence: None,
+        ..Config::default()
+    });
+    runner
+        .run(&expr, |t| {
+            let valid = t.validate().is_ok();
+            if let Ok(inv) = t.inverse() {
+                prop_assert!(valid, "{t}: inverse of an invalid transform succeeded");
+                // Every factor of the closed form is finite and valid (its *product* may still
+                // overflow when the transform spans 1e±308: that is evaluation, not inversion).
+                prop_assert!(
+                    inv.validate().is_ok(),
+                    "{t}: inverse {inv} has invalid factors"
+                );
+            }
+            let printed = t.to_string();
+            if valid {
+                let back: Result<Transform, _> = printed.parse();
+                prop_assert!(
+                    back.is_ok(),
+                    "{t} printed as {printed}, which does not parse: {:?}",
+                    back.err()
+                );
+                prop_assert_eq!(back.unwrap(), t.clone());
+            }
+            let s = t.simplify();
+            if valid && t.to_dmat4().is_finite() {
+                prop_assert!(s.validate().is_ok(), "{t} simplified to the invalid {s}");
+            }
+            let _ = t.rewrite(infographe::math::transform::Rewrite::ScaleBeforeTranslation);
+            let _ = t.rewrite(infographe::math::transform::Rewrite::TranslationFirst);
+            if let Ok(p) = t.transform_point(DVec3::new(1.0, 2.0, 3.0)) {
+                prop_assert!(p.is_finite());
+            }
+            if let Some(trs) = t.to_trs() {
+                if let Ok(inv) = trs.inverse_mat4() {
+                    prop_assert!(inv.is_finite(), "{t}: non-finite Trs inverse");
+                }
+            }
+            let _ = t.commutes_with(&Transform::rot_z(30.0));
+            Ok(())
+        })
+        .unwrap();
 }

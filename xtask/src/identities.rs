@@ -88,8 +88,11 @@ fn show_matrix(label: &str, t: &Transform) {
     println!("{label} =");
     for r in 0..4 {
         let row = m.row(r);
-        // `+ 0.0` turns -0 into 0, so that exact zeros print without a sign.
-        let r = row + 0.0;
+        // Entries below the printed precision print as 0 without a sign (a rounding residue
+        // of −1e-16 would otherwise show as "-0.00000").
+        let r = infographe_math::glam::DVec4::from_array(
+            row.to_array().map(|x| if x.abs() < 5e-6 { 0.0 } else { x }),
+        );
         println!("    [{:>9.5} {:>9.5} {:>9.5} {:>9.5}]", r.x, r.y, r.z, r.w);
     }
 }

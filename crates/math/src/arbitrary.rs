@@ -101,6 +101,30 @@ pub fn generic_angle() -> impl Strategy<Value = f64> {
     (5.0..175.0f64, any::<bool>()).prop_map(|(a, neg): (f64, bool)| if neg { -a } else { a })
 }
 
+/// Hostile values for robustness tests: ±0, subnormals, the extremes of the normal range, ±∞,
+/// NaN, and ordinary numbers. Operations fed these must return a typed error or a finite,
+/// meaningful result — never panic, never a silent NaN.
+pub fn hostile() -> impl Strategy<Value = f64> {
+    let special = prop::sample::select(vec![
+        0.0,
+        -0.0,
+        5e-324,
+        -5e-324,
+        2.2250738585072014e-308,
+        1e-300,
+        1e300,
+        -1e300,
+        f64::MAX,
+        f64::MIN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        1.0,
+        -1.0,
+    ]);
+    prop_oneof![3 => special, 1 => log_uniform(-320.0, 308.0), 1 => -10.0..10.0f64]
+}
+
 /// All parameters of an identity, flattened into its f64 slots.
 pub fn params(identity: &Identity) -> BoxedStrategy<Vec<f64>> {
     let mut strategy: BoxedStrategy<Vec<f64>> = Just(Vec::new()).boxed();

@@ -43,7 +43,7 @@ pub enum Param {
     Factor,
     /// Degrees in [-720, 720], biased toward 0, ±90, ±180 and values a few ulps from them.
     Angle,
-    /// A unit axis (three slots), biased toward coordinate axes and nearly parallel pairs.
+    /// A unit axis (three slots), biased toward coordinate axes and axes a hair (1e-7) off them.
     Axis,
     /// A real with |x| ∈ [0.1, 10].
     GenericLength,
@@ -72,28 +72,7 @@ pub struct Term {
 impl Term {
     /// A factor evaluated from a transform, with the magnitude rule of the module docs.
     pub fn of(t: &Transform) -> Term {
-        let matrix = t.to_dmat4();
-        let magnitude = match t {
-            Transform::Rot { axis, .. } => {
-                // Exact zeros stay exact (coordinate axes); every other entry is O(1)-accurate.
-                let mut m = DMat4::IDENTITY;
-                let r = matrix;
-                for c in 0..3 {
-                    let mut col = glam::DVec4::ZERO;
-                    for row in 0..3 {
-                        let coordinate = axis.to_array().iter().filter(|&&v| v == 0.0).count() == 2;
-                        col[row] = if coordinate && r.col(c)[row] == 0.0 {
-                            0.0
-                        } else {
-                            1.0
-                        };
-                    }
-                    *m.col_mut(c) = col;
-                }
-                m
-            }
-            _ => matrix.abs(),
-        };
+        let (matrix, magnitude) = t.to_dmat4_with_magnitude();
         Term { matrix, magnitude }
     }
 
@@ -184,6 +163,7 @@ impl Identity {
         let k = 4 * (sides.lhs.len() + sides.rhs.len()) as u32 + sides.extra_roundings;
         let bound = gamma_f64(k);
         let (mut abs_error, mut ulps, mut equal) = (0.0f64, 0.0f64, true);
+        let mut saw_nan = false;
         for ((a, b), m) in l
             .to_cols_array()
             .iter()
@@ -197,7 +177,13 @@ impl Identity {
             } else if d > 0.0 {
                 ulps = f64::INFINITY;
             }
+            saw_nan |= d.is_nan();
             equal &= d <= bound * m;
+        }
+        // A NaN on either side must fail and show, not vanish in f64::max.
+        if saw_nan {
+            ulps = f64::NAN;
+            equal = false;
         }
         Evaluation {
             abs_error,
@@ -347,7 +333,8 @@ pub fn catalogue() -> &'static [Identity] {
                     Transform::tr(p[3], p[4], p[5]),
                 );
                 let sum = Transform::tr(p[0] + p[3], p[1] + p[4], p[2] + p[5]);
-                let symbolic = (a.clone() * b.clone()).simplify() == sum;
+                // Compared after simplifying both sides: Tr(0,0,0) and I are the same transform.
+                let symbolic = (a.clone() * b.clone()).simplify() == sum.simplify();
                 equal_sides(&[&a, &b], &[&sum], 1, symbolic)
             },
         },
@@ -376,7 +363,7 @@ pub fn catalogue() -> &'static [Identity] {
                     Transform::scale(p[3], p[4], p[5]),
                 );
                 let prod = Transform::scale(p[0] * p[3], p[1] * p[4], p[2] * p[5]);
-                let symbolic = (a.clone() * b.clone()).simplify() == prod;
+                let symbolic = (a.clone() * b.clone()).simplify() == prod.simplify();
                 equal_sides(&[&a, &b], &[&prod], 1, symbolic)
             },
         },
@@ -738,6 +725,8 @@ fn rotation_about_point(p: &[f64], sign: f64, claim: Claim) -> Sides {
     let written = Transform::Matrix(written);
     let symbolic = match claim {
         Claim::Holds => true,
+        // The slide's entry is off by 2·pₓ·sin θ ≥ 2·0.1·sin 5° = 0.017 for the generic
+        // parameters (|pₓ| ≥ 0.1, θ ∈ ±(5°, 175°)); rounding is ≤ 1e-14·(1+|p|). 1e-9 splits them.
         Claim::Fails => !composed
             .to_dmat4()
             .abs_diff_eq(written.to_dmat4(), 1e-9 * (1.0 + px.abs() + py.abs())),
@@ -763,6 +752,28 @@ mod tests {
         let n = names.len();
         names.dedup();
         assert_eq!(names.len(), n);
+    }
+
+    #[test]
+    fn catalogue_holds_where_the_sides_cancel_to_the_identity() {
+        // Tr(1,2,3)·Tr(-1,-2,-3) simplifies to I, which is the course's Tr(0,0,0).
+        let e = find("tr_tr_sum")
+            .unwrap()
+            .evaluate(&[1.0, 2.0, 3.0, -1.0, -2.0, -3.0]);
+        assert!(e.agrees_with(Claim::Holds), "{e:?}");
+        let e = find("scale_scale_product")
+            .unwrap()
+            .evaluate(&[2.0, 2.0, 2.0, 0.5, 0.5, 0.5]);
+        assert!(e.agrees_with(Claim::Holds), "{e:?}");
+    }
+
+    #[test]
+    fn catalogue_reports_nan_instead_of_hiding_it() {
+        let e = find("tr_tr_sum")
+            .unwrap()
+            .evaluate(&[f64::NAN, 0.0, 0.0, 1.0, 0.0, 0.0]);
+        assert!(e.ulps.is_nan() && !e.numerically_equal);
+        assert!(!e.agrees_with(Claim::Holds) && !e.agrees_with(Claim::Fails));
     }
 
     #[test]

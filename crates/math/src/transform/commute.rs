@@ -5,8 +5,8 @@
 //! `tᵢ·(sᵢ − 1) = 0` for every axis, since `Tr·Scale = Scale·Tr(x/a,…)`). Anything else is
 //! decided numerically: `‖AB − BA‖` against the rounding bound of the two products.
 
-use super::Transform;
 use super::simplify::same_line;
+use super::{ROUNDINGS_PER_FACTOR, Transform};
 use crate::float::gamma_f64;
 use glam::{DMat4, DVec3};
 
@@ -76,7 +76,8 @@ fn symbolic(a: &Transform, b: &Transform) -> Option<Commutation> {
             "scales multiply per axis: Scale(a,b,c)·Scale(d,e,f) = Scale(ad,be,cf) both ways",
         ),
         (Tr(t), Scale(s)) | (Scale(s), Tr(t)) => {
-            let fixed = (0..3).all(|i| t[i] * (s[i] - 1.0) == 0.0);
+            // Exact: a product t·(s−1) could underflow to 0 for t ≠ 0, s ≠ 1.
+            let fixed = (0..3).all(|i| t[i] == 0.0 || s[i] == 1.0);
             if fixed {
                 c(
                     true,
@@ -112,7 +113,7 @@ fn symbolic(a: &Transform, b: &Transform) -> Option<Commutation> {
                 )
             } else if is_full_turn(*a) || is_full_turn(*b) {
                 c(true, "a rotation by a multiple of 360° is the identity")
-            } else if is_half_turn(*a) && is_half_turn(*b) && u.dot(*v) == 0.0 {
+            } else if is_half_turn(*a) && is_half_turn(*b) && exact_dot_is_zero(*u, *v) {
                 c(
                     true,
                     "half turns about perpendicular axes commute (both products are the half turn about the third axis)",
@@ -159,15 +160,16 @@ fn symbolic(a: &Transform, b: &Transform) -> Option<Commutation> {
 }
 
 fn numeric(a: &Transform, b: &Transform) -> Commutation {
-    let (ma, mb) = (a.to_dmat4(), b.to_dmat4());
-    let ab = ma * mb;
-    let ba = mb * ma;
-    // Each entry of a 4×4 product has at most 4 roundings (γ(4) bound) relative to |A|·|B|;
-    // the two products and the evaluation of the factors (≤ a few roundings each) add up to
-    // γ(16) per entry of |A|·|B| + |B|·|A|.
-    let (aa, ab_abs) = (ma.abs(), mb.abs());
-    let magnitude = aa * ab_abs + ab_abs * aa;
-    let bound = gamma_f64(16);
+    let ((ma, sa), (mb, sb)) = (a.to_dmat4_with_magnitude(), b.to_dmat4_with_magnitude());
+    let (ab, ba) = (ma * mb, mb * ma);
+    // Per entry, |fl(AB) − AB| ≤ γ(k)·(|A|·|B|), where |A| is A's rounding magnitude (its
+    // factors' magnitudes multiplied, rotations counting O(1) per entry: see
+    // `to_dmat4_with_magnitude`), and k counts 4 roundings per product and
+    // ROUNDINGS_PER_FACTOR per factor evaluated. Both products together: the sum of the two.
+    let factors = (a.factors().len() + b.factors().len()) as u32;
+    let k = 4 * (factors + 2) + ROUNDINGS_PER_FACTOR * factors;
+    let magnitude = sa * sb + sb * sa;
+    let bound = gamma_f64(k);
     let mut worst = 0.0f64;
     let mut within = true;
     for (d, m) in (ab - ba)
@@ -179,7 +181,7 @@ fn numeric(a: &Transform, b: &Transform) -> Commutation {
         within &= d.abs() <= bound * m;
     }
     let reason = format!(
-        "numerically: max |AB − BA| = {worst:e}, {} the rounding bound γ(16)·(|A||B| + |B||A|)",
+        "numerically: max |AB − BA| = {worst:e}, {} the rounding bound γ({k})·(|A||B| + |B||A|)",
         if within { "within" } else { "beyond" }
     );
     Commutation {
@@ -187,6 +189,30 @@ fn numeric(a: &Transform, b: &Transform) -> Commutation {
         method: Method::Numeric,
         reason,
     }
+}
+
+/// Whether `a·b` is exactly zero, decided without rounding: each product is split into its
+/// rounded value and its exact error (`fma`), and the six terms are summed into a
+/// non-overlapping expansion (Shewchuk's grow-expansion), which is zero iff the exact sum is.
+fn exact_dot_is_zero(a: DVec3, b: DVec3) -> bool {
+    let mut expansion: Vec<f64> = Vec::with_capacity(12);
+    for i in 0..3 {
+        let p = a[i] * b[i];
+        let e = a[i].mul_add(b[i], -p);
+        for term in [p, e] {
+            // Grow the expansion by one term, keeping every component exact (TwoSum).
+            let mut q = term;
+            for c in expansion.iter_mut() {
+                let sum = q + *c;
+                let bv = sum - q;
+                let err = (q - (sum - bv)) + (*c - bv);
+                *c = err;
+                q = sum;
+            }
+            expansion.push(q);
+        }
+    }
+    expansion.iter().all(|&c| c == 0.0)
 }
 
 /// `AB − BA` (the commutator), evaluated in f64.
@@ -214,6 +240,9 @@ mod tests {
             .to_cols_array()
             .iter()
             .fold(0.0f64, |m, &x| m.max(x));
+        // The cases below have entries ≤ 7: commuting pairs give commutators that are exact or
+        // a few ulps of 7 (≤ 1e-14); non-commuting ones give ≥ 1e-2. 1e-12 separates the two
+        // by two orders of magnitude on each side.
         assert_eq!(diff <= 1e-12, commutes, "{a} vs {b}: |AB−BA| = {diff}");
     }
 
@@ -242,5 +271,33 @@ mod tests {
         check("Scale(2,3,5)", "Rot(40,1,1,0)", false, Numeric);
         check("Scale(2,2,2)·Tr(1,0,0)", "Rot(90,0,0,1)", false, Numeric);
         check("Reflect(0,0,1)", "Scale(2,3,4)", true, Numeric);
+    }
+
+    #[test]
+    fn commutes_with_counts_the_rounding_inside_each_factor() {
+        // The same rotation written twice, once about a centre on its axis: T·R·T cancels
+        // translations of 100 inside the evaluation, which the bound must allow for.
+        let r: Transform = "Rot(30,1,1,1)".parse().unwrap();
+        for p in [1.0, 100.0, 1e4, 1e8] {
+            let about = Transform::rot_about(DVec3::splat(p), 30.0, DVec3::ONE).unwrap();
+            let c = r.commutes_with(&about);
+            assert!(c.commutes, "p = {p}: {}", c.reason);
+        }
+    }
+
+    #[test]
+    fn commutes_with_is_exact_for_tiny_and_rounded_parameters() {
+        // t·(s−1) underflows to 0, yet Tr(5e-324,0,0) moves x and Scale(1.25,…) scales it.
+        let c = Transform::tr(5e-324, 0.0, 0.0).commutes_with(&Transform::scale(1.25, 1.0, 1.0));
+        assert!(!c.commutes, "{}", c.reason);
+        // The rounded dot product of these axes is 0, the exact one is −5.6e-17: not
+        // perpendicular, so the half turns do not commute.
+        let a = Transform::rot(180.0, 3.0, 1.0, 0.0).unwrap();
+        let b = Transform::rot(180.0, 0.3333333333333333, -1.0, 0.0).unwrap();
+        assert!(!a.commutes_with(&b).commutes);
+        assert!(exact_dot_is_zero(
+            DVec3::new(3.0, 1.0, 0.0),
+            DVec3::new(1.0, -3.0, 0.0)
+        ));
     }
 }

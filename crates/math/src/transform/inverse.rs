@@ -19,6 +19,11 @@ impl Transform {
     /// [`TransformError::ZeroScale`] for a scale with a zero factor, and
     /// [`TransformError::Singular`] for a singular or too ill-conditioned raw matrix.
     pub fn inverse(&self) -> Result<Transform, TransformError> {
+        self.validate()?;
+        self.inverse_of_valid()
+    }
+
+    fn inverse_of_valid(&self) -> Result<Transform, TransformError> {
         Ok(match self {
             Transform::Identity => Transform::Identity,
             Transform::Tr(t) => Transform::Tr(-*t),
@@ -28,7 +33,14 @@ impl Transform {
                         return Err(TransformError::ZeroScale { axis });
                     }
                 }
-                Transform::Scale(DVec3::ONE / *s)
+                let inv = DVec3::ONE / *s;
+                // 1/s overflows for subnormal factors (|s| < 2^-1024 ≈ 5.6e-309).
+                if !inv.is_finite() {
+                    return Err(TransformError::Overflow {
+                        what: "1/s of a scale factor",
+                    });
+                }
+                Transform::Scale(inv)
             }
             Transform::Rot { deg, axis } => Transform::Rot {
                 deg: -deg,
@@ -43,7 +55,7 @@ impl Transform {
             Transform::Product(fs) => Transform::product(
                 fs.iter()
                     .rev()
-                    .map(Transform::inverse)
+                    .map(Transform::inverse_of_valid)
                     .collect::<Result<_, _>>()?,
             ),
         })
@@ -176,6 +188,34 @@ mod tests {
     }
 
     #[test]
+    fn inverse_refuses_overflow_and_invalid_parameters() {
+        assert!(matches!(
+            Transform::scale(1e-310, 1.0, 1.0).inverse(),
+            Err(TransformError::Overflow { .. })
+        ));
+        assert!(matches!(
+            Transform::scale(f64::NAN, 1.0, 1.0).inverse(),
+            Err(TransformError::NonFinite { .. })
+        ));
+        assert!(matches!(
+            Transform::tr(f64::INFINITY, 0.0, 0.0).inverse(),
+            Err(TransformError::NonFinite { .. })
+        ));
+        let zero_axis = Transform::Rot {
+            deg: 30.0,
+            axis: DVec3::ZERO,
+        };
+        assert_eq!(zero_axis.inverse(), Err(TransformError::ZeroAxis));
+        // Tiny but normal factors invert in kind (powers of two exactly).
+        let tiny = 2f64.powi(-1000);
+        assert_eq!(
+            Transform::scale(tiny, 1.0, 1.0).inverse().unwrap(),
+            Transform::scale(1.0 / tiny, 1.0, 1.0)
+        );
+        assert_eq!(1.0 / tiny, 2f64.powi(1000));
+    }
+
+    #[test]
     fn inverse_of_shears() {
         let one_row = Transform::shear(Shear {
             xy: 2.0,
@@ -204,6 +244,8 @@ mod tests {
         assert!(matches!(inv, Transform::Matrix(_)));
         assert!(is_identity(
             general.to_dmat4() * inv.to_dmat4(),
+            // Entries ≤ 1.14 (κ ≈ 2.3): the cofactor inverse and the product each round a few
+            // times per entry; measured residual 2.2e-16, bound 4ε = 8.9e-16.
             4.0 * f64::EPSILON
         ));
     }

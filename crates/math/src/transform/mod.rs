@@ -31,6 +31,11 @@ use std::ops::Mul;
 ///
 /// Parameters are stored exactly as written (f64), so that printing, inverting and simplifying
 /// never lose what the user typed. Angles are in degrees, as in the course.
+///
+/// The infallible constructors (`tr`, `scale`, `rot_x`, …) and the variants themselves do not
+/// check their parameters; [`Transform::validate`] does, and so does every operation whose
+/// answer invalid parameters would corrupt (`inverse`, the parser). Evaluating an invalid
+/// transform (`to_dmat4`) gives non-finite entries rather than a panic.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Transform {
     /// The identity `I`.
@@ -143,6 +148,17 @@ pub enum TransformError {
         "transform is not planar: it mixes z with x, y or w, so it has no 2D homogeneous 3×3 form"
     )]
     NotPlanar,
+    /// A result does not fit in f64 (e.g. `1/s` for a subnormal scale factor).
+    #[error("{what} overflows f64")]
+    Overflow {
+        /// Which result.
+        what: &'static str,
+    },
+    /// Normals cannot be mapped by one matrix through a projective transform.
+    #[error(
+        "the transform is projective (its last row is not (0,0,0,1)): normals have no single linear map"
+    )]
+    Projective,
     /// The image of the point has w = 0: a point at infinity, with no Euclidean coordinates.
     #[error("the transformed point has w = 0: it is a point at infinity")]
     PointAtInfinity,
@@ -345,12 +361,22 @@ impl Transform {
     }
 
     /// Applies the transform to a point (w = 1) and divides by w.
+    ///
+    /// # Errors
+    /// [`TransformError::PointAtInfinity`] when w = 0, and [`TransformError::NonFinite`] when
+    /// the result overflows (w tiny, or invalid parameters).
     pub fn transform_point(&self, p: DVec3) -> Result<DVec3, TransformError> {
         let h = self.to_dmat4() * p.extend(1.0);
         if h.w == 0.0 {
             return Err(TransformError::PointAtInfinity);
         }
-        Ok(h.truncate() / h.w)
+        let q = h.truncate() / h.w;
+        if !q.is_finite() {
+            return Err(TransformError::NonFinite {
+                what: "transformed point",
+            });
+        }
+        Ok(q)
     }
 
     /// Applies the linear part to a vector (w = 0): translations do not move directions.
@@ -361,9 +387,61 @@ impl Transform {
     /// Transforms a normal by the inverse transpose of the linear part, computed from the
     /// closed-form inverse (so `Scale(2,1,1)` maps normals by `Scale(1/2,1,1)` exactly).
     /// The result is not normalised.
+    ///
+    /// # Errors
+    /// The inverse's errors, and [`TransformError::Projective`] for a transform whose last row
+    /// is not `(0,0,0,1)`: there the image of a plane's normal depends on the point, so no
+    /// single matrix maps normals.
     pub fn transform_normal(&self, n: DVec3) -> Result<DVec3, TransformError> {
+        if self.to_dmat4().row(3) != DVec4::W {
+            return Err(TransformError::Projective);
+        }
         let inv = self.inverse()?.to_dmat4();
         Ok(DMat3::from_mat4(inv).transpose() * n)
+    }
+
+    /// The matrix together with the magnitude that bounds its rounding, entry by entry.
+    ///
+    /// The magnitude is the product of the factors' magnitudes: `|F|` for every factor except
+    /// rotations, whose entries come out of sin/cos and Rodrigues' sums with an *absolute*
+    /// error of a few ε however small the entry, so their magnitude is 1 on every entry that is
+    /// not an exact structural zero. The evaluated matrix then satisfies, per entry,
+    /// `|fl(M) − M| ≤ γ(k)·magnitude` with `k` = 4 per product plus [`ROUNDINGS_PER_FACTOR`]
+    /// per factor.
+    pub fn to_dmat4_with_magnitude(&self) -> (DMat4, DMat4) {
+        self.factors()
+            .iter()
+            .fold((DMat4::IDENTITY, DMat4::IDENTITY), |(m, a), f| {
+                let fm = f.to_dmat4();
+                (m * fm, a * factor_magnitude(f, fm))
+            })
+    }
+}
+
+/// Roundings inside one factor's evaluation (sin/cos, Rodrigues' products and sums, the
+/// normalisation of an axis); 8 covers the worst, a rotation about a general axis.
+pub const ROUNDINGS_PER_FACTOR: u32 = 8;
+
+/// The rounding magnitude of one elementary factor (see [`Transform::to_dmat4_with_magnitude`]).
+fn factor_magnitude(f: &Transform, m: DMat4) -> DMat4 {
+    match f {
+        Transform::Rot { axis: v, .. } | Transform::Reflect(v) => {
+            // Only a coordinate axis gives structural zeros (exact whatever the angle); for any
+            // other axis an entry that rounds to 0 may hide an error of a few ε.
+            let coordinate = v.to_array().iter().filter(|&&c| c == 0.0).count() == 2;
+            let mut mag = DMat4::IDENTITY;
+            for c in 0..3 {
+                for r in 0..3 {
+                    mag.col_mut(c)[r] = if coordinate && m.col(c)[r] == 0.0 {
+                        0.0
+                    } else {
+                        1.0
+                    };
+                }
+            }
+            mag
+        }
+        _ => m.abs(),
     }
 }
 
@@ -385,7 +463,7 @@ impl std::str::FromStr for Transform {
 /// The rotation matrix of `Rot(deg, axis)` by Rodrigues' formula, with the sine and cosine of
 /// the angle computed in degrees so that multiples of 90° are exact.
 pub fn rotation_dmat3(deg: f64, axis: DVec3) -> DMat3 {
-    let u = axis.normalize();
+    let u = unit_direction(axis);
     let (s, c) = sin_cos_deg(deg);
     // For coordinate axes use the textbook matrices: they are exact where Rodrigues would
     // round `1 - c` (and keep exact zeros off the rotation plane).
@@ -412,8 +490,30 @@ pub fn rotation_dmat3(deg: f64, axis: DVec3) -> DMat3 {
 
 /// The mirror `I - 2·n·nᵀ/|n|²` about the plane through the origin with normal `n`.
 pub fn reflection_dmat3(n: DVec3) -> DMat3 {
-    let u = n.normalize();
+    let u = unit_direction(n);
     DMat3::IDENTITY - 2.0 * DMat3::from_cols(u * u.x, u * u.y, u * u.z)
+}
+
+/// `v` scaled by an exact power of two so that its largest component lies in [1, 2).
+///
+/// Multiplying by a power of two never rounds (short of the subnormal range), so directions
+/// written as `(1e200, 1e200, 0)` or `(1e-200, 1e-200, 0)` become `(1, 1, 0)` exactly before any
+/// squaring could overflow or underflow.
+pub(crate) fn power_of_two_rescale(v: DVec3) -> DVec3 {
+    let m = v.abs().max_element();
+    if m == 0.0 || !m.is_finite() {
+        return v;
+    }
+    // The exponent of m, so that m·2^-e ∈ [1, 2). Two steps keep each factor representable
+    // (2^-e alone overflows for subnormal m).
+    let e = m.log2().floor() as i32;
+    let half = e / 2;
+    v * 2f64.powi(-half) * 2f64.powi(half - e)
+}
+
+/// The unit vector along `v`, normalised without overflow or underflow.
+fn unit_direction(v: DVec3) -> DVec3 {
+    power_of_two_rescale(v).normalize()
 }
 
 fn finite(x: f64, what: &'static str) -> Result<(), TransformError> {

@@ -17,7 +17,10 @@
 //! `"(Scale(2,2,2))⁻¹"` parses to `Scale(0.5,0.5,0.5)`.
 //!
 //! Printing writes the canonical names (`Tr`, `Scale`, `Rot`, …) joined by `·`, numbers in
-//! their shortest round-trip form, so `parse(print(t)) == t` for every valid `t`.
+//! their shortest round-trip form (scientific outside [1e-5, 1e16)), so `parse(print(t)) == t`
+//! for every valid `t` whose products are flat — which is every `t` built by the constructors,
+//! `*`, [`Transform::product`] or the parser. A product nested by hand prints its grouping in
+//! parentheses and parses back flattened, to the same matrix.
 
 use super::{Shear, Transform};
 use glam::{DMat4, DVec3};
@@ -51,6 +54,7 @@ pub fn parse(input: &str) -> Result<Transform, ParseError> {
         chars: input.chars().collect(),
         pos: 0,
         input,
+        depth: 0,
     };
     p.skip_ws();
     let t = p.product()?;
@@ -68,7 +72,14 @@ struct Parser<'a> {
     chars: Vec<char>,
     pos: usize,
     input: &'a str,
+    /// Open parentheses around the current position, bounded by [`MAX_NESTING`].
+    depth: usize,
 }
+
+/// Deepest accepted nesting of parentheses. The parser recurses once per level, and a stack
+/// overflow aborts the process (it cannot be caught), so hostile input such as 100 000 `(`
+/// must be refused with an error first. No written transform needs more than a few levels.
+pub const MAX_NESTING: usize = 64;
 
 impl Parser<'_> {
     fn error(&self, message: impl Into<String>) -> ParseError {
@@ -163,7 +174,15 @@ impl Parser<'_> {
     fn atom(&mut self) -> Result<Transform, ParseError> {
         self.skip_ws();
         if self.eat('(') {
+            if self.depth == MAX_NESTING {
+                return Err(self.error_at(
+                    self.pos - 1,
+                    format!("parentheses nested deeper than {MAX_NESTING} levels"),
+                ));
+            }
+            self.depth += 1;
             let t = self.product()?;
+            self.depth -= 1;
             self.expect(')', "')' closing the group")?;
             return Ok(t);
         }
@@ -370,9 +389,15 @@ fn letter_axis(c: char) -> DVec3 {
 }
 
 /// Shortest round-trip decimal, with `-0` printed as `0`.
+/// Shortest round-trip decimal, with `-0` printed as `0`, and scientific notation outside
+/// [1e-5, 1e16) so that `1e300` does not print as 301 digits. Non-finite values (which only
+/// unvalidated constructors can hold) print as `NaN`/`inf` and do not parse back.
 pub(crate) fn number(x: f64) -> String {
+    let a = x.abs();
     if x == 0.0 {
         "0".to_string()
+    } else if a.is_finite() && !(1e-5..1e16).contains(&a) {
+        format!("{x:e}")
     } else {
         format!("{x}")
     }
@@ -398,6 +423,9 @@ impl fmt::Display for Transform {
             Transform::Shear(s) => write!(f, "Shear({})", list(&s.coefficients())),
             Transform::Reflect(n) => write!(f, "Reflect({})", list(&n.to_array())),
             Transform::Matrix(m) => write!(f, "Matrix({})", list(&m.transpose().to_cols_array())),
+            // Products built by hand may be empty or hold one factor: print what they mean.
+            Transform::Product(fs) if fs.is_empty() => write!(f, "I"),
+            Transform::Product(fs) if fs.len() == 1 => write!(f, "{}", fs[0]),
             Transform::Product(fs) => {
                 for (i, factor) in fs.iter().enumerate() {
                     if i > 0 {
@@ -495,6 +523,44 @@ mod tests {
         assert_eq!(
             e.to_string(),
             "column 8: expected ',' or ')' in the argument list, found '3'\n  Tr(1,2 3)\n         ^"
+        );
+    }
+
+    #[test]
+    fn notation_refuses_deep_nesting_instead_of_overflowing_the_stack() {
+        let deep = format!("{}Tr(1,2,3){}", "(".repeat(100_000), ")".repeat(100_000));
+        let e = parse(&deep).unwrap_err();
+        assert_eq!(e.position, MAX_NESTING);
+        assert!(e.message.contains("nested deeper"), "{e}");
+        let ok = format!(
+            "{}Tr(1,2,3){}",
+            "(".repeat(MAX_NESTING),
+            ")".repeat(MAX_NESTING)
+        );
+        assert_eq!(parse(&ok).unwrap(), Transform::tr(1.0, 2.0, 3.0));
+    }
+
+    #[test]
+    fn notation_round_trips_extreme_values_and_hand_built_products() {
+        check("Tr(1e300,-2.5e-300,5e-324)", "Tr(1e300,-2.5e-300,5e-324)");
+        check(
+            "Scale(1e16,0.00001,123456789012345)",
+            "Scale(1e16,0.00001,123456789012345)",
+        );
+        assert_eq!(Transform::Product(vec![]).to_string(), "I");
+        assert_eq!(
+            Transform::Product(vec![Transform::tr(1.0, 0.0, 0.0)]).to_string(),
+            "Tr(1,0,0)"
+        );
+        // A nested product prints its group and parses back flat, to the same matrix.
+        let nested = Transform::Product(vec![
+            Transform::Product(vec![Transform::rot_z(30.0), Transform::tr(1.0, 0.0, 0.0)]),
+            Transform::uniform_scale(2.0),
+        ]);
+        assert_eq!(nested.to_string(), "(Rot(30,0,0,1)·Tr(1,0,0))·Scale(2,2,2)");
+        assert_eq!(
+            parse(&nested.to_string()).unwrap().to_dmat4(),
+            nested.to_dmat4()
         );
     }
 

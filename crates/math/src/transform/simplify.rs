@@ -64,10 +64,24 @@ impl Transform {
                                 return Err(TransformError::ZeroScale { axis });
                             }
                         }
-                        Some((Transform::Scale(*s), Transform::Tr(*t / *s)))
+                        let moved = *t / *s;
+                        // x/a overflows when a is tiny and x huge: the identity has no
+                        // representable right-hand side there.
+                        if !moved.is_finite() {
+                            return Err(TransformError::Overflow {
+                                what: "x/a in Scale·Tr(x/a,y/b,z/c)",
+                            });
+                        }
+                        Some((Transform::Scale(*s), Transform::Tr(moved)))
                     }
                     (Rewrite::TranslationFirst, Transform::Scale(s), Transform::Tr(t)) => {
-                        Some((Transform::Tr(*s * *t), Transform::Scale(*s)))
+                        let moved = *s * *t;
+                        if !moved.is_finite() {
+                            return Err(TransformError::Overflow {
+                                what: "(ax,by,cz) in Tr(ax,by,cz)·Scale(a,b,c)",
+                            });
+                        }
+                        Some((Transform::Tr(moved), Transform::Scale(*s)))
                     }
                     (
                         Rewrite::TranslationFirst,
@@ -106,7 +120,25 @@ fn is_identity(t: &Transform) -> bool {
 /// answer is exact for the values as given: `(0,0,2)` and `(0,0,-1)` share a line, a hair-off
 /// axis `(1e-9,0,1)` does not.
 pub(crate) fn same_line(u: DVec3, v: DVec3) -> Option<bool> {
+    // Rescaling by powers of two is exact and keeps the products away from overflow and
+    // underflow, where a cross product of huge or tiny axes would round to ±∞ or 0.
+    let (u, v) = (
+        super::power_of_two_rescale(u),
+        super::power_of_two_rescale(v),
+    );
     (crate::geometry::cross_f64(u, v) == DVec3::ZERO).then(|| u.dot(v) > 0.0)
+}
+
+/// `α + β` for the merge `Rot(α)·Rot(β) = Rot(α+β)`. Angles up to a full turn are added as
+/// written (so the course's `Rot(30)·Rot(15)` prints `Rot(45)`); larger ones are first reduced
+/// modulo 360°, which is exact (fmod never rounds), so that `Rot(1e17)·Rot(30)` does not lose
+/// the 30° to rounding.
+fn add_angles(a: f64, b: f64) -> f64 {
+    if a.abs() <= 360.0 && b.abs() <= 360.0 {
+        a + b
+    } else {
+        a % 360.0 + b % 360.0
+    }
 }
 
 /// Merges adjacent factors of the same kind; returns after one left-to-right pass.
@@ -115,10 +147,19 @@ fn merge_neighbours(f: &mut Vec<Transform>) {
     for t in f.drain(..) {
         let merged = match (out.last(), &t) {
             (Some(Transform::Tr(a)), Transform::Tr(b)) => Some(Transform::Tr(*a + *b)),
-            (Some(Transform::Scale(a)), Transform::Scale(b)) => Some(Transform::Scale(*a * *b)),
+            (Some(Transform::Scale(a)), Transform::Scale(b)) => {
+                let p = *a * *b;
+                // A product that underflows to 0 would make an invertible pair singular.
+                let underflow = (0..3).any(|i| p[i] == 0.0 && a[i] != 0.0 && b[i] != 0.0);
+                (!underflow).then_some(Transform::Scale(p))
+            }
             (Some(Transform::Rot { deg: a, axis: u }), Transform::Rot { deg: b, axis: v }) => {
                 same_line(*u, *v).map(|same| Transform::Rot {
-                    deg: if same { a + b } else { a - b },
+                    deg: if same {
+                        add_angles(*a, *b)
+                    } else {
+                        add_angles(*a, -*b)
+                    },
                     axis: *u,
                 })
             }
@@ -127,7 +168,9 @@ fn merge_neighbours(f: &mut Vec<Transform>) {
             }
             _ => None,
         };
-        match merged {
+        // A merge whose parameter overflows (Tr(1e308)·Tr(1e308)) would turn a finite product
+        // into an infinite one: keep such pairs as written.
+        match merged.filter(|m| m.validate().is_ok()) {
             Some(m) => {
                 out.pop();
                 out.push(m);
@@ -196,11 +239,18 @@ fn fold_uniform_scales(f: &mut Vec<Transform>) {
                 .filter(|&&i| i != target)
                 .map(|&i| uniform(&f[i]).unwrap_or(1.0))
                 .product();
-            if let Transform::Scale(s) = &mut f[target] {
-                *s *= factor;
-            }
-            for &i in uniforms.iter().filter(|&&i| i != target) {
-                f[i] = Transform::Identity;
+            let original = match &f[target] {
+                Transform::Scale(s) => *s,
+                _ => DVec3::ONE,
+            };
+            let folded = original * factor;
+            // As for merges: a fold that overflows or underflows to zero is not done.
+            let underflow = (0..3).any(|i| folded[i] == 0.0 && original[i] != 0.0);
+            if folded.is_finite() && factor.is_finite() && factor != 0.0 && !underflow {
+                f[target] = Transform::Scale(folded);
+                for &i in uniforms.iter().filter(|&&i| i != target) {
+                    f[i] = Transform::Identity;
+                }
             }
         }
         start = end;
@@ -216,7 +266,10 @@ mod tests {
         let t: Transform = input.parse().unwrap();
         let s = t.simplify();
         assert_eq!(s.to_string(), simplified, "simplify {input}");
-        // Merged parameters are rounded once; entries here are small: a few ulps.
+        // Each merged parameter is rounded once (one ulp of entries ≤ 10 here), the products
+        // of the original expression round 4 times per entry per factor (≤ 3 factors): the
+        // two evaluations differ by ≤ 12 + a few ulps of the largest entry; 64 leaves slack
+        // for the Rodrigues entries of rotations.
         let tol = 64.0
             * f64::EPSILON
             * (1.0
@@ -263,6 +316,46 @@ mod tests {
             "Scale(2,2,2)·Tr(1,0,0)·Scale(3,3,3)",
             "Scale(2,2,2)·Tr(1,0,0)·Scale(3,3,3)",
         );
+    }
+
+    #[test]
+    fn simplify_reduces_huge_angles_before_adding() {
+        // 1e17 ≡ 1e17 mod 360 exactly (fmod); adding 30 to 1e17 directly would round it away.
+        let t = Transform::rot_z(1e17) * Transform::rot_z(30.0);
+        let s = t.simplify();
+        assert!(
+            s.to_dmat4().abs_diff_eq(t.to_dmat4(), 8.0 * f64::EPSILON),
+            "{s}"
+        );
+        let rewritten = (Transform::tr(1e300, 0.0, 0.0) * Transform::scale(1e-10, 1.0, 1.0))
+            .rewrite(Rewrite::ScaleBeforeTranslation);
+        assert!(matches!(rewritten, Err(TransformError::Overflow { .. })));
+    }
+
+    #[test]
+    fn simplify_never_merges_into_overflow_or_underflow() {
+        let big = Transform::tr(1.7e308, 0.0, 0.0) * Transform::tr(1e308, 0.0, 0.0);
+        assert_eq!(big.simplify(), big);
+        let tiny = Transform::uniform_scale(1e-200) * Transform::uniform_scale(1e-200);
+        assert_eq!(tiny.simplify(), tiny);
+        assert!(tiny.simplify().inverse().is_ok());
+    }
+
+    #[test]
+    fn simplify_merges_huge_and_tiny_axes_exactly() {
+        let big = Transform::rot(10.0, 1e200, 1e200, 0.0).unwrap();
+        let small = Transform::rot(20.0, 1e-200, 1e-200, 0.0).unwrap();
+        let s = (big.clone() * small).simplify();
+        assert_eq!(
+            s,
+            Transform::Rot {
+                deg: 30.0,
+                axis: DVec3::new(1e200, 1e200, 0.0)
+            }
+        );
+        // And the matrix is a rotation, not an overflowed normalisation.
+        let m = glam::DMat3::from_mat4(big.to_dmat4());
+        assert!((m.determinant() - 1.0).abs() < 4.0 * f64::EPSILON);
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //!
 //! A scene's object-to-world transforms are nearly always a translation, some rotations and a
 //! scale. Kept as an expression, inverting one costs an allocation and trigonometry per factor
-//! (`benches/transforms.rs`: ~25× glam's general `Mat4::inverse`); collapsed to a `Mat4`, the
+//! (`benches/transforms.rs`: ~44× glam's general `Mat4::inverse`); collapsed to a `Mat4`, the
 //! structure that makes the inverse exact is lost. [`Trs`] keeps the structure in f32 — the
 //! rotation as a matrix rounded once from f64, the scale and translation as written, and the
 //! inverse's translation `−Scale(1/s)·Rᵀ·t` computed once in f64 — so that the inverse
@@ -59,7 +59,9 @@ impl Trs {
     /// the scale, and the translation `−(Scale(1/s)·Rᵀ)·t`.
     ///
     /// # Errors
-    /// [`TransformError::ZeroScale`] when a scale factor is zero.
+    /// [`TransformError::ZeroScale`] when a scale factor is zero, and
+    /// [`TransformError::Overflow`] when `1/s` or the inverse translation does not fit in f32
+    /// (|s| below ~3e-39).
     pub fn inverse_mat4(&self) -> Result<Mat4, TransformError> {
         for (axis, v) in ['x', 'y', 'z'].into_iter().zip(self.scale.to_array()) {
             if v == 0.0 {
@@ -67,6 +69,11 @@ impl Trs {
             }
         }
         let inv_s = Vec3A::ONE / self.scale;
+        if !inv_s.is_finite() || !self.inverse_translation.is_finite() {
+            return Err(TransformError::Overflow {
+                what: "the f32 inverse of a Trs",
+            });
+        }
         // Row i of the inverse's linear part is column i of R divided by s_i.
         let rt = self.rotation.transpose();
         let l = Mat3A::from_cols(rt.x_axis * inv_s, rt.y_axis * inv_s, rt.z_axis * inv_s);
@@ -82,7 +89,8 @@ impl Trs {
 impl Transform {
     /// Compiles an expression of the form `Tr·Rot·…·Rot·Scale` (each part optional, the
     /// rotations multiplied in f64 and rounded once) into the [`Trs`] fast path; `None` for any
-    /// other shape (shears, reflections, raw matrices, a scale before a rotation, …).
+    /// other shape (shears, reflections, raw matrices, a scale before a rotation, …) and for
+    /// parameters that do not fit in f32 (|x| > 3.4e38) or are not finite.
     pub fn to_trs(&self) -> Option<Trs> {
         let factors = self.factors();
         let mut i = 0;
@@ -106,6 +114,10 @@ impl Transform {
         } else {
             DVec3::ZERO
         };
+        let fits = |v: DVec3| v.as_vec3().is_finite();
+        if !(fits(translation) && fits(scale) && rotation.is_finite()) {
+            return None;
+        }
         (i == factors.len()).then(|| Trs {
             translation: translation.as_vec3().into(),
             rotation: rotation.as_mat3().into(),
@@ -130,6 +142,54 @@ mod tests {
         assert!(trs.to_mat4().abs_diff_eq(t.to_dmat4().as_mat4(), tol));
         let inv = t.inverse().unwrap().to_dmat4().as_mat4();
         assert!(trs.inverse_mat4().unwrap().abs_diff_eq(inv, tol));
+    }
+
+    #[test]
+    fn trs_equals_the_expression_on_random_transforms() {
+        // Fast path == general path, as a property: 2000 random Tr·Rot·Scale with scales
+        // log-uniform in 1e±3 and translations up to 1e3.
+        let mut rng = crate::random::SplitMix64::new(77);
+        for _ in 0..2000 {
+            let axis = rng.unit_vector();
+            let t = Transform::tr(
+                rng.uniform(-1e3, 1e3),
+                rng.uniform(-1e3, 1e3),
+                rng.uniform(-1e3, 1e3),
+            ) * Transform::Rot {
+                deg: rng.uniform(-360.0, 360.0),
+                axis,
+            } * Transform::scale(
+                rng.log_uniform(-3.0, 3.0),
+                rng.log_uniform(-3.0, 3.0),
+                -rng.log_uniform(-3.0, 3.0),
+            );
+            let trs = t.to_trs().unwrap();
+            for (fast, exact) in [
+                (trs.to_mat4(), t.to_dmat4()),
+                (trs.inverse_mat4().unwrap(), t.inverse().unwrap().to_dmat4()),
+            ] {
+                // Each entry of the fast path carries ≤ 3 f32 roundings (rotation entry, scale or
+                // division, and the f32 storage of t): 3 ulps of the entry, plus the rotation's
+                // f32 rounding scaled by the largest scale for the translation column.
+                let e = exact.as_mat4();
+                for (f, x) in fast.to_cols_array().iter().zip(e.to_cols_array()) {
+                    assert!(
+                        (f - x).abs() <= 4.0 * f32::EPSILON * x.abs().max(f32::MIN_POSITIVE),
+                        "{t}: {f} vs {x}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn trs_refuses_values_beyond_f32() {
+        assert!(Transform::tr(1e39, 0.0, 0.0).to_trs().is_none());
+        let tiny = Transform::scale(1e-40, 1.0, 1.0).to_trs().unwrap();
+        assert!(matches!(
+            tiny.inverse_mat4(),
+            Err(TransformError::Overflow { .. })
+        ));
     }
 
     #[test]
