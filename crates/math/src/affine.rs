@@ -10,7 +10,8 @@
 //!   difference of products) and `t' = −L⁻¹t`.
 //! - [`inverse`] / [`inverse_f64`]: a general 4×4 inverse by 2×2 minors, each a difference of
 //!   products, and compensated inner products (the scheme of pbrt-v4 `util/math.h`
-//!   `InvertOrExit`).
+//!   `InvertOrExit`); affine input (last row exactly `(0, 0, 0, 1)`) is handed to the affine
+//!   inverse.
 //!
 //! Each returns an [`Inverse`]: the matrix, the ∞-norm condition number
 //! `κ∞ = ‖M‖∞·‖M⁻¹‖∞` (max absolute row sum; for the affine inverse that of `L`, which is what
@@ -24,6 +25,15 @@
 //!   refused as [`InverseError::IllConditioned`]; an exactly zero determinant is
 //!   [`InverseError::Singular`]; NaN/∞ input is [`InverseError::NonFinite`].
 //!
+//! # Scaling
+//! Every inverse first divides the matrix by the power of two `2ᵉ` that brings its largest entry
+//! into `[1, 2)` (exact: only exponents change) and multiplies the result by `2⁻ᵉ` after, using
+//! `(λM)⁻¹ = λ⁻¹M⁻¹`. The determinant of a 3×3 or 4×4 matrix scales like `λ³` or `λ⁴`, so
+//! without this `1e-110·I` (κ = 1) would have a determinant of 1e-330, which underflows, and be
+//! refused as singular. The condition number is scale-invariant and is computed on the scaled
+//! matrices, so it cannot overflow either; an inverse whose entries exceed the float range is
+//! [`InverseError::Overflow`].
+//!
 //! # Re-orthonormalisation (policy)
 //! Composing many rotations in floating point drifts away from orthogonality (~1.3e-3 after
 //! 1e6 f32 compositions, NUMERICS.md; our measurement is in `tests/numerics.rs`). The policy of
@@ -32,14 +42,17 @@
 //!   ([`renormalize_quat`]): cheap (one rsqrt), and the norm then stays within a couple of ulps
 //!   of 1 indefinitely;
 //! - when a matrix must be accumulated, re-orthonormalise it after every composition with
-//!   [`orthonormalize_polar`] (the nearest rotation, by Newton–Schulz iterations; it treats the
-//!   three axes symmetrically). [`orthonormalize_gram_schmidt`] is the cheaper classic: it keeps
+//!   [`orthonormalize_polar`] (the nearest orthogonal matrix, by Newton–Schulz iterations: for a
+//!   drifted rotation that is the nearest rotation; it keeps the sign of the determinant and
+//!   treats the three axes symmetrically). [`orthonormalize_gram_schmidt`] is the cheaper classic: it keeps
 //!   the direction of the first column exactly and pushes all the error into the others, which
 //!   is what a camera basis built from a view direction wants.
 
 use glam::{DMat3, DMat4, DQuat, DVec3, DVec4, Mat3, Mat4, Quat, Vec3, Vec4};
 
-use crate::float::{difference_of_products, difference_of_products_f64};
+use crate::float::{
+    difference_of_products, difference_of_products_f64, exponent, exponent_f64, ldexp, ldexp_f64,
+};
 use crate::geometry::{cross, cross_f64};
 
 /// Past this ∞-norm condition number the f32 inverses recompute in f64.
@@ -89,8 +102,9 @@ pub enum InverseError {
         /// The estimated ∞-norm condition number.
         condition: f64,
     },
-    /// The inverse exists but does not fit the output type (an f32 entry would overflow).
-    #[error("the inverse overflows f32")]
+    /// The inverse exists but does not fit the output type (an entry would overflow f32, or
+    /// f64 for the `_f64` functions).
+    #[error("the inverse overflows the output float type")]
     Overflow,
 }
 
@@ -109,9 +123,33 @@ fn norm_inf4(m: DMat4) -> f64 {
     sums.into_iter().fold(0.0, f64::max)
 }
 
+/// The exponent `e` of the largest entry of a matrix (given as its entries), so that
+/// dividing by `2ᵉ` brings that entry into `[1, 2)`; 0 for the zero matrix.
+fn scale_exponent_f64(entries: &[f64]) -> i32 {
+    exponent_f64(entries.iter().fold(0.0f64, |a, x| a.max(x.abs())))
+}
+
+/// The f32 twin of [`scale_exponent_f64`].
+fn scale_exponent(entries: &[f32]) -> i32 {
+    exponent(entries.iter().fold(0.0f32, |a, x| a.max(x.abs())))
+}
+
+/// `M·2ᵏ` entrywise: exact while the entries stay normal (module docs, "Scaling").
+macro_rules! scale_matrix {
+    ($name:ident, $m:ty, $ldexp:path) => {
+        fn $name(m: $m, k: i32) -> $m {
+            <$m>::from_cols_array(&m.to_cols_array().map(|x| $ldexp(x, k)))
+        }
+    };
+}
+scale_matrix!(scale_mat3, Mat3, ldexp);
+scale_matrix!(scale_mat3_f64, DMat3, ldexp_f64);
+scale_matrix!(scale_mat4, Mat4, ldexp);
+scale_matrix!(scale_mat4_f64, DMat4, ldexp_f64);
+
 /// `L⁻¹` by the adjugate: with columns `c₀, c₁, c₂`, the rows of the inverse are
 /// `(c₁×c₂, c₂×c₀, c₀×c₁)/det`, `det = c₀·(c₁×c₂)`. `None` when the determinant is zero or
-/// the result is not finite.
+/// the result is not finite. The caller passes `L` rescaled so its largest entry is in `[1, 2)`.
 fn adjugate_inverse3(l: Mat3) -> Option<Mat3> {
     let (r0, r1, r2) = (
         cross(l.y_axis, l.z_axis),
@@ -146,7 +184,7 @@ fn adjugate_inverse3_f64(l: DMat3) -> Option<DMat3> {
 /// # Errors
 /// [`InverseError::NonFinite`], [`InverseError::NotAffine`] (last row not exactly
 /// `(0, 0, 0, 1)`), [`InverseError::Singular`] (`det L = 0`), [`InverseError::IllConditioned`]
-/// (`κ∞(L) > 1e15`).
+/// (`κ∞(L) > 1e15`), [`InverseError::Overflow`] (an entry of the inverse exceeds f64).
 pub fn affine_inverse_f64(m: DMat4) -> Result<Inverse<DMat4>, InverseError> {
     if !m.is_finite() {
         return Err(InverseError::NonFinite);
@@ -155,19 +193,27 @@ pub fn affine_inverse_f64(m: DMat4) -> Result<Inverse<DMat4>, InverseError> {
         return Err(InverseError::NotAffine);
     }
     let l = DMat3::from_mat4(m);
-    let inv = adjugate_inverse3_f64(l).ok_or(InverseError::Singular)?;
-    let condition = norm_inf3(l) * norm_inf3(inv);
+    // L = 2ᵉ·L' with L' of unit size: L⁻¹ = 2⁻ᵉ·L'⁻¹, and κ(L) = κ(L').
+    let e = scale_exponent_f64(&l.to_cols_array());
+    let ls = scale_mat3_f64(l, -e);
+    let inv_s = adjugate_inverse3_f64(ls).ok_or(InverseError::Singular)?;
+    let condition = norm_inf3(ls) * norm_inf3(inv_s);
     if condition > MAX_CONDITION_F64 || condition.is_nan() {
         return Err(InverseError::IllConditioned { condition });
     }
+    let inv = scale_mat3_f64(inv_s, -e);
     let t = -(inv * m.w_axis.truncate());
+    let matrix = DMat4::from_cols(
+        inv.x_axis.extend(0.0),
+        inv.y_axis.extend(0.0),
+        inv.z_axis.extend(0.0),
+        t.extend(1.0),
+    );
+    if !matrix.is_finite() {
+        return Err(InverseError::Overflow);
+    }
     Ok(Inverse {
-        matrix: DMat4::from_cols(
-            inv.x_axis.extend(0.0),
-            inv.y_axis.extend(0.0),
-            inv.z_axis.extend(0.0),
-            t.extend(1.0),
-        ),
+        matrix,
         condition,
         path: InversePath::F64,
     })
@@ -187,17 +233,21 @@ pub fn affine_inverse(m: Mat4) -> Result<Inverse<Mat4>, InverseError> {
         return Err(InverseError::NotAffine);
     }
     let l = Mat3::from_mat4(m);
-    if let Some(inv) = adjugate_inverse3(l) {
-        let condition = norm_inf3(l.as_dmat3()) * norm_inf3(inv.as_dmat3());
-        if condition <= F32_FALLBACK_CONDITION {
-            let t: Vec3 = -(inv * m.w_axis.truncate());
+    let e = scale_exponent(&l.to_cols_array());
+    let ls = scale_mat3(l, -e);
+    if let Some(inv_s) = adjugate_inverse3(ls) {
+        let condition = norm_inf3(ls.as_dmat3()) * norm_inf3(inv_s.as_dmat3());
+        let inv = scale_mat3(inv_s, -e);
+        let t: Vec3 = -(inv * m.w_axis.truncate());
+        let matrix = Mat4::from_cols(
+            inv.x_axis.extend(0.0),
+            inv.y_axis.extend(0.0),
+            inv.z_axis.extend(0.0),
+            t.extend(1.0),
+        );
+        if condition <= F32_FALLBACK_CONDITION && matrix.is_finite() {
             return Ok(Inverse {
-                matrix: Mat4::from_cols(
-                    inv.x_axis.extend(0.0),
-                    inv.y_axis.extend(0.0),
-                    inv.z_axis.extend(0.0),
-                    t.extend(1.0),
-                ),
+                matrix,
                 condition,
                 path: InversePath::F32,
             });
@@ -324,28 +374,46 @@ general_inverse!(
     inner_product_f64
 );
 
-/// The general 4×4 inverse in f64 (projective matrices included).
+/// The general 4×4 inverse in f64 (projective matrices included). A matrix whose last row is
+/// exactly `(0, 0, 0, 1)` is handed to [`affine_inverse_f64`], which is more accurate for it
+/// (the last row of the inverse is then exact too) and reports the condition number of the
+/// linear part `L`: that of the map, independent of the size of the translation. (As a 4×4
+/// matrix `diag(1e-110, 1e-110, 1e-110, 1)` has κ∞ = 1e110, but it is a uniform scale, κ = 1.)
 ///
 /// # Errors
 /// [`InverseError::NonFinite`], [`InverseError::Singular`] (zero determinant),
-/// [`InverseError::IllConditioned`] (`κ∞ > 1e15`).
+/// [`InverseError::IllConditioned`] (`κ∞ > 1e15`), [`InverseError::Overflow`] (an entry of
+/// the inverse exceeds f64).
 pub fn inverse_f64(m: DMat4) -> Result<Inverse<DMat4>, InverseError> {
     if !m.is_finite() {
         return Err(InverseError::NonFinite);
     }
-    let inv = general_inverse4_f64(m).ok_or(InverseError::Singular)?;
-    let condition = norm_inf4(m) * norm_inf4(inv);
+    if m.row(3) == DVec4::W {
+        return affine_inverse_f64(m);
+    }
+    // M = 2ᵉ·M' with M' of unit size, M⁻¹ = 2⁻ᵉ·M'⁻¹: the determinant of M' cannot under- or
+    // overflow for any matrix worth inverting.
+    let e = scale_exponent_f64(&m.to_cols_array());
+    let ms = scale_mat4_f64(m, -e);
+    let inv_s = general_inverse4_f64(ms).ok_or(InverseError::Singular)?;
+    let condition = norm_inf4(ms) * norm_inf4(inv_s);
     if condition > MAX_CONDITION_F64 || condition.is_nan() {
         return Err(InverseError::IllConditioned { condition });
     }
+    let matrix = scale_mat4_f64(inv_s, -e);
+    if !matrix.is_finite() {
+        return Err(InverseError::Overflow);
+    }
     Ok(Inverse {
-        matrix: inv,
+        matrix,
         condition,
         path: InversePath::F64,
     })
 }
 
 /// The general 4×4 inverse of an f32 matrix, in f32 when `κ∞ ≤ 1e5`, else recomputed in f64.
+/// Affine matrices (last row exactly `(0, 0, 0, 1)`) go to [`affine_inverse`], as in
+/// [`inverse_f64`].
 ///
 /// # Errors
 /// As [`inverse_f64`], plus [`InverseError::Overflow`].
@@ -353,11 +421,17 @@ pub fn inverse(m: Mat4) -> Result<Inverse<Mat4>, InverseError> {
     if !m.is_finite() {
         return Err(InverseError::NonFinite);
     }
-    if let Some(inv) = general_inverse4(m) {
-        let condition = norm_inf4(m.as_dmat4()) * norm_inf4(inv.as_dmat4());
-        if condition <= F32_FALLBACK_CONDITION {
+    if m.row(3) == Vec4::W {
+        return affine_inverse(m);
+    }
+    let e = scale_exponent(&m.to_cols_array());
+    let ms = scale_mat4(m, -e);
+    if let Some(inv_s) = general_inverse4(ms) {
+        let condition = norm_inf4(ms.as_dmat4()) * norm_inf4(inv_s.as_dmat4());
+        let matrix = scale_mat4(inv_s, -e);
+        if condition <= F32_FALLBACK_CONDITION && matrix.is_finite() {
             return Ok(Inverse {
-                matrix: inv,
+                matrix,
                 condition,
                 path: InversePath::F32,
             });
@@ -407,11 +481,17 @@ macro_rules! orthonormalize {
             Ok(<$m3>::from_cols(x, y, $cross(x, y)))
         }
 
-        #[doc = concat!("The nearest rotation", $suffix, " (orthogonal polar factor) of a matrix close to one, by")]
-        /// Newton–Schulz iterations `Q ← Q·(3I − QᵀQ)/2`, which converge quadratically when
-        /// `‖QᵀQ − I‖ < 1`: one iteration takes a drift of 1e-3 to ~1e-6, a second to rounding
-        /// level. Iterates until the orthogonality error stops decreasing (at most 8 times).
-        /// All three axes are treated alike.
+        #[doc = concat!("The nearest orthogonal matrix", $suffix, " (the orthogonal polar factor) of a matrix close to")]
+        /// one, by Newton–Schulz iterations `Q ← Q·(3I − QᵀQ)/2`, which converge quadratically
+        /// when `‖QᵀQ − I‖ < 1`: one iteration takes a drift of 1e-3 to ~1e-6, a second to
+        /// rounding level. Iterates until the orthogonality error stops decreasing (at most 8
+        /// times). All three axes are treated alike.
+        ///
+        /// The iteration never changes the sign of the determinant, so the result is the
+        /// nearest *rotation* only for input with `det > 0` (a drifted rotation, the use it is
+        /// made for); input near a reflection (`det < 0`) gives the nearest reflection
+        /// (`det = −1`). Use the Gram–Schmidt twin when a rotation is required whatever the
+        /// input.
         ///
         /// # Errors
         /// [`InverseError::IllConditioned`] when the input is too far from orthogonal for the
@@ -598,15 +678,15 @@ mod tests {
             affine_inverse_f64(ill),
             Err(InverseError::IllConditioned { .. })
         ));
-        // A tiny but perfectly conditioned scale: f32's det (1e-45·…) underflows, the f64
-        // fallback handles it.
+        // A tiny but perfectly conditioned scale: f32's det (1e-45) would underflow, but the
+        // power-of-two rescaling keeps the f32 path (module docs, "Scaling").
         let tiny = Mat4::from_scale(Vec3::splat(1e-15));
         let r = affine_inverse(tiny);
         assert!(
             matches!(
                 r,
                 Ok(Inverse {
-                    path: InversePath::F64Fallback,
+                    path: InversePath::F32,
                     ..
                 })
             ),
@@ -621,13 +701,8 @@ mod tests {
 
     #[test]
     fn general_inverse_matches_glam_and_handles_projective() {
-        let mut state = 99u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut rng = crate::random::SplitMix64::new(99);
+        let mut next = || rng.signed();
         for _ in 0..200 {
             let m = DMat4::from_cols_array(&std::array::from_fn(|_| next()));
             match inverse_f64(m) {
@@ -678,7 +753,10 @@ mod tests {
             "{}",
             orthogonality_error_f64(polar)
         );
-        assert!((polar.determinant() - 1.0).abs() < 1e-14);
+        // det² = det(QᵀQ) = det(I + E) = 1 + tr E + O(E²) with |Eᵢⱼ| < 8ε (just asserted), so
+        // |det − 1| ≤ |tr E|/2 ≤ 12ε, plus the cofactor expansion's few roundings of terms of
+        // size ≤ 1: 16ε. Measured: exactly 0.
+        assert!((polar.determinant() - 1.0).abs() <= 16.0 * f64::EPSILON);
         // The polar factor is the nearest rotation: closer to r than the perturbation.
         let d = (polar - r)
             .abs()
@@ -688,12 +766,22 @@ mod tests {
         assert!(d < 3e-3);
         let gs = orthonormalize_gram_schmidt_f64(noisy).unwrap_or(DMat3::NAN);
         assert!(orthogonality_error_f64(gs) < 8.0 * f64::EPSILON);
-        // Gram–Schmidt keeps the first column's direction exactly.
-        assert!((gs.x_axis - noisy.x_axis.normalize()).length() < 4.0 * f64::EPSILON);
+        // Gram–Schmidt keeps the first column's direction exactly: it is the same normalisation,
+        // bit for bit.
+        assert_eq!(gs.x_axis, noisy.x_axis.normalize());
         // f32 versions reach f32 rounding level (a few 1.2e-7).
         let nf = noisy.as_mat3();
         assert!(orthogonality_error(orthonormalize_polar(nf).unwrap_or(Mat3::NAN)) < 1e-6);
         assert!(orthogonality_error(orthonormalize_gram_schmidt(nf).unwrap_or(Mat3::NAN)) < 1e-6);
+        // Near a reflection the polar factor is the nearest reflection (det −1, as documented),
+        // while Gram–Schmidt returns a rotation.
+        let mirror = DMat3::from_diagonal(DVec3::new(1.0, 1.0, -1.0));
+        let noisy_mirror = mirror * noisy;
+        let pm = orthonormalize_polar_f64(noisy_mirror).unwrap_or(DMat3::NAN);
+        assert!(orthogonality_error_f64(pm) < 8.0 * f64::EPSILON);
+        assert!((pm.determinant() + 1.0).abs() <= 16.0 * f64::EPSILON);
+        let gm = orthonormalize_gram_schmidt_f64(noisy_mirror).unwrap_or(DMat3::NAN);
+        assert!((gm.determinant() - 1.0).abs() <= 16.0 * f64::EPSILON);
         // Errors.
         assert_eq!(
             orthonormalize_polar(Mat3::from_diagonal(Vec3::splat(2.0))),
@@ -723,6 +811,92 @@ mod tests {
         assert_eq!(
             renormalize_quat_f64(DQuat::NAN),
             Err(InverseError::NonFinite)
+        );
+    }
+
+    #[test]
+    fn inverses_of_well_conditioned_extreme_scales() {
+        // Review D8: κ = 1 matrices refused as singular because det(1e-110·I₃) = 1e-330
+        // underflows (and det(1e110·I₃) overflows). After the power-of-two rescaling κ∞ = 1
+        // up to the roundings of the inverse, and every entry is within 3ε relative: the
+        // adjugate entry k'² (1 rounding), det k'³ (2), its reciprocal (1), the product (1),
+        // and for the translation column the product with the exact integer tᵢ (1): ≤ 6
+        // roundings, γ₆ ≈ 6u = 3ε.
+        let close = |a: DMat4, b: DMat4| {
+            let (a, b) = (a.to_cols_array(), b.to_cols_array());
+            a.iter()
+                .zip(b)
+                .all(|(x, y)| (x - y).abs() <= 3.0 * f64::EPSILON * y.abs())
+        };
+        for k in [1e-110, 1e-80, 1e-20, 1e20, 1e80, 1e110] {
+            let t = DVec3::new(1.0, -2.0, 3.0);
+            let m = DMat4::from_scale_rotation_translation(DVec3::splat(k), DQuat::IDENTITY, t);
+            let expected = DMat4::from_scale(DVec3::splat(1.0 / k)) * DMat4::from_translation(-t);
+            let inv = affine_inverse_f64(m);
+            assert!(
+                matches!(inv, Ok(Inverse { condition, path: InversePath::F64, .. })
+                    if (condition - 1.0).abs() <= 4.0 * f64::EPSILON),
+                "{k}: {inv:?}"
+            );
+            assert!(inv.is_ok_and(|i| close(i.matrix, expected)), "{k}");
+            let g = inverse_f64(DMat4::from_diagonal(DVec4::splat(k)));
+            assert!(
+                matches!(g, Ok(Inverse { condition, .. }) if (condition - 1.0).abs() <= 4.0 * f64::EPSILON),
+                "general {k}: {g:?}"
+            );
+            let diag = DMat4::from_diagonal(DVec4::splat(1.0 / k));
+            assert!(g.is_ok_and(|i| close(i.matrix, diag)), "general {k}");
+        }
+        // f32: 1e-15·I and 1e-20·I are inverted in f32 (det 1e-45 and 1e-60 would underflow
+        // there without the rescaling).
+        for k in [1e-15f32, 1e-20, 1e15] {
+            let r = affine_inverse(Mat4::from_scale(Vec3::splat(k)));
+            assert!(
+                matches!(
+                    r,
+                    Ok(Inverse {
+                        path: InversePath::F32,
+                        ..
+                    })
+                ),
+                "{k}: {r:?}"
+            );
+            let g = inverse(Mat4::from_diagonal(Vec4::splat(k)));
+            assert!(
+                matches!(
+                    g,
+                    Ok(Inverse {
+                        path: InversePath::F32,
+                        ..
+                    })
+                ),
+                "{k}: {g:?}"
+            );
+        }
+        // An inverse that cannot be represented is an overflow, not a singular matrix.
+        let sub = DMat4::from_scale(DVec3::splat(1e-310));
+        assert_eq!(
+            affine_inverse_f64(sub).map(|i| i.path),
+            Err(InverseError::Overflow)
+        );
+        let sub4 = DMat4::from_diagonal(DVec4::splat(1e-310));
+        assert_eq!(
+            inverse_f64(sub4).map(|i| i.path),
+            Err(InverseError::Overflow)
+        );
+        // The general inverse of an affine matrix is the affine one: diag(1e-310, …, 1) has
+        // κ∞ = 1e310 as a 4×4 matrix but is a uniform scale, whose inverse overflows.
+        assert_eq!(
+            inverse_f64(sub).map(|i| i.path),
+            Err(InverseError::Overflow)
+        );
+        let m = DMat4::from_scale_rotation_translation(
+            DVec3::splat(1e-110),
+            DQuat::IDENTITY,
+            DVec3::ZERO,
+        );
+        assert!(
+            matches!(inverse_f64(m), Ok(Inverse { condition, .. }) if condition < 1.0 + 4.0 * f64::EPSILON)
         );
     }
 }
