@@ -560,4 +560,79 @@ mod tests {
             assert_eq!(scene.occluded(&ray, f32::INFINITY), b.is_some());
         }
     }
+    #[test]
+    fn spawn_offset_tightness_in_ulps() {
+        // How close can a parallel surface be and still be seen by a spawned ray? A triangle
+        // hit at |p| = s, then a ray spawned along +n toward a parallel triangle at gap g:
+        // the smallest g found (power-of-two steps of ulp(s)) is the offset's cost in
+        // accuracy. pbrt's bound γ₇·Σ|bᵢpᵢ| projected on n gives ~7·(Σ|nᵢ|)·ulp(s)/2 plus one
+        // rounding step: measured 32, 4, 8, 4 ulps of |p| at scales 1, 1e2, 1e4, 1e6 (tilted
+        // normal; the ratio depends on where |p| sits in its binade); bound 64.
+        for s in [1.0f32, 1e2, 1e4, 1e6] {
+            let n = Vec3::new(0.3, 0.9, 0.3).normalize();
+            let (b1, b2) = infographe_math::geometry::orthonormal_basis(n);
+            let c = Vec3::new(s, 0.7 * s, -0.4 * s);
+            let tri = |off: f32| {
+                [
+                    c - b1 - b2 + off * n,
+                    c + 2.0 * b1 - b2 + off * n,
+                    c - b1 + 2.0 * b2 + off * n,
+                ]
+            };
+            let base = tri(0.0);
+            let ray = Ray::new(c + n, -n);
+            let pa = base.map(Vec3A::from);
+            let h = intersect_triangle(&TriangleRay::new(&ray), pa[0], pa[1], pa[2], f32::INFINITY)
+                .unwrap();
+            let pe = triangle_hit_point(&h, base[0], base[1], base[2]);
+            let nn =
+                infographe_math::geometry::cross(base[1] - base[0], base[2] - base[0]).normalize();
+            let up = crate::ray::spawn_ray(pe, nn, nn);
+            let u = infographe_math::float::ulp(c.length());
+            let mut found = None;
+            for k in 0..12 {
+                let g = u * (1u32 << k) as f32;
+                let t = tri(g).map(Vec3A::from);
+                if intersect_triangle(&TriangleRay::new(&up), t[0], t[1], t[2], f32::INFINITY)
+                    .is_some()
+                {
+                    found = Some(1u32 << k);
+                    break;
+                }
+            }
+            let ulps = found.expect("a parallel surface 4096 ulps away must be seen");
+            assert!(ulps <= 64, "scale {s}: {ulps} ulps");
+        }
+    }
+
+    #[test]
+    fn invalid_rays_and_cameras_are_rejected_not_nan() {
+        let mut scene = Scene::new();
+        let g = scene.add_geometry(Geometry::Shape(Shape::Sphere(
+            Sphere::new(Vec3::ZERO, 1.0).unwrap(),
+        )));
+        scene.add_instance(g, None, 0).unwrap();
+        scene.commit();
+        for r in [
+            Ray::new(Vec3::new(f32::NAN, 0.0, 5.0), Vec3::NEG_Z),
+            Ray::new(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO),
+            Ray::new(
+                Vec3::new(0.0, 0.0, 5.0),
+                Vec3::new(0.0, f32::INFINITY, -1.0),
+            ),
+        ] {
+            assert!(scene.intersect(&r, f32::INFINITY).is_none());
+            assert!(!scene.occluded(&r, f32::INFINITY));
+        }
+        assert!(scene.add_instance(7, None, 0).is_err());
+        let cam = crate::camera::Camera::new(
+            crate::camera::Projection::Perspective { fov_y_deg: 40.0 },
+            Vec3::new(f32::NAN, 0.0, 0.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            (4, 4),
+            (0.1, 10.0),
+        );
+        assert!(cam.is_err());
+    }
 }
