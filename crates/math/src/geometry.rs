@@ -27,13 +27,19 @@
 //! covers the whole vector, the exact points may well be collinear, and we refuse rather than
 //! return a normal made of rounding noise.
 //!
+//! **Scale.** The f64 constructions work on differences rescaled by a power of two (exact) to
+//! unit size, and scale results back where they are not scale-invariant, so a triangle of size
+//! 1e155 or 1e-165 — whose products of coordinates would overflow or underflow — gets the same
+//! normal, plane and barycentric coordinates as the same triangle of size 1. The f32 functions
+//! switch to the f64 path outside ±2^±60 for the same reason.
+//!
 //! f32 functions are the fast path; `_f64` twins are given for everything renderers use.
 
 use glam::{DMat3, DVec2, DVec3, Vec3};
 
 use crate::float::{
-    difference_of_products, difference_of_products_f64, gamma, gamma_f64, sum_of_products,
-    sum_of_products_f64,
+    difference_of_products, difference_of_products_f64, exponent_f64, gamma, gamma_f64, ldexp_f64,
+    sum_of_products, sum_of_products_f64,
 };
 
 /// Errors of the geometric constructions: degenerate input is reported, never turned into NaN.
@@ -154,17 +160,54 @@ fn triangle_cross(p0: Vec3, p1: Vec3, p2: Vec3) -> Result<Vec3, GeometryError> {
     Ok(c)
 }
 
-/// The f64 twin of [`triangle_cross`].
-fn triangle_cross_f64(p0: DVec3, p1: DVec3, p2: DVec3) -> Result<DVec3, GeometryError> {
+/// The largest absolute coordinate of a set of vectors.
+fn max_abs_f64(vs: &[DVec3]) -> f64 {
+    vs.iter().fold(0.0f64, |a, v| a.max(v.abs().max_element()))
+}
+
+/// The differences `pᵢ − origin`, scaled by one common power of two `2⁻ᵏ` that brings the
+/// largest coordinate into `[1, 2)`, and `k`. Power-of-two scaling is exact (only exponents
+/// change), and every quantity computed from the result — normals, signed-area ratios,
+/// barycentric coordinates, degeneracy tests — is either invariant under a uniform scale or
+/// rescaled by `2ᵏ` afterwards, so products of coordinates near 1e155 or 1e-165 neither
+/// overflow nor underflow. When a difference itself overflows (coordinates near `f64::MAX`),
+/// the points are halved first (also exact).
+fn scaled_differences<const N: usize>(origin: DVec3, pts: [DVec3; N]) -> ([DVec3; N], i32) {
+    let mut d = pts.map(|p| p - origin);
+    let mut k = 0;
+    if !d.iter().all(|v| v.is_finite()) {
+        d = pts.map(|p| p * 0.5 - origin * 0.5);
+        k = 1;
+    }
+    let e = exponent_f64(max_abs_f64(&d));
+    (d.map(|v| scale_vec3_f64(v, -e)), k + e)
+}
+
+/// `v·2ᵏ` componentwise (exact while the components stay normal).
+fn scale_vec3_f64(v: DVec3, k: i32) -> DVec3 {
+    DVec3::new(ldexp_f64(v.x, k), ldexp_f64(v.y, k), ldexp_f64(v.z, k))
+}
+
+/// The f64 twin of [`triangle_cross`], on edges rescaled to unit size: returns `(c′, k)` with
+/// the true cross product `c = c′·2ᵏ`. Each edge is scaled by its own power of two, so a
+/// triangle with one huge and one tiny edge is handled too; the degeneracy test compares two
+/// quantities that scale alike, so it is unchanged by the scaling.
+fn triangle_cross_f64(p0: DVec3, p1: DVec3, p2: DVec3) -> Result<(DVec3, i32), GeometryError> {
     if !(p0.is_finite() && p1.is_finite() && p2.is_finite()) {
         return Err(GeometryError::NonFinite);
     }
-    let (e1, e2) = (p1 - p0, p2 - p0);
+    let ([e1, e2], k) = scaled_differences(p0, [p1, p2]);
+    // Rescale each edge on its own (the common scale above keeps their ratio).
+    let (a, b) = (
+        exponent_f64(e1.abs().max_element()),
+        exponent_f64(e2.abs().max_element()),
+    );
+    let (e1, e2) = (scale_vec3_f64(e1, -a), scale_vec3_f64(e2, -b));
     let c = cross_f64(e1, e2);
     if scaled_length_f64(c) <= gamma_f64(6) * scaled_length_f64(cross_magnitudes_f64(e1, e2)) {
         return Err(GeometryError::DegenerateTriangle);
     }
-    Ok(c)
+    Ok((c, 2 * k + a + b))
 }
 
 /// The unit normal `n = (P₁−P₀)×(P₂−P₀)/‖(P₁−P₀)×(P₂−P₀)‖`, oriented by the right-hand rule
@@ -186,7 +229,8 @@ pub fn triangle_normal(p0: Vec3, p1: Vec3, p2: Vec3) -> Result<Vec3, GeometryErr
 
 /// The f64 twin of [`triangle_normal`].
 pub fn triangle_normal_f64(p0: DVec3, p1: DVec3, p2: DVec3) -> Result<DVec3, GeometryError> {
-    let c = triangle_cross_f64(p0, p1, p2)?;
+    // The direction does not depend on the scale 2ᵏ of the cross product.
+    let (c, _) = triangle_cross_f64(p0, p1, p2)?;
     Ok((c / c.abs().max_element()).normalize())
 }
 
@@ -202,7 +246,13 @@ pub fn triangle_area(p0: Vec3, p1: Vec3, p2: Vec3) -> f32 {
 
 /// The f64 twin of [`triangle_area`].
 pub fn triangle_area_f64(p0: DVec3, p1: DVec3, p2: DVec3) -> f64 {
-    0.5 * scaled_length_f64(cross_f64(p1 - p0, p2 - p0))
+    if !(p0.is_finite() && p1.is_finite() && p2.is_finite()) {
+        return f64::NAN;
+    }
+    // On rescaled edges, then scaled back: the area overflows to +∞ or underflows only when
+    // the true area is outside the f64 range, never because an intermediate product is.
+    let ([e1, e2], k) = scaled_differences(p0, [p1, p2]);
+    ldexp_f64(0.5 * scaled_length_f64(cross_f64(e1, e2)), 2 * k)
 }
 
 /// Twice the signed area of the 2D triangle `abc`: positive when `a, b, c` turn
@@ -225,7 +275,12 @@ pub fn barycentric_2d(p: DVec2, p1: DVec2, p2: DVec2, p3: DVec2) -> Result<DVec3
     if !(p.is_finite() && p1.is_finite() && p2.is_finite() && p3.is_finite()) {
         return Err(GeometryError::NonFinite);
     }
-    let (e1, e2) = (p2 - p1, p3 - p1);
+    // Area ratios are invariant under translation and uniform scale: work relative to P₁ with
+    // coordinates rescaled to unit size (exact), so no product overflows or underflows.
+    let lift = |v: DVec2| v.extend(0.0);
+    let ([e1, e2, q], _) = scaled_differences(lift(p1), [lift(p2), lift(p3), lift(p)]);
+    let (p1, p2, p3, p) = (DVec2::ZERO, e1.truncate(), e2.truncate(), q.truncate());
+    let (e1, e2) = (p2, p3);
     let area2 = signed_area2_2d(p1, p2, p3);
     let bound = gamma_f64(6) * sum_of_products_f64(e1.x.abs(), e2.y.abs(), e1.y.abs(), e2.x.abs());
     if area2.abs() <= bound {
@@ -249,10 +304,14 @@ pub fn barycentric_2d(p: DVec2, p1: DVec2, p2: DVec2, p3: DVec2) -> Result<DVec3
 /// # Errors
 /// As [`barycentric_2d`].
 pub fn barycentric_3d(p: DVec3, p1: DVec3, p2: DVec3, p3: DVec3) -> Result<DVec3, GeometryError> {
-    if !p.is_finite() {
+    if !(p.is_finite() && p1.is_finite() && p2.is_finite() && p3.is_finite()) {
         return Err(GeometryError::NonFinite);
     }
-    let n = triangle_cross_f64(p1, p2, p3)?;
+    // Relative to P₁ and rescaled to unit size (exact; the ratios are scale-invariant).
+    let ([e1, e2, q], _) = scaled_differences(p1, [p2, p3, p]);
+    let (p1, p2, p3, p) = (DVec3::ZERO, e1, e2, q);
+    let (c, k) = triangle_cross_f64(p1, p2, p3)?;
+    let n = scale_vec3_f64(c, k);
     let nn = n.length_squared();
     let a1 = n.dot(cross_f64(p3 - p2, p - p2)) / nn;
     let a2 = n.dot(cross_f64(p1 - p3, p - p3)) / nn;
@@ -304,8 +363,9 @@ impl Plane {
             other => other,
         })?;
         // D from the centroid rather than P₀ alone: the three points then sit symmetrically
-        // around the plane and the largest residual is smaller.
-        let centroid = (p0 + p1 + p2) / 3.0;
+        // around the plane and the largest residual is smaller. Each point is divided first so
+        // that the sum cannot overflow.
+        let centroid = p0 / 3.0 + p1 / 3.0 + p2 / 3.0;
         Ok(Self {
             n,
             d: -n.dot(centroid),
@@ -745,7 +805,10 @@ mod tests {
             (naive - exact).abs() > 1e-2 * exact,
             "naive {naive} vs {exact}"
         );
-        // Near π through the other branch.
+        // Near π through the other branch. The f32 result is π − (small angle) rounded: the
+        // f32 constant π is 8.7e-8 from the real π and the subtraction rounds by at most half
+        // an ulp of π (1.2e-7), while the small angle itself is good to ~1e-11: at most 2.1e-7.
+        // Measured: 1.90e-7. Asserted 4e-7, under 2 ulp(π) = 4.8e-7.
         let c = -b;
         let robust_pi = f64::from(angle_between(a, c));
         assert!((robust_pi - (std::f64::consts::PI - exact)).abs() < 4e-7);
@@ -785,6 +848,81 @@ mod tests {
             // The same in f32: ~5 ulps of 1 in f32 is 6e-7.
             assert!(f1.dot(f2).abs() < 6e-7 && f1.dot(nf).abs() < 6e-7 && f2.dot(nf).abs() < 6e-7);
             assert!((f1.cross(f2) - nf).length() < 6e-7);
+        }
+    }
+
+    #[test]
+    fn f64_constructions_survive_extreme_sizes() {
+        // Review D13: a right triangle of size 1e155 (products 1e310 overflow) or 1e-165
+        // (products 1e-330 underflow) was reported degenerate, and barycentric_2d failed at
+        // 1e160. With the exact power-of-two rescaling, the answers do not depend on the size.
+        for s in [1e-300, 1e-165, 1e-100, 1.0, 1e100, 1e155, 1e160, 1e300] {
+            let (p0, p1, p2) = (
+                DVec3::ZERO,
+                DVec3::new(s, 0.0, 0.0),
+                DVec3::new(0.0, s, 0.0),
+            );
+            assert_eq!(triangle_normal_f64(p0, p1, p2), Ok(DVec3::Z), "{s}");
+            let pl = Plane::from_points(p0, p1, p2);
+            assert_eq!(pl.map(|p| p.n), Ok(DVec3::Z), "{s}");
+            assert_eq!(pl.map(|p| p.d), Ok(0.0), "{s}");
+            // The same triangle off the origin.
+            let o = DVec3::splat(s);
+            assert_eq!(
+                triangle_normal_f64(o + p0, o + p1, o + p2),
+                Ok(DVec3::Z),
+                "{s}"
+            );
+            // The area is ½s², which is representable for 1e-160 ≤ s ≤ 1e154.
+            let area = triangle_area_f64(p0, p1, p2);
+            let exact = 0.5 * s * s;
+            if exact.is_normal() {
+                assert!(
+                    (area - exact).abs() <= f64::EPSILON * exact,
+                    "{s}: {area} {exact}"
+                );
+            }
+            // Barycentric coordinates of the vertices and of an interior point (¼, ¼).
+            let (q1, q2, q3) = (DVec2::ZERO, DVec2::new(s, 0.0), DVec2::new(0.0, s));
+            assert_eq!(barycentric_2d(q2, q1, q2, q3), Ok(DVec3::Y), "{s}");
+            // The power-of-two rescaling is exact, so the coordinates at size s are bit for bit
+            // those of the same triangle rescaled into [1, 2), and within the few roundings of
+            // the area ratios of the exact (½, ¼, ¼): measured ≤ 0.5 ε (one rounding of a
+            // coordinate near ½), asserted 2 ε.
+            let unit = ldexp_f64(s, -exponent_f64(s));
+            let at = |s: f64| {
+                let (q1, q2, q3) = (DVec2::ZERO, DVec2::new(s, 0.0), DVec2::new(0.0, s));
+                let inner = DVec2::splat(0.25 * s);
+                let lift = |v: DVec2| v.extend(0.0);
+                (
+                    barycentric_2d(inner, q1, q2, q3),
+                    barycentric_3d(lift(inner), lift(q1), lift(q2), lift(q3)),
+                )
+            };
+            let (b2, b3) = at(s);
+            assert_eq!((b2, b3), at(unit), "{s}");
+            for b in [b2, b3] {
+                let b = b.unwrap_or(DVec3::NAN);
+                let err = (b - DVec3::new(0.5, 0.25, 0.25)).abs().max_element();
+                assert!(err <= 2.0 * f64::EPSILON, "{s}: {b}");
+            }
+        }
+        // Coordinates near f64::MAX, whose differences overflow, still give a plane.
+        let m = f64::MAX / 2.0;
+        let tri = (
+            DVec3::new(-m, -m, 0.0),
+            DVec3::new(m, -m, 0.0),
+            DVec3::new(-m, m, 0.0),
+        );
+        assert_eq!(triangle_normal_f64(tri.0, tri.1, tri.2), Ok(DVec3::Z));
+        // Degenerate triangles stay degenerate at every scale.
+        for s in [1e-200, 1e200] {
+            let p = DVec3::new(0.1, 0.2, 0.3) * s;
+            assert_eq!(
+                triangle_normal_f64(p, 2.0 * p, 3.0 * p),
+                Err(GeometryError::DegenerateTriangle),
+                "{s}"
+            );
         }
     }
 }
