@@ -10,8 +10,12 @@
 //!   another, `other_from_self = other.frame_from_world · self.world_from_frame`.
 //!
 //! Bases need not be orthonormal (a sheared frame is a frame), only independent: a basis whose
-//! determinant cannot be told from zero is a [`FrameError::DegenerateBasis`]. All in f64: frames
-//! are set up once per object, and exactness in the course's examples matters more than speed.
+//! determinant cannot be told from zero is a [`FrameError::DegenerateBasis`]. The fields are
+//! private (read them with `origin()`, `i()`, `j()`, `k()`), so a frame that exists has passed
+//! that check and its conversions never divide by zero; the check and the conversions work on
+//! basis vectors rescaled by powers of two (exact), so frames of size 1e200 or 1e-200 behave
+//! like frames of size 1. All in f64: frames are set up once per object, and exactness in the
+//! course's examples matters more than speed.
 //!
 //! # The course's example (F1, F2, F3)
 //! The slide shows one point `P` with coordinates `(3, −1)` in F1, `(−1.5, 2)` in F2 and
@@ -30,7 +34,10 @@
 
 use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 
-use crate::float::{difference_of_products_f64, gamma_f64, sum_of_products_f64};
+use crate::float::{
+    difference_of_products_f64, exponent_f64, gamma_f64, ldexp_f64, sum_of_products_f64,
+};
+use crate::geometry::cross_f64;
 
 /// Errors of frame construction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
@@ -47,15 +54,50 @@ pub enum FrameError {
     NotAffine,
 }
 
+/// `v·2ᵏ` componentwise (exact while the components stay normal).
+fn scale2(v: DVec2, k: i32) -> DVec2 {
+    DVec2::new(ldexp_f64(v.x, k), ldexp_f64(v.y, k))
+}
+
+/// `v·2ᵏ` componentwise.
+fn scale3(v: DVec3, k: i32) -> DVec3 {
+    DVec3::new(ldexp_f64(v.x, k), ldexp_f64(v.y, k), ldexp_f64(v.z, k))
+}
+
+/// The exponent that brings the largest component of `v` into `[1, 2)` (0 for zero).
+fn exp2(v: DVec2) -> i32 {
+    exponent_f64(v.abs().max_element())
+}
+
+/// The exponent that brings the largest component of `v` into `[1, 2)` (0 for zero).
+fn exp3(v: DVec3) -> i32 {
+    exponent_f64(v.abs().max_element())
+}
+
+/// `world − origin`, halved when the difference overflows (coordinates near `f64::MAX`), with
+/// the exponent `h` (0 or 1) such that the true difference is the result times `2ʰ`.
+macro_rules! offset {
+    ($world:expr, $origin:expr) => {{
+        let d = $world - $origin;
+        if d.is_finite() {
+            (d, 0)
+        } else {
+            ($world * 0.5 - $origin * 0.5, 1)
+        }
+    }};
+}
+
 /// A 2D frame: origin `O` and basis `(i, j)`, with `P = O + x·i + y·j`.
+///
+/// The fields are private so that every frame has passed the independence check of
+/// [`Frame2::new`] (or is one of the checked constants): coordinates in a frame are then always
+/// defined, and [`Frame2::from_world`] cannot divide by a zero determinant. Read them with
+/// [`Frame2::origin`], [`Frame2::i`], [`Frame2::j`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame2 {
-    /// The origin `O`, in world coordinates.
-    pub origin: DVec2,
-    /// The first basis vector `i`, in world coordinates.
-    pub i: DVec2,
-    /// The second basis vector `j`, in world coordinates.
-    pub j: DVec2,
+    origin: DVec2,
+    i: DVec2,
+    j: DVec2,
 }
 
 impl Frame2 {
@@ -67,21 +109,40 @@ impl Frame2 {
     };
 
     /// A frame from its origin and basis vectors (any independent pair, not necessarily
-    /// orthonormal).
+    /// orthonormal, of any lengths).
     ///
     /// # Errors
     /// [`FrameError::DegenerateBasis`] when `i` and `j` are parallel (within the rounding bound
-    /// `|det| ≤ γ₄·(|iₓj_y| + |i_yjₓ|)`), [`FrameError::NonFinite`] for NaN/∞.
+    /// `|det| ≤ γ₄·(|iₓj_y| + |i_yjₓ|)`, evaluated on `i` and `j` each rescaled by a power of two
+    /// to unit size, which leaves the test unchanged and keeps the products in range),
+    /// [`FrameError::NonFinite`] for NaN/∞.
     pub fn new(origin: DVec2, i: DVec2, j: DVec2) -> Result<Self, FrameError> {
         if !(origin.is_finite() && i.is_finite() && j.is_finite()) {
             return Err(FrameError::NonFinite);
         }
-        let det = difference_of_products_f64(i.x, j.y, j.x, i.y);
-        let bound = gamma_f64(4) * sum_of_products_f64(i.x.abs(), j.y.abs(), j.x.abs(), i.y.abs());
+        let (i_s, j_s) = (scale2(i, -exp2(i)), scale2(j, -exp2(j)));
+        let det = difference_of_products_f64(i_s.x, j_s.y, j_s.x, i_s.y);
+        let bound =
+            gamma_f64(4) * sum_of_products_f64(i_s.x.abs(), j_s.y.abs(), j_s.x.abs(), i_s.y.abs());
         if det.abs() <= bound {
             return Err(FrameError::DegenerateBasis);
         }
         Ok(Self { origin, i, j })
+    }
+
+    /// The origin `O`, in world coordinates.
+    pub fn origin(&self) -> DVec2 {
+        self.origin
+    }
+
+    /// The first basis vector `i`, in world coordinates.
+    pub fn i(&self) -> DVec2 {
+        self.i
+    }
+
+    /// The second basis vector `j`, in world coordinates.
+    pub fn j(&self) -> DVec2 {
+        self.j
     }
 
     /// The frame whose columns are those of an affine 3×3 matrix `[i j O]`.
@@ -111,15 +172,35 @@ impl Frame2 {
         local.x * self.i + local.y * self.j
     }
 
+    /// The basis vectors rescaled to unit size, their exponents `(a, b)` (`i = i′·2ᵃ`,
+    /// `j = j′·2ᵇ`) and the determinant of the rescaled pair (non-zero: checked at
+    /// construction).
+    fn scaled_basis(&self) -> (DVec2, DVec2, i32, i32, f64) {
+        let (a, b) = (exp2(self.i), exp2(self.j));
+        let (i, j) = (scale2(self.i, -a), scale2(self.j, -b));
+        (i, j, a, b, difference_of_products_f64(i.x, j.y, j.x, i.y))
+    }
+
     /// The coordinates in this frame of the world point `world`: the solution of
-    /// `x·i + y·j = P − O` by Cramer's rule, each determinant a difference of products.
+    /// `x·i + y·j = P − O` by Cramer's rule, each determinant a difference of products, on
+    /// vectors rescaled by powers of two (exact) so that no product overflows or underflows.
+    /// The coordinates are finite unless they genuinely exceed the f64 range (a tiny basis and a
+    /// far point).
     pub fn from_world(&self, world: DVec2) -> DVec2 {
-        let d = world - self.origin;
-        let (i, j) = (self.i, self.j);
-        let det = difference_of_products_f64(i.x, j.y, j.x, i.y);
+        let (i, j, a, b, det) = self.scaled_basis();
+        let (d, h) = offset!(world, self.origin);
+        let c = exp2(d);
+        let d = scale2(d, -c);
+        // x = det(d, j)/det(i, j) = (det(d′, j′)·2^(c+b))/(det(i′, j′)·2^(a+b)), and so for y.
         DVec2::new(
-            difference_of_products_f64(d.x, j.y, j.x, d.y) / det,
-            difference_of_products_f64(i.x, d.y, d.x, i.y) / det,
+            ldexp_f64(
+                difference_of_products_f64(d.x, j.y, j.x, d.y) / det,
+                c + h - a,
+            ),
+            ldexp_f64(
+                difference_of_products_f64(i.x, d.y, d.x, i.y) / det,
+                c + h - b,
+            ),
         )
     }
 
@@ -135,11 +216,12 @@ impl Frame2 {
 
     /// The inverse matrix `frame_from_world`: world points to coordinates in this frame.
     pub fn frame_from_world(&self) -> DMat3 {
-        // The inverse of [L t; 0 1] is [L⁻¹ −L⁻¹t; 0 1]; L⁻¹ by the adjugate.
-        let (i, j) = (self.i, self.j);
-        let det = difference_of_products_f64(i.x, j.y, j.x, i.y);
-        let inv_i = DVec2::new(j.y, -i.y) / det;
-        let inv_j = DVec2::new(-j.x, i.x) / det;
+        // The inverse of [L t; 0 1] is [L⁻¹ −L⁻¹t; 0 1]. With L = L′·diag(2ᵃ, 2ᵇ),
+        // L⁻¹ = diag(2⁻ᵃ, 2⁻ᵇ)·L′⁻¹, and L′⁻¹ by the adjugate.
+        let (i, j, a, b, det) = self.scaled_basis();
+        let rows = |x: f64, y: f64| DVec2::new(ldexp_f64(x / det, -a), ldexp_f64(y / det, -b));
+        let inv_i = rows(j.y, -i.y);
+        let inv_j = rows(-j.x, i.x);
         let t = -(self.origin.x * inv_i + self.origin.y * inv_j);
         DMat3::from_cols(inv_i.extend(0.0), inv_j.extend(0.0), t.extend(1.0))
     }
@@ -157,7 +239,8 @@ impl Frame2 {
 }
 
 /// The course's three frames `(F1, F2, F3)` in which the same point has coordinates
-/// `(3, −1)`, `(−1.5, 2)` and `(1, 2)`; the choice is documented in the module docs.
+/// `(3, −1)`, `(−1.5, 2)` and `(1, 2)`; the choice is documented in the module docs. (Their
+/// bases pass [`Frame2::new`]'s check: a test says so.)
 pub fn course_frames() -> [Frame2; 3] {
     [
         Frame2::STANDARD,
@@ -175,16 +258,16 @@ pub fn course_frames() -> [Frame2; 3] {
 }
 
 /// A 3D frame: origin `O` and basis `(i, j, k)`, with `P = O + x·i + y·j + z·k`.
+///
+/// As for [`Frame2`], the fields are private so that every frame has passed the independence
+/// check of [`Frame3::new`]; read them with [`Frame3::origin`], [`Frame3::i`], [`Frame3::j`],
+/// [`Frame3::k`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame3 {
-    /// The origin `O`, in world coordinates.
-    pub origin: DVec3,
-    /// The first basis vector `i`, in world coordinates.
-    pub i: DVec3,
-    /// The second basis vector `j`, in world coordinates.
-    pub j: DVec3,
-    /// The third basis vector `k`, in world coordinates.
-    pub k: DVec3,
+    origin: DVec3,
+    i: DVec3,
+    j: DVec3,
+    k: DVec3,
 }
 
 impl Frame3 {
@@ -196,20 +279,26 @@ impl Frame3 {
         k: DVec3::Z,
     };
 
-    /// A frame from its origin and three independent basis vectors.
+    /// A frame from its origin and three independent basis vectors (of any lengths).
     ///
     /// # Errors
     /// [`FrameError::DegenerateBasis`] when `det[i j k] = i·(j×k)` is indistinguishable from zero
-    /// (`|det| ≤ γ₈·|i|·(|j|×|k|)` componentwise magnitudes), [`FrameError::NonFinite`] for NaN/∞.
+    /// (`|det| ≤ γ₈·|i|·(|j|×|k|)` componentwise magnitudes, on `i, j, k` each rescaled by a
+    /// power of two to unit size), [`FrameError::NonFinite`] for NaN/∞.
     pub fn new(origin: DVec3, i: DVec3, j: DVec3, k: DVec3) -> Result<Self, FrameError> {
         if !(origin.is_finite() && i.is_finite() && j.is_finite() && k.is_finite()) {
             return Err(FrameError::NonFinite);
         }
-        let det = i.dot(crate::geometry::cross_f64(j, k));
+        let (i_s, j_s, k_s) = (
+            scale3(i, -exp3(i)),
+            scale3(j, -exp3(j)),
+            scale3(k, -exp3(k)),
+        );
+        let det = i_s.dot(cross_f64(j_s, k_s));
         // Each term of the triple product carries at most ~6 roundings (two products, the
         // difference of products, the dot product's multiply and sum of three), bounded by γ₈
         // times the same expression in absolute values.
-        let (ai, aj, ak) = (i.abs(), j.abs(), k.abs());
+        let (ai, aj, ak) = (i_s.abs(), j_s.abs(), k_s.abs());
         let magnitude = ai.dot(DVec3::new(
             aj.y * ak.z + aj.z * ak.y,
             aj.z * ak.x + aj.x * ak.z,
@@ -219,6 +308,26 @@ impl Frame3 {
             return Err(FrameError::DegenerateBasis);
         }
         Ok(Self { origin, i, j, k })
+    }
+
+    /// The origin `O`, in world coordinates.
+    pub fn origin(&self) -> DVec3 {
+        self.origin
+    }
+
+    /// The first basis vector `i`, in world coordinates.
+    pub fn i(&self) -> DVec3 {
+        self.i
+    }
+
+    /// The second basis vector `j`, in world coordinates.
+    pub fn j(&self) -> DVec3 {
+        self.j
+    }
+
+    /// The third basis vector `k`, in world coordinates.
+    pub fn k(&self) -> DVec3 {
+        self.k
     }
 
     /// The frame whose columns are those of an affine 4×4 matrix `[i j k O]`.
@@ -243,6 +352,19 @@ impl Frame3 {
         DMat3::from_cols(self.i, self.j, self.k)
     }
 
+    /// The basis vectors rescaled to unit size, their exponents, and the determinant of the
+    /// rescaled basis (non-zero: checked at construction).
+    fn scaled_basis(&self) -> ([DVec3; 3], [i32; 3], f64) {
+        let e = [exp3(self.i), exp3(self.j), exp3(self.k)];
+        let b = [
+            scale3(self.i, -e[0]),
+            scale3(self.j, -e[1]),
+            scale3(self.k, -e[2]),
+        ];
+        let det = b[0].dot(cross_f64(b[1], b[2]));
+        (b, e, det)
+    }
+
     /// The world position of the point with coordinates `local`: `O + x·i + y·j + z·k`.
     pub fn to_world(&self, local: DVec3) -> DVec3 {
         self.origin + local.x * self.i + local.y * self.j + local.z * self.k
@@ -254,16 +376,17 @@ impl Frame3 {
     }
 
     /// The coordinates in this frame of the world point `world`, by Cramer's rule with robust
-    /// cross products: `x = (d·(j×k))/det`, `y = (i·(d×k))/det`, `z = (i·(j×d))/det`.
+    /// cross products: `x = (d·(j×k))/det`, `y = (i·(d×k))/det`, `z = (i·(j×d))/det`, on
+    /// vectors rescaled by powers of two (exact) so that no product overflows or underflows.
     pub fn from_world(&self, world: DVec3) -> DVec3 {
-        use crate::geometry::cross_f64;
-        let d = world - self.origin;
-        let (i, j, k) = (self.i, self.j, self.k);
-        let det = i.dot(cross_f64(j, k));
+        let ([i, j, k], [a, b, c], det) = self.scaled_basis();
+        let (d, h) = offset!(world, self.origin);
+        let e = exp3(d);
+        let d = scale3(d, -e);
         DVec3::new(
-            d.dot(cross_f64(j, k)) / det,
-            i.dot(cross_f64(d, k)) / det,
-            i.dot(cross_f64(j, d)) / det,
+            ldexp_f64(d.dot(cross_f64(j, k)) / det, e + h - a),
+            ldexp_f64(i.dot(cross_f64(d, k)) / det, e + h - b),
+            ldexp_f64(i.dot(cross_f64(j, d)) / det, e + h - c),
         )
     }
 
@@ -280,8 +403,12 @@ impl Frame3 {
 
     /// The inverse matrix `frame_from_world = [L⁻¹ −L⁻¹O; 0 1]` with `L = [i j k]`.
     pub fn frame_from_world(&self) -> DMat4 {
-        // The basis was checked independent at construction, so the inverse exists.
-        let inv = self.basis().inverse();
+        // L = L′·diag(2ᵃ, 2ᵇ, 2ᶜ) ⇒ L⁻¹ = diag(2⁻ᵃ, 2⁻ᵇ, 2⁻ᶜ)·L′⁻¹, and the rows of L′⁻¹ are
+        // (j′×k′, k′×i′, i′×j′)/det′ (the adjugate; det′ ≠ 0 was checked at construction).
+        let ([i, j, k], e, det) = self.scaled_basis();
+        let rows = [cross_f64(j, k), cross_f64(k, i), cross_f64(i, j)];
+        let rows = [0, 1, 2].map(|r| scale3(rows[r] / det, -e[r]));
+        let inv = DMat3::from_cols(rows[0], rows[1], rows[2]).transpose();
         let t = -(inv * self.origin);
         DMat4::from_cols(
             inv.x_axis.extend(0.0),
@@ -318,7 +445,7 @@ mod tests {
         let frames = course_frames();
         // Each frame is valid by the checked constructor too.
         for f in &frames {
-            assert_eq!(Frame2::new(f.origin, f.i, f.j), Ok(*f));
+            assert_eq!(Frame2::new(f.origin(), f.i(), f.j()), Ok(*f));
         }
         for (f, c) in frames.iter().zip(COURSE_COORDS) {
             // All numbers are dyadic and determinants are powers of two: exact.
@@ -360,7 +487,7 @@ mod tests {
         assert_eq!(m.z_axis, DVec3::new(7.0, 2.0, 1.0));
         assert_eq!(Frame2::from_matrix(m), Ok(f2));
         // Vectors ignore the origin: the unit vector (1, 0) of F2 is i in world.
-        assert_eq!(f2.vector_to_world(DVec2::X), f2.i);
+        assert_eq!(f2.vector_to_world(DVec2::X), f2.i());
         assert_eq!(
             Frame2::from_matrix(DMat3::from_cols_array(&[
                 1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0
@@ -415,10 +542,65 @@ mod tests {
         let back = f.frame_from_world().transform_point3(world);
         assert!((back - local).abs().max_element() < 1e-14);
         assert_eq!(Frame3::from_matrix(f.world_from_frame()), Ok(f));
-        assert_eq!(f.vector_to_world(DVec3::Z), f.k);
+        assert_eq!(f.vector_to_world(DVec3::Z), f.k());
         let c = f.to_frame(&Frame3::STANDARD);
         assert_eq!(c, f.world_from_frame());
         let p = Frame3::STANDARD.convert_point(world, &f);
         assert_eq!(p, local);
+    }
+
+    #[test]
+    fn frames_survive_extreme_scales() {
+        // Review D13: Frame2::new(O, 1e200·X, 1e200·Y) and Frame3::new(1e110·I) were refused
+        // as degenerate because the determinant (1e400, 1e330) overflowed. The checks and the
+        // conversions now work on basis vectors rescaled by powers of two (exact), so every
+        // answer is that of the unit-size frame: coordinates within the few roundings of
+        // Cramer's rule (asserted 4ε; the dyadic ones below are exact).
+        let close2 = |a: DVec2, b: DVec2| {
+            (a - b).abs().max_element() <= 4.0 * f64::EPSILON * b.abs().max_element()
+        };
+        let close3 = |a: DVec3, b: DVec3| {
+            (a - b).abs().max_element() <= 4.0 * f64::EPSILON * b.abs().max_element()
+        };
+        for s in [1e-300, 1e-200, 1e-100, 1e100, 1e200, 1e300] {
+            let o = DVec2::new(2.0, -1.0) * s;
+            let f = Frame2::new(o, DVec2::X * s, DVec2::new(1.0, 1.0) * s);
+            assert!(f.is_ok(), "{s}: {f:?}");
+            let f = f.unwrap_or(Frame2::STANDARD);
+            let local = DVec2::new(3.0, -0.5);
+            assert!(close2(f.from_world(f.to_world(local)), local), "{s}");
+            let via_matrix = f.frame_from_world().transform_point2(f.to_world(local));
+            assert!(close2(via_matrix, local), "{s}: {via_matrix}");
+            let g = Frame3::new(DVec3::splat(s), DVec3::X * s, DVec3::Y * s, DVec3::Z * s);
+            assert!(g.is_ok(), "{s}: {g:?}");
+            let g = g.unwrap_or(Frame3::STANDARD);
+            let local = DVec3::new(0.5, -2.0, 4.0);
+            assert!(close3(g.from_world(g.to_world(local)), local), "{s}");
+            let via_matrix = g.frame_from_world().transform_point3(g.to_world(local));
+            assert!(close3(via_matrix, local), "{s}: {via_matrix}");
+        }
+        // Bases of very different lengths (κ = 1e200 but independent directions) are frames.
+        assert!(Frame2::new(DVec2::ZERO, DVec2::X * 1e-100, DVec2::Y * 1e100).is_ok());
+        assert!(Frame3::new(DVec3::ZERO, DVec3::X * 1e-150, DVec3::Y, DVec3::Z * 1e150).is_ok());
+        // Dependent bases stay degenerate at every scale.
+        for s in [1e-200, 1e200] {
+            assert_eq!(
+                Frame2::new(
+                    DVec2::ZERO,
+                    DVec2::new(0.1, 0.3) * s,
+                    DVec2::new(0.3, 0.9) * s
+                ),
+                Err(FrameError::DegenerateBasis)
+            );
+            assert_eq!(
+                Frame3::new(
+                    DVec3::ZERO,
+                    DVec3::X * s,
+                    DVec3::Y * s,
+                    DVec3::new(1.0, 1.0, 0.0) * s
+                ),
+                Err(FrameError::DegenerateBasis)
+            );
+        }
     }
 }
