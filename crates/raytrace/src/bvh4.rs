@@ -8,7 +8,7 @@
 //! this path; axis-parallel rays (an infinite `1/d`, where `0·∞` needs care) use the binary
 //! traversal. Tests check that both give the brute-force result bit for bit.
 
-use glam::{BVec4A, Vec3, Vec4};
+use glam::{Vec3, Vec4};
 
 use crate::bvh::{Bvh, TIE_SLACK};
 
@@ -113,8 +113,8 @@ impl Bvh4 {
         }
         let index = self.nodes.len();
         self.nodes.push(Node4 {
-            lo: [Vec4::ZERO; 3],
-            hi: [Vec4::ZERO; 3],
+            lo: [Vec4::INFINITY; 3],
+            hi: [Vec4::NEG_INFINITY; 3],
             child: [0; 4],
             count: [u32::MAX; 4],
         });
@@ -142,6 +142,7 @@ impl Bvh4 {
     fn slab4(node: &Node4, r: &Ray4, t_max: f32) -> (u32, Vec4) {
         let mut tn = Vec4::ZERO;
         let mut tf = Vec4::splat(t_max + t_max * TIE_SLACK);
+        // (t_max is widened along with the exits below; harmless: it is only a cull bound.)
         for a in 0..3 {
             let (near, far) = if r.neg[a] {
                 (node.hi[a], node.lo[a])
@@ -150,17 +151,14 @@ impl Bvh4 {
             };
             let t0 = (near - r.origin[a]) * r.inv[a];
             let t1 = (far - r.origin[a]) * r.inv[a];
-            let t1 = t1.max(t1 * (1.0 + EXIT_WIDEN));
             tn = tn.max(t0);
             tf = tf.min(t1);
         }
-        let valid = BVec4A::new(
-            node.count[0] != u32::MAX,
-            node.count[1] != u32::MAX,
-            node.count[2] != u32::MAX,
-            node.count[3] != u32::MAX,
-        );
-        ((tn.cmple(tf) & valid).bitmask(), tn)
+        // Widening the smallest exit is widening each (x ↦ max(x, x·(1+w)) is monotone).
+        let tf = tf.max(tf * (1.0 + EXIT_WIDEN));
+        // Empty lanes have the inverted box [+∞, −∞]: entry +∞, exit −∞ for either sign of
+        // a finite non-zero 1/d, so they never pass.
+        (tn.cmple(tf).bitmask(), tn)
     }
 
     /// Closest-hit traversal, `leaf(slot, &mut t_max)` as [`Bvh::traverse_closest`].
@@ -205,7 +203,14 @@ impl Bvh4 {
                 }
             }
             // Far children first onto the stack so the nearest is popped next.
-            inner[..ni].sort_unstable_by(|a, b| b.1.total_cmp(&a.1));
+            // Insertion sort, farthest first (at most four entries).
+            for a in 1..ni {
+                let mut b = a;
+                while b > 0 && inner[b - 1].1 < inner[b].1 {
+                    inner.swap(b - 1, b);
+                    b -= 1;
+                }
+            }
             for &(c, t) in &inner[..ni] {
                 if t <= t_max + t_max * TIE_SLACK && sp < stack.len() {
                     stack[sp] = (c, t);
