@@ -58,6 +58,17 @@ pub enum CameraError {
     /// A parameter is NaN or infinite.
     #[error("non-finite camera parameter")]
     NonFinite,
+    /// The parameters are valid but an entry of the matrix does not fit the float type (a
+    /// field of view so small that `cot(fov/2)` overflows, an eye so far out that `−s·eye`
+    /// does); the message says which entry.
+    #[error("the matrix is not representable: {0} overflows")]
+    Overflow(&'static str),
+    /// A unorm depth format with a bit count outside `1..=32`.
+    #[error("unorm depth storage needs 1 to 32 bits, got {bits}")]
+    InvalidDepthBits {
+        /// The bit count given.
+        bits: u32,
+    },
 }
 
 /// Generates the f32 and f64 twins of the camera matrices from one written-out body each.
@@ -73,29 +84,43 @@ macro_rules! camera_matrices {
         ///
         /// # Errors
         /// [`CameraError::DegenerateView`] when `eye == target` or `up ∥ f` (the cross product
-        /// is within its rounding bound of zero), [`CameraError::NonFinite`] for NaN/∞.
+        /// is within its rounding bound of zero), [`CameraError::NonFinite`] for NaN/∞,
+        /// [`CameraError::Overflow`] when the translation `−R·eye` does not fit the float type.
+        /// Any view distance and any length of `up` are accepted (they are divided by their
+        /// largest component before normalising).
         pub fn $look_at(eye: $v3, target: $v3, up: $v3) -> Result<$m4, CameraError> {
             if !(eye.is_finite() && target.is_finite() && up.is_finite()) {
                 return Err(CameraError::NonFinite);
             }
-            let dir = target - eye;
-            let (dl, ul) = (dir.length(), up.length());
-            if dl == 0.0 || ul == 0.0 {
+            // target − eye overflows only for coordinates near MAX; halving both is exact and
+            // keeps the direction.
+            let mut dir = target - eye;
+            if !dir.is_finite() {
+                dir = target * 0.5 - eye * 0.5;
+            }
+            // Divide by the largest component before normalising, so that a view distance
+            // beyond √MAX (1.8e19 in f32) does not overflow the squared length.
+            let (dm, um) = (dir.abs().max_element(), up.abs().max_element());
+            if dm == 0.0 || um == 0.0 {
                 return Err(CameraError::DegenerateView);
             }
-            let f = dir / dl;
-            let s = f.cross(up / ul);
+            let f = (dir / dm).normalize();
+            let s = f.cross((up / um).normalize());
             // ‖f × up‖ = sin of the angle between unit vectors; below ~8 roundings it is noise.
             if s.length() <= 8.0 * <$t>::EPSILON {
                 return Err(CameraError::DegenerateView);
             }
             let s = s.normalize();
             let u = s.cross(f);
+            let t = <$v3>::new(-s.dot(eye), -u.dot(eye), f.dot(eye));
+            if !t.is_finite() {
+                return Err(CameraError::Overflow("the translation −R·eye"));
+            }
             Ok(<$m4>::from_cols(
                 <$v4>::new(s.x, u.x, -f.x, 0.0),
                 <$v4>::new(s.y, u.y, -f.y, 0.0),
                 <$v4>::new(s.z, u.z, -f.z, 0.0),
-                <$v4>::new(-s.dot(eye), -u.dot(eye), f.dot(eye), 1.0),
+                t.extend(1.0),
             ))
         }
 
@@ -106,7 +131,8 @@ macro_rules! camera_matrices {
         ///
         /// # Errors
         /// [`CameraError::InvalidFrustum`] for `l == r`, `b == t` or `near == far`,
-        /// [`CameraError::NonFinite`] for NaN/∞.
+        /// [`CameraError::NonFinite`] for NaN/∞, [`CameraError::Overflow`] when an extent is
+        /// so small that its scale overflows.
         pub fn $ortho(
             left: $t,
             right: $t,
@@ -124,13 +150,22 @@ macro_rules! camera_matrices {
             if near == far {
                 return Err(CameraError::InvalidFrustum("near == far"));
             }
-            let (w, h, d) = (right - left, top - bottom, far - near);
-            Ok(<$m4>::from_cols(
-                <$v4>::new(2.0 / w, 0.0, 0.0, 0.0),
-                <$v4>::new(0.0, 2.0 / h, 0.0, 0.0),
-                <$v4>::new(0.0, 0.0, -2.0 / d, 0.0),
-                <$v4>::new(-(right + left) / w, -(top + bottom) / h, -(far + near) / d, 1.0),
-            ))
+            // With half-extents (r − l)/2 = r/2 − l/2, which cannot overflow for finite
+            // input (halving is exact for normal numbers): 2/(r − l) = 1/(r/2 − l/2) and
+            // (r + l)/(r − l) = (r/2 + l/2)/(r/2 − l/2).
+            let half = |lo: $t, hi: $t| (hi * 0.5 - lo * 0.5, hi * 0.5 + lo * 0.5);
+            let ((hw, cw), (hh, ch), (hd, cd)) =
+                (half(left, right), half(bottom, top), half(near, far));
+            let m = <$m4>::from_cols(
+                <$v4>::new(1.0 / hw, 0.0, 0.0, 0.0),
+                <$v4>::new(0.0, 1.0 / hh, 0.0, 0.0),
+                <$v4>::new(0.0, 0.0, -1.0 / hd, 0.0),
+                <$v4>::new(-cw / hw, -ch / hh, -cd / hd, 1.0),
+            );
+            if !m.is_finite() {
+                return Err(CameraError::Overflow("a scale 2/(r − l), 2/(t − b) or 2/(f − n)"));
+            }
+            Ok(m)
         }
 
         #[doc = concat!("The OpenGL perspective projection", $suffix, " (`gluPerspective`): NDC z ∈ [−1, 1],")]
@@ -140,7 +175,8 @@ macro_rules! camera_matrices {
         ///
         /// # Errors
         /// [`CameraError::InvalidFrustum`] unless `0 < fov_y_deg < 180`, `aspect > 0` and
-        /// `0 < near < far`; [`CameraError::NonFinite`] for NaN/∞.
+        /// `0 < near < far`; [`CameraError::NonFinite`] for NaN/∞; [`CameraError::Overflow`]
+        /// when `cot(fov/2)/aspect` overflows (a field of view or aspect ratio near zero).
         pub fn $persp(fov_y_deg: $t, aspect: $t, near: $t, far: $t) -> Result<$m4, CameraError> {
             if ![fov_y_deg, aspect, near, far].iter().all(|x| x.is_finite()) {
                 return Err(CameraError::NonFinite);
@@ -152,13 +188,25 @@ macro_rules! camera_matrices {
             // cot(fov/2) from the exact-degree sine and cosine (exact at fov = 90°).
             let (s, c) = $sin_cos_deg(0.5 * fov_y_deg);
             let cot = c / s;
+            // n − f cannot overflow (0 < n < f), but f + n and 2fn can while the entries are
+            // of order 1 and n: then they are rearranged so that no intermediate exceeds the
+            // entries, (f + n)/(n − f) = f/(n − f) + n/(n − f) and 2fn/(n − f) = 2n·(f/(n − f)).
+            // The direct forms are kept otherwise (fewer roundings, and bit-identical to
+            // [`gl_depth_coefficients`]).
             let range = near - far;
-            Ok(<$m4>::from_cols(
+            let (zz, tz) = ((far + near) / range, 2.0 * far * near / range);
+            let zz = if zz.is_finite() { zz } else { far / range + near / range };
+            let tz = if tz.is_finite() { tz } else { 2.0 * near * (far / range) };
+            let m = <$m4>::from_cols(
                 <$v4>::new(cot / aspect, 0.0, 0.0, 0.0),
                 <$v4>::new(0.0, cot, 0.0, 0.0),
-                <$v4>::new(0.0, 0.0, (far + near) / range, -1.0),
-                <$v4>::new(0.0, 0.0, 2.0 * far * near / range, 0.0),
-            ))
+                <$v4>::new(0.0, 0.0, zz, -1.0),
+                <$v4>::new(0.0, 0.0, tz, 0.0),
+            );
+            if !m.is_finite() {
+                return Err(CameraError::Overflow("cot(fov/2)/aspect or 2fn/(n − f)"));
+            }
+            Ok(m)
         }
 
         #[doc = concat!("The reversed-Z perspective projection", $suffix, ": NDC z ∈ [0, 1] with near ↦ 1 and")]
@@ -184,17 +232,30 @@ macro_rules! camera_matrices {
             let (zz, tz) = match far {
                 None => (0.0, near),
                 Some(far) if far > near => {
+                    // fn/(f − n), rearranged as n·(f/(f − n)) when the product fn overflows.
                     let range = far - near;
-                    (near / range, far * near / range)
+                    let tz = far * near / range;
+                    (
+                        near / range,
+                        if tz.is_finite() {
+                            tz
+                        } else {
+                            near * (far / range)
+                        },
+                    )
                 }
                 Some(_) => return Err(CameraError::InvalidFrustum("far must exceed near")),
             };
-            Ok(<$m4>::from_cols(
+            let m = <$m4>::from_cols(
                 <$v4>::new(cot / aspect, 0.0, 0.0, 0.0),
                 <$v4>::new(0.0, cot, 0.0, 0.0),
                 <$v4>::new(0.0, 0.0, zz, -1.0),
                 <$v4>::new(0.0, 0.0, tz, 0.0),
-            ))
+            );
+            if !m.is_finite() {
+                return Err(CameraError::Overflow("cot(fov/2)/aspect or fn/(f − n)"));
+            }
+            Ok(m)
         }
     };
 }
@@ -259,8 +320,21 @@ pub fn course_z_ndc(a: f64, b: f64, z_eye: f64) -> f64 {
 /// The OpenGL values of the course's `a` and `b` for near `n` and far `f` (positive
 /// distances): `a = (f+n)/(n−f)`, `b = 2fn/(n−f)`, so that `z_eye = −n ↦ −1` and `−f ↦ +1`.
 pub fn gl_depth_coefficients(near: f64, far: f64) -> (f64, f64) {
+    // As in the perspective matrix: rearranged only when f + n or 2fn overflows.
     let range = near - far;
-    ((far + near) / range, 2.0 * far * near / range)
+    let (a, b) = ((far + near) / range, 2.0 * far * near / range);
+    (
+        if a.is_finite() {
+            a
+        } else {
+            far / range + near / range
+        },
+        if b.is_finite() {
+            b
+        } else {
+            2.0 * near * (far / range)
+        },
+    )
 }
 
 /// How window depth `d ∈ [0, 1]` depends on the view distance `z > 0` (`z = −z_eye`).
@@ -279,7 +353,8 @@ pub enum DepthMapping {
 pub enum DepthStorage {
     /// An N-bit unsigned normalised integer: `2^N − 1` equal steps over `[0, 1]`.
     Unorm {
-        /// The number of bits (16, 24, 32).
+        /// The number of bits (16, 24, 32; anything in `1..=32` is accepted by
+        /// [`depth_resolution_checked`]).
         bits: u32,
     },
     /// An IEEE f32: the step is the ulp of the stored value.
@@ -319,6 +394,9 @@ pub fn view_distance(mapping: DepthMapping, d: f64, near: f64, far: Option<f64>)
 ///   a constant *relative* resolution, independent of `n`.
 ///
 /// Example (NUMERICS.md): `n = 0.1`, `z = 100`: 24-bit unorm 6.0e-3, f32 reversed 1.2e-5.
+///
+/// A unorm storage with a bit count outside `1..=32` has no resolution: the result is NaN
+/// (use [`depth_resolution_checked`] for a typed error).
 pub fn depth_resolution(
     mapping: DepthMapping,
     storage: DepthStorage,
@@ -326,15 +404,34 @@ pub fn depth_resolution(
     near: f64,
     far: Option<f64>,
 ) -> f64 {
+    depth_resolution_checked(mapping, storage, z, near, far).unwrap_or(f64::NAN)
+}
+
+/// [`depth_resolution`], with an invalid storage reported as an error.
+///
+/// # Errors
+/// [`CameraError::InvalidDepthBits`] for `DepthStorage::Unorm { bits }` with `bits` outside
+/// `1..=32` (0 bits has no steps; past 32 no depth buffer exists, and the bit count would no
+/// longer fit the exponent arithmetic).
+pub fn depth_resolution_checked(
+    mapping: DepthMapping,
+    storage: DepthStorage,
+    z: f64,
+    near: f64,
+    far: Option<f64>,
+) -> Result<f64, CameraError> {
     let slope = match far {
         Some(f) => f * near / ((f - near) * z * z),
         None => near / (z * z),
     };
     let step = match storage {
-        DepthStorage::Unorm { bits } => 1.0 / (2f64.powi(bits as i32) - 1.0),
+        DepthStorage::Unorm { bits } if (1..=32).contains(&bits) => {
+            1.0 / (2f64.powi(bits as i32) - 1.0)
+        }
+        DepthStorage::Unorm { bits } => return Err(CameraError::InvalidDepthBits { bits }),
         DepthStorage::F32 => f64::from(ulp(window_depth(mapping, z, near, far) as f32)),
     };
-    step / slope
+    Ok(step / slope)
 }
 
 /// Whether a viewport maps NDC depth `[−1, 1]` (OpenGL default) or `[0, 1]` (reversed-Z,
@@ -353,35 +450,70 @@ pub enum ClipDepth {
 /// Pixel centres are at **integers**: NDC `x = −1 ↦ −½` (left edge of pixel 0), `x = +1 ↦ W − ½`
 /// (right edge of pixel `W − 1`), and the centre of pixel `k` is NDC `(2k + 1)/W − 1`. Depth
 /// `[−1, 1] ↦ [0, 1]`.
-pub fn viewport_course(width: f64, height: f64) -> DMat4 {
-    DMat4::from_cols(
+///
+/// # Errors
+/// [`CameraError::NonFinite`] for NaN/∞, [`CameraError::InvalidFrustum`] unless
+/// `width, height > 0`.
+pub fn viewport_course(width: f64, height: f64) -> Result<DMat4, CameraError> {
+    check_viewport(0.0, 0.0, width, height)?;
+    Ok(DMat4::from_cols(
         DVec4::new(width / 2.0, 0.0, 0.0, 0.0),
         DVec4::new(0.0, height / 2.0, 0.0, 0.0),
         DVec4::new(0.0, 0.0, 0.5, 0.0),
         DVec4::new((width - 1.0) / 2.0, (height - 1.0) / 2.0, 0.5, 1.0),
-    )
+    ))
+}
+
+/// The checks shared by the viewports: finite numbers and a non-empty rectangle.
+fn check_viewport(x0: f64, y0: f64, width: f64, height: f64) -> Result<(), CameraError> {
+    if ![x0, y0, width, height].iter().all(|x| x.is_finite()) {
+        return Err(CameraError::NonFinite);
+    }
+    if !(width > 0.0 && height > 0.0) {
+        return Err(CameraError::InvalidFrustum(
+            "viewport width and height must be positive",
+        ));
+    }
+    Ok(())
 }
 
 /// The OpenGL/Direct3D viewport `x_w = (x_n + 1)·W/2 + x0`, `y_w = (y_n + 1)·H/2 + y0`: pixel
 /// **edges** at integers (NDC `−1 ↦ x0`, `+1 ↦ x0 + W`) and the centre of pixel `k` at `k + ½`,
 /// the crate's framebuffer convention. Depth per [`ClipDepth`].
-pub fn viewport_gl(x0: f64, y0: f64, width: f64, height: f64, depth: ClipDepth) -> DMat4 {
+///
+/// # Errors
+/// [`CameraError::NonFinite`] for NaN/∞ (or an offset so large that `x0 + W/2` overflows),
+/// [`CameraError::InvalidFrustum`] unless `width, height > 0`.
+pub fn viewport_gl(
+    x0: f64,
+    y0: f64,
+    width: f64,
+    height: f64,
+    depth: ClipDepth,
+) -> Result<DMat4, CameraError> {
+    check_viewport(x0, y0, width, height)?;
     let (zs, zt) = match depth {
         ClipDepth::NegOneToOne => (0.5, 0.5),
         ClipDepth::ZeroToOne => (1.0, 0.0),
     };
-    DMat4::from_cols(
+    let m = DMat4::from_cols(
         DVec4::new(width / 2.0, 0.0, 0.0, 0.0),
         DVec4::new(0.0, height / 2.0, 0.0, 0.0),
         DVec4::new(0.0, 0.0, zs, 0.0),
         DVec4::new(x0 + width / 2.0, y0 + height / 2.0, zt, 1.0),
-    )
+    );
+    if m.is_finite() {
+        Ok(m)
+    } else {
+        Err(CameraError::NonFinite)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::float::{next_up, ulps_between};
+    use glam::Mat3;
 
     /// The largest difference in ulps between two f32 matrices.
     fn max_ulps(a: Mat4, b: Mat4) -> u32 {
@@ -727,7 +859,7 @@ mod tests {
     #[test]
     fn viewport_course_pixel_centres_at_integers() {
         let (w, h) = (8.0, 6.0);
-        let m = viewport_course(w, h);
+        let m = viewport_course(w, h).unwrap_or(DMat4::NAN);
         // Rows as printed on the slide.
         assert_eq!(m.row(0), DVec4::new(4.0, 0.0, 0.0, 3.5));
         assert_eq!(m.row(1), DVec4::new(0.0, 3.0, 0.0, 2.5));
@@ -752,7 +884,7 @@ mod tests {
     #[test]
     fn viewport_gl_pixel_centres_at_half_integers() {
         let (w, h) = (8.0, 6.0);
-        let m = viewport_gl(0.0, 0.0, w, h, ClipDepth::NegOneToOne);
+        let m = viewport_gl(0.0, 0.0, w, h, ClipDepth::NegOneToOne).unwrap_or(DMat4::NAN);
         assert_eq!(
             m.transform_point3(DVec3::new(-1.0, -1.0, -1.0)),
             DVec3::new(0.0, 0.0, 0.0)
@@ -769,16 +901,132 @@ mod tests {
             );
         }
         // The course's matrix is this one shifted by exactly half a pixel in x and y.
-        let course = viewport_course(w, h);
+        let course = viewport_course(w, h).unwrap_or(DMat4::NAN);
         for p in [DVec3::new(0.3, -0.7, 0.2), DVec3::new(-1.0, 1.0, -1.0)] {
             let d = m.transform_point3(p) - course.transform_point3(p);
             assert_eq!(d, DVec3::new(0.5, 0.5, 0.0));
         }
         // Offsets and reversed-Z depth.
-        let r = viewport_gl(10.0, 20.0, w, h, ClipDepth::ZeroToOne);
+        let r = viewport_gl(10.0, 20.0, w, h, ClipDepth::ZeroToOne).unwrap_or(DMat4::NAN);
         assert_eq!(
             r.transform_point3(DVec3::new(-1.0, -1.0, 0.25)),
             DVec3::new(10.0, 20.0, 0.25)
         );
+    }
+
+    #[test]
+    fn camera_constructors_refuse_unrepresentable_matrices() {
+        // Review D14: these returned Ok with an ∞, a −∞ or a zero scale.
+        // fov = 1e-45°: cot(fov/2) overflows f32.
+        assert!(matches!(
+            perspective_gl(1e-45, 1.0, 0.1, 10.0),
+            Err(CameraError::Overflow(_))
+        ));
+        assert!(matches!(
+            perspective_reversed_z(1e-45, 1.0, 0.1, None),
+            Err(CameraError::Overflow(_))
+        ));
+        // An aspect ratio so small that cot/aspect overflows.
+        assert!(matches!(
+            perspective_gl_f64(60.0, 1e-309, 0.1, 10.0),
+            Err(CameraError::Overflow(_))
+        ));
+        for m in [
+            viewport_gl(0.0, 0.0, f64::NAN, 1.0, ClipDepth::NegOneToOne),
+            viewport_gl(f64::INFINITY, 0.0, 8.0, 6.0, ClipDepth::ZeroToOne),
+            viewport_course(8.0, f64::NAN),
+        ] {
+            assert_eq!(m, Err(CameraError::NonFinite));
+        }
+        for m in [
+            viewport_gl(0.0, 0.0, 0.0, 6.0, ClipDepth::NegOneToOne),
+            viewport_course(8.0, -6.0),
+        ] {
+            assert!(matches!(m, Err(CameraError::InvalidFrustum(_))), "{m:?}");
+        }
+    }
+
+    #[test]
+    fn camera_constructors_valid_at_extreme_ranges() {
+        // far = 1e38 in f32: 2·f·n overflowed to −∞ although the matrix entry is ≈ −2n. The
+        // entries now match the f64 matrix rounded to f32 (each is a couple of f32 roundings of
+        // a value ≤ 20 in size, within 4 ulps).
+        let m = perspective_gl(60.0, 1.0, 10.0, 1e38);
+        let m64 = perspective_gl_f64(60.0, 1.0, 10.0, 1e38).map(|m| m.as_mat4());
+        assert!(m.is_ok() && m64.is_ok(), "{m:?}");
+        if let (Ok(m), Ok(m64)) = (m, m64) {
+            assert!(m.is_finite());
+            assert!(max_ulps(m, m64) <= 4, "{}", max_ulps(m, m64));
+            assert!(
+                (m.w_axis.z + 20.0).abs() <= 4.0 * ulp(20.0),
+                "{}",
+                m.w_axis.z
+            );
+        }
+        let r = perspective_reversed_z(60.0, 1.0, 10.0, Some(3e38));
+        assert!(r.is_ok_and(|r| r.is_finite() && (r.w_axis.z - 10.0).abs() <= 4.0 * ulp(10.0)));
+        // A box of width 6e38 (r − l overflows f32): the x scale is 2/6e38, not 0.
+        let o = orthographic_gl(-3e38, 3e38, -1.0, 1.0, 0.1, 10.0);
+        assert!(o.is_ok(), "{o:?}");
+        if let Ok(o) = o {
+            let x_scale = f64::from(o.x_axis.x);
+            // 3.3e-39 is subnormal in f32 (quantum 1.4e-45, relative 4e-7): 1e-6 covers it.
+            assert!((x_scale * 3e38 - 1.0).abs() < 1e-6, "{x_scale}");
+            assert_eq!(o.w_axis.x, 0.0);
+        }
+        // look_at with |target − eye| > 1.8e19 (its squared length overflows f32), or with a
+        // huge `up`: the view is the identity rotation, not a degenerate view.
+        for (eye, target, up) in [
+            (Vec3::ZERO, Vec3::new(0.0, 0.0, -1e20), Vec3::Y),
+            (Vec3::ZERO, Vec3::new(0.0, 0.0, -3e38), Vec3::Y * 1e30),
+            (
+                Vec3::new(0.0, 0.0, 3e38),
+                Vec3::new(0.0, 0.0, -3e38),
+                Vec3::Y,
+            ),
+        ] {
+            let v = look_at(eye, target, up);
+            assert!(v.is_ok(), "{eye} {target}: {v:?}");
+            if let Ok(v) = v {
+                assert_eq!(Mat3::from_mat4(v), Mat3::IDENTITY, "{eye} {target}");
+            }
+        }
+        // An eye so far out that the translation −s·eye overflows is refused, not returned as ∞.
+        // Looking along (1, −1, 0) with up = z gives s = −(1, 1, 0)/√2, and −s·eye = 4.2e38.
+        let far_eye = Vec3::new(3e38, 3e38, 0.0);
+        assert!(matches!(
+            look_at(far_eye, far_eye + Vec3::new(1e35, -1e35, 0.0), Vec3::Z),
+            Err(CameraError::Overflow(_))
+        ));
+    }
+
+    #[test]
+    fn depth_resolution_validates_unorm_bits() {
+        // Review D17: `bits as i32` was unchecked (0 bits gave ∞, 2³¹ bits a negative power).
+        for bits in [0u32, 33, 64, u32::MAX] {
+            let storage = DepthStorage::Unorm { bits };
+            assert_eq!(
+                depth_resolution_checked(DepthMapping::Standard, storage, 10.0, 0.1, None),
+                Err(CameraError::InvalidDepthBits { bits })
+            );
+            assert!(depth_resolution(DepthMapping::Standard, storage, 10.0, 0.1, None).is_nan());
+        }
+        // 1 and 32 bits are valid: one step over [0, 1], and 2³² − 1 steps.
+        for bits in [1u32, 32] {
+            let r = depth_resolution_checked(
+                DepthMapping::Standard,
+                DepthStorage::Unorm { bits },
+                10.0,
+                0.1,
+                None,
+            );
+            let steps = 2f64.powi(bits as i32) - 1.0;
+            let expected = 100.0 / (0.1 * steps);
+            // Two orders of the same few divisions (≤ 4 roundings each): within 4ε relative.
+            assert!(
+                r.is_ok_and(|r| (r - expected).abs() <= 4.0 * f64::EPSILON * expected),
+                "{bits}: {r:?}"
+            );
+        }
     }
 }
