@@ -11,6 +11,7 @@
 // A measurement tool: its output is the table.
 #![allow(clippy::print_stdout)]
 
+use rayon::prelude::*;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -242,5 +243,42 @@ fn main() {
         kd.node_count(),
         rate(&kd_hit, &cam),
         rate(&kd_hit, &rnd)
+    );
+    // All cores (rayon) against one thread, and the Cornell box through the instance TLAS.
+    println!();
+    println!(
+        "| scene | rays | 1 thread Mrays/s | all {} cores Mrays/s |",
+        rayon::current_num_threads()
+    );
+    println!("|---|---|---|---|");
+    let par_rate = |f: &(dyn Fn(&Ray) -> bool + Sync), rays: &[Ray]| {
+        let (t, _) = best_of(3, || rays.par_iter().filter(|r| f(r)).count());
+        rays.len() as f64 / t / 1e6
+    };
+    println!(
+        "| bunny BVH4 closest | camera | {:.2} | {:.2} |",
+        rate(&bvh_hit, &cam),
+        par_rate(&bvh_hit, &cam)
+    );
+    println!(
+        "| bunny BVH4 closest | random | {:.2} | {:.2} |",
+        rate(&bvh_hit, &rnd),
+        par_rate(&bvh_hit, &rnd)
+    );
+    let (world, ccam) = infographe_raytrace::cornell::cornell_box(n_side, n_side).expect("cornell");
+    let crays: Vec<Ray> = (0..n_side * n_side)
+        .map(|k| ccam.pixel_ray(k % n_side, k / n_side))
+        .collect();
+    let c_hit = |r: &Ray| world.scene.intersect(r, f32::INFINITY).is_some();
+    let c_occ = |r: &Ray| world.scene.occluded(r, f32::INFINITY);
+    println!(
+        "| Cornell box closest | camera | {:.2} | {:.2} |",
+        rate(&c_hit, &crays),
+        par_rate(&c_hit, &crays)
+    );
+    println!(
+        "| Cornell box occluded | camera | {:.2} | {:.2} |",
+        rate(&c_occ, &crays),
+        par_rate(&c_occ, &crays)
     );
 }
