@@ -512,7 +512,7 @@ pub fn viewport_gl(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::float::{next_up, ulps_between};
+    use crate::float::{next_up, ulp_f64, ulps_between};
     use glam::Mat3;
 
     /// The largest difference in ulps between two f32 matrices.
@@ -563,12 +563,17 @@ mod tests {
                 target.as_dvec3(),
                 up.as_dvec3().normalize(),
             );
-            assert!(max_diff(ours64, theirs64) <= 4e-15 * 10.0);
+            // In f64 the same few roundings on entries and coordinates ≤ ~10 (|eye| ≤ 8.1,
+            // |target − eye| ≤ 10.3): 4 ulps of 10 (7.1e-15) bounds all of the checks below.
+            // Measured: matrices 1 ulp of 10 apart (1.8e-15), the eye's image exactly 0, the
+            // target's x, y ≤ 1.1e-16.
+            let tol = 4.0 * ulp_f64(10.0);
+            assert!(max_diff(ours64, theirs64) <= tol);
             // The eye maps to the origin and the target onto the −z axis.
             let e = ours64.transform_point3(eye.as_dvec3());
-            assert!(e.length() < 1e-14);
+            assert!(e.length() <= tol);
             let t = ours64.transform_point3(target.as_dvec3());
-            assert!(t.x.abs() < 1e-14 && t.y.abs() < 1e-14 && t.z < 0.0);
+            assert!(t.x.abs() <= tol && t.y.abs() <= tol && t.z < 0.0);
         }
     }
 
@@ -648,12 +653,19 @@ mod tests {
                 f64::from(n),
                 f64::from(f),
             );
+            // glam's cot goes through the radian conversion: an argument error of 2u·x becomes
+            // a relative error of 2u·x/(sin x·cos x) ≤ 2u·π/2 for half-angles x ≤ 45°, plus its
+            // own tan's rounding: a few ε relative to the largest entry. Measured: at most
+            // 1.16 ε·max; asserted 8 ε·max.
             assert!(max_diff(m, theirs64) <= 8.0 * f64::EPSILON * max_diff(m, DMat4::ZERO));
-            // Near and far planes to NDC z = −1 and +1.
+            // Near and far planes to NDC z = −1 and +1. z_ndc = (A·z + B)/(−z) with A and B
+            // three roundings each; at z = −f the two terms are ≈ f and ≈ 2n (no cancellation),
+            // at z = −n they are ≈ n and ≈ −2n (cancellation by a factor 3): at most ~5 ε.
+            // Measured: 0 at the near plane, ≤ 1 ε at the far one; asserted 8 ε.
             let zn = m.project_point3(DVec3::new(0.0, 0.0, -f64::from(n))).z;
             let zf = m.project_point3(DVec3::new(0.0, 0.0, -f64::from(f))).z;
             assert!(
-                (zn + 1.0).abs() < 1e-12 && (zf - 1.0).abs() < 1e-9,
+                (zn + 1.0).abs() <= 8.0 * f64::EPSILON && (zf - 1.0).abs() <= 8.0 * f64::EPSILON,
                 "{zn} {zf}"
             );
         }
@@ -698,8 +710,14 @@ mod tests {
         // near ↦ 1, far ↦ 0, infinity ↦ 0.
         let m =
             perspective_reversed_z_f64(70.0, 16.0 / 9.0, 0.1, Some(500.0)).unwrap_or(DMat4::NAN);
-        assert!((m.project_point3(DVec3::new(0.0, 0.0, -0.1)).z - 1.0).abs() < 1e-14);
-        assert!(m.project_point3(DVec3::new(0.0, 0.0, -500.0)).z.abs() < 1e-14);
+        // Near: (n/(f−n)·z + fn/(f−n))/(−z) ≈ 1 from terms ≤ 0.1 with ~4 roundings: 4 ε. Far:
+        // the two terms ≈ 0.1 cancel exactly in exact arithmetic, leaving their rounding
+        // (≤ 4 ε·0.1) divided by 500. Measured: 0 and 2.8e-20; asserted those bounds.
+        assert!((m.project_point3(DVec3::new(0.0, 0.0, -0.1)).z - 1.0).abs() <= 4.0 * f64::EPSILON);
+        assert!(
+            m.project_point3(DVec3::new(0.0, 0.0, -500.0)).z.abs()
+                <= 4.0 * f64::EPSILON * 0.1 / 500.0
+        );
         let mi = perspective_reversed_z_f64(70.0, 16.0 / 9.0, 0.1, None).unwrap_or(DMat4::NAN);
         assert_eq!(mi.project_point3(DVec3::new(0.0, 0.0, -0.1)).z, 1.0);
         assert_eq!((mi * DVec4::new(0.0, 0.0, -1.0, 0.0)).z, 0.0);
@@ -742,8 +760,11 @@ mod tests {
             // Two different orders of the same 3 operations: a few ulps of values ≤ |a| + 1.
             assert!((via_matrix - formula).abs() < 8.0 * f64::EPSILON * (a.abs() + 1.0));
         }
-        assert!((course_z_ndc(a, b, -0.5) + 1.0).abs() < 1e-14);
-        assert!((course_z_ndc(a, b, -50.0) - 1.0).abs() < 1e-14);
+        // −a − b/z from terms ≤ 2.03 in size (a ≈ −1.02, b/z ≈ 2.02 at z = −½), each a few
+        // roundings (a, b three each, the quotient and the sum one more): ≤ 8 ε. Measured: 1 ε
+        // and ½ ε.
+        assert!((course_z_ndc(a, b, -0.5) + 1.0).abs() <= 8.0 * f64::EPSILON);
+        assert!((course_z_ndc(a, b, -50.0) - 1.0).abs() <= 8.0 * f64::EPSILON);
         // The z row of the GL perspective is the course's (a, b).
         let gl = perspective_gl_f64(60.0, 1.0, 0.5, 50.0).unwrap_or(DMat4::NAN);
         assert_eq!((gl.z_axis.z, gl.w_axis.z, gl.z_axis.w), (a, b, -1.0));
@@ -758,8 +779,11 @@ mod tests {
             let p = DVec3::new(0.0, 0.0, -z);
             let d_gl = (gl.project_point3(p).z + 1.0) / 2.0;
             let d_rev = rev.project_point3(p).z;
-            assert!((window_depth(DepthMapping::Standard, z, n, Some(f)) - d_gl).abs() < 1e-13);
-            assert!((window_depth(DepthMapping::Reversed, z, n, Some(f)) - d_rev).abs() < 1e-13);
+            // Closed form against the matrix route: depths ≤ 1 computed from terms of size ≤ ~3
+            // with a handful of roundings each way: ≤ 8 ε. Measured: ≤ ½ ε.
+            let tol = 8.0 * f64::EPSILON;
+            assert!((window_depth(DepthMapping::Standard, z, n, Some(f)) - d_gl).abs() <= tol);
+            assert!((window_depth(DepthMapping::Reversed, z, n, Some(f)) - d_rev).abs() <= tol);
             for mapping in [DepthMapping::Standard, DepthMapping::Reversed] {
                 for far in [Some(f), None] {
                     let d = window_depth(mapping, z, n, far);
