@@ -256,6 +256,38 @@ impl World {
         sum / n_samples.max(1) as f32
     }
 
+    /// The exact hard-shadow reference for shadow mapping: for each pixel centre's first hit,
+    /// 1 when `lights[light]` reaches it (a shadow ray toward a point or spot light, along
+    /// the direction of a directional light), 0 when it is blocked or the light sends nothing
+    /// (behind a one-sided emitter, outside a spot's cone), and −1 for pixels that see no
+    /// surface.
+    ///
+    /// # Errors
+    /// [`RaytraceError::InvalidCamera`] when `light` is not an index of [`World::lights`].
+    pub fn shadow_mask(&self, camera: &Camera, light: usize) -> Result<Film, RaytraceError> {
+        let Some(l) = self.lights.get(light) else {
+            return Err(RaytraceError::InvalidCamera("no such light"));
+        };
+        let (film, _) = render_tiles(
+            camera.width,
+            camera.height,
+            TileSettings::default(),
+            |i, j| {
+                let ray = camera.pixel_ray(i, j);
+                let Some(hit) = self.scene.intersect(&ray, f32::INFINITY) else {
+                    return Vec3::splat(-1.0);
+                };
+                let v = match l.far_field(hit.point.p) {
+                    Some(s) => self.visibility(&hit, &s),
+                    None => 0.0,
+                };
+                Vec3::splat(v)
+            },
+            |_, _| {},
+        )?;
+        Ok(film)
+    }
+
     /// Renders the camera's film with `spp` samples per pixel (jittered in the pixel; one
     /// centred sample when `spp = 1`). Returns the film and the count of non-finite samples
     /// replaced by black.
@@ -570,5 +602,67 @@ mod tests {
                 .render(&cam, Integrator::RayCastPhong, 0, 7, |_, _| {})
                 .is_err()
         );
+    }
+    #[test]
+    fn shadow_mask_matches_the_analytic_shadow_of_a_sphere() {
+        // A sphere of radius 0.5 at height 1 over a floor, a point light straight above at
+        // height 4: a floor point is shadowed iff its segment to the light passes within 0.5
+        // of the centre, decided exactly in f64 per pixel. Pixels whose segment passes within
+        // 1e-3 of the sphere's silhouette are skipped (f32 geometry cannot decide those).
+        let mut scene = Scene::new();
+        let floor = scene.add_geometry(Geometry::Shape(Shape::Planar(
+            Planar::plane(Vec3::ZERO, Vec3::Y).unwrap(),
+        )));
+        let ball = scene.add_geometry(Geometry::Shape(Shape::Sphere(
+            Sphere::new(Vec3::new(0.0, 1.0, 0.0), 0.5).unwrap(),
+        )));
+        scene.add_instance(floor, None, 0).unwrap();
+        scene.add_instance(ball, None, 0).unwrap();
+        scene.commit();
+        let light = Vec3::new(0.0, 4.0, 0.0);
+        let world = World {
+            scene,
+            materials: vec![lambert(Vec3::splat(0.5))],
+            lights: vec![Light::point(light, Vec3::ONE).unwrap()],
+            background: Vec3::ZERO,
+        };
+        let cam = Camera::new(
+            crate::camera::Projection::Perspective { fov_y_deg: 50.0 },
+            Vec3::new(0.0, 5.0, 3.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            (64, 48),
+            (0.1, 100.0),
+        )
+        .unwrap();
+        let mask = world.shadow_mask(&cam, 0).unwrap();
+        let (mut shadowed, mut checked) = (0, 0);
+        for j in 0..48 {
+            for i in 0..64 {
+                let ray = cam.pixel_ray(i, j);
+                let h = world.scene.intersect(&ray, f32::INFINITY).unwrap();
+                if h.instance != 0 {
+                    continue;
+                }
+                // Exact: distance from the sphere centre to the segment floor point → light.
+                let (p, l, c) = (
+                    h.point.p.as_dvec3(),
+                    light.as_dvec3(),
+                    glam::DVec3::new(0.0, 1.0, 0.0),
+                );
+                let d = l - p;
+                let t = ((c - p).dot(d) / d.dot(d)).clamp(0.0, 1.0);
+                let dist = (p + t * d - c).length();
+                if (dist - 0.5).abs() < 1e-3 {
+                    continue;
+                }
+                checked += 1;
+                let expect = if dist < 0.5 { 0.0 } else { 1.0 };
+                shadowed += usize::from(expect == 0.0);
+                assert_eq!(mask.get(i, j).x, expect, "pixel {i},{j}");
+            }
+        }
+        assert!(checked > 1000 && shadowed > 50, "{checked} {shadowed}");
+        assert!(world.shadow_mask(&cam, 3).is_err());
     }
 }
