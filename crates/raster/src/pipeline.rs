@@ -581,6 +581,62 @@ fn shade_block_single<FS: FragmentShader>(
     let mut count = 0u64;
     let lx0 = (bx as u32 - tile.x0) as usize;
     let ly0 = (by as u32 - tile.y0) as usize;
+    if !derivs {
+        // Pixel by pixel over the set bits; λ₁ and λ₂ (for z) first, the rest after the
+        // depth test. The same expressions as below, so the same bits.
+        let mut bits = m;
+        while bits != 0 {
+            let t = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let (i, j) = (t & 3, t >> 2);
+            let e = |k: usize| e0[k] + stepx[k] * i as i64 + stepy[k] * j as i64;
+            let l1 = (e(1) as f64 * inv_area) as f32;
+            let l2 = (e(2) as f64 * inv_area) as f32;
+            let z = p.z[0] + l1 * dz1 + l2 * dz2;
+            let code = format.encode(z);
+            let idx = (ly0 + j) * TILE as usize + lx0 + i;
+            if let Some(ds) = depth {
+                if !ds.func.passes(code, tile.depth[idx]) {
+                    continue;
+                }
+            }
+            let l = [(e(0) as f64 * inv_area) as f32, l1, l2];
+            interpolate(ctx.kinds, p, arena, l, &mut quad[0][..n]);
+            let (x, y) = (bx + i as i32, by + j as i32);
+            let mut b = [0.0f32; 3];
+            for k in 0..3 {
+                b[p.order[k] as usize] = l[k];
+            }
+            let frag = FragmentInput {
+                x: x as u32,
+                y: y as u32,
+                position: Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
+                depth: z,
+                varyings: &quad[0][..n],
+                ddx: &zero[..n],
+                ddy: &zero[..n],
+                barycentric: Vec3::from_array(b),
+                front_facing: p.front,
+                primitive: p.id,
+            };
+            count += 1;
+            if let Some(out) = fs.shade(&frag) {
+                if let Some(ds) = depth {
+                    if ds.write {
+                        tile.depth[idx] = code;
+                    }
+                }
+                let dst = &mut tile.color[idx];
+                *dst = match &blend {
+                    Some(bs) if !(out.color.w == 1.0 && bs.opaque_passes_source()) => {
+                        bs.blend(out.color, Vec4::from_array(*dst)).to_array()
+                    }
+                    _ => out.color.to_array(),
+                };
+            }
+        }
+        return count;
+    }
     for qj in 0..2usize {
         for qi in 0..2usize {
             let qm = (m >> (8 * qj + 2 * qi)) & 0x33;

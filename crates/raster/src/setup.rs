@@ -333,6 +333,31 @@ fn walk<T: EdgeInt>(
         base.dy[i] = T::from_i64(i64::from(tri.edges[i].b) * SUBPIXEL_ONE);
     }
     let t = |k: i32| T::from_i64(i64::from(k));
+    if rect.x1 - rect.x0 < 16 && rect.y1 - rect.y0 < 16 {
+        // Small regions skip the 16×16 level: their 4×4 blocks are classified directly.
+        let mut by = rect.y0 & !3;
+        while by <= rect.y1 {
+            let mut bx = rect.x0 & !3;
+            while bx <= rect.x1 {
+                let rm = rect_mask(&rect, bx, by);
+                let mut w = base;
+                for k in 0..3 {
+                    w.e[k] = base.e[k] + base.dx[k] * t(bx - bx0) + base.dy[k] * t(by - by0);
+                }
+                let m = match classify(&w, 3) {
+                    Class::Outside => 0,
+                    Class::Inside => rm,
+                    Class::Partial => pixel_mask(&w) & rm,
+                };
+                if m != 0 {
+                    emit(bx, by, m);
+                }
+                bx += 4;
+            }
+            by += 4;
+        }
+        return;
+    }
     let mut by16 = by0;
     while by16 <= rect.y1 {
         let mut bx16 = bx0;
