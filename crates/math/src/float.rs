@@ -582,6 +582,10 @@ mod tests {
             let (rs, rc) = rad.sin_cos();
             let tol = f64::EPSILON * (rad.abs() + 2.0);
             assert!((s - rs).abs() <= tol && (c - rc).abs() <= tol, "{deg}");
+            // With s and c each within one ulp (≤ ε relative) the exact s² + c² is within
+            // 2ε(s² + c²) = 2ε of 1, and the two squares and the sum add three roundings of
+            // values ≤ 1 (≤ 1.5 ε; the final − 1 is exact by Sterbenz): < 4 ε. Measured over
+            // this sweep: at most 1 ε.
             assert!((s * s + c * c - 1.0).abs() < 4.0 * f64::EPSILON, "{deg}");
             deg += 7.3;
         }

@@ -3,8 +3,9 @@
 //! 1e6 compositions with and without re-orthonormalisation, and the f32-vs-f64 error of a long
 //! composition.
 //!
-//! Seeded (splitmix64, written here: no `rand`), sized to run in a few seconds with the crate's
-//! optimised test profile. Measured numbers are printed to stderr (`cargo test -p
+//! Seeded with the crate's own generator (`infographe_math::random::SplitMix64`, no `rand`), so
+//! every run draws the same numbers; sized to run in a few seconds with the crate's optimised
+//! test profile. Measured numbers are printed to stderr (`cargo test -p
 //! infographe-math --test numerics -- --nocapture`) and the margins asserted are written next
 //! to each assertion.
 
@@ -91,7 +92,7 @@ fn inverse_residuals_with_condition_number() {
     // Random f32 4×4 matrices with entries U(-1, 1): M·M⁻¹ − I against κ∞. Theory: the
     // residual of a backward-stable inverse is ≲ c·κ·u; NUMERICS.md asks 1e-4 for random
     // matrices. Measured below; asserted: residual ≤ 1e-4 whenever κ∞ ≤ 1e3 (which is most
-    // random matrices), and residual ≤ 64·κ·u for all f32-path results.
+    // random matrices), and residual ≤ 8·κ·u for all f32-path results.
     let mut rng = SplitMix64::new(7);
     let u = f64::from(f32::EPSILON) / 2.0;
     let (mut worst_well, mut worst_ratio, mut worst_glam_well) = (0.0f64, 0.0f64, 0.0f64);
@@ -214,8 +215,8 @@ fn rotation_drift_over_a_million_compositions() {
         worst_gs / eps,
         worst_polar / eps
     );
-    // Measured (seed 2024, angles ≤ 0.05 rad): matrix drift 6.0e-4, quaternion norm drift
-    // 1.7e-4 — the same order as NUMERICS.md's 1.3e-3 / 8e-4 (which depend on the angle
+    // Measured (seed 2024, angles ≤ 0.05 rad): matrix drift 4.9e-4, quaternion norm drift
+    // 1.6e-4 — the same order as NUMERICS.md's 1.3e-3 / 8e-4 (which depend on the angle
     // distribution). Asserted window: within a factor ~10 of those figures either way.
     assert!((1e-4..1e-2).contains(&drift_m), "{drift_m}");
     assert!((1e-5..1e-2).contains(&drift_q), "{drift_q}");
@@ -224,7 +225,7 @@ fn rotation_drift_over_a_million_compositions() {
     assert!(worst_qn <= 2.0 * eps, "{worst_qn}");
     // The orthonormalised matrices, MᵀM − I computed in f64 from the f32 entries: each column
     // norm carries the normalisation's two roundings, doubled by squaring, and z = x × y the
-    // cross product's: ≤ 8 ε. Measured: Gram–Schmidt 3.76 ε, polar 2.43 ε.
+    // cross product's: ≤ 8 ε. Measured: Gram–Schmidt 4.51 ε, polar (1e5 steps) 2.38 ε.
     assert!(worst_gs <= 8.0 * eps, "{worst_gs}");
     assert!(worst_polar <= 8.0 * eps, "{worst_polar}");
 }
@@ -278,7 +279,7 @@ fn f32_vs_f64_chain_error() {
         "f32 vs f64 chain, relative max-entry error after k steps: {}",
         summary.join(", ")
     );
-    // Measured (seed 31337): 6e-6 after 1e4 steps, at most 1.5e-5 over the run, not growing
+    // Measured (seed 31337): 4.6e-6 after 1e4 steps, at most 1.6e-5 over the run, not growing
     // monotonically (the errors are random and the random scale walk reshapes them) — far
     // below the worst case and ~√n·u as expected.
     let gamma3 = 3.0 * f64::from(f32::EPSILON) / 2.0;
