@@ -273,7 +273,8 @@ pub fn describe_2d_with_tolerance(
     }
     // A homogeneous matrix and its non-zero multiples are the same map: divide by w so the
     // last row is (0, 0, 1).
-    let n = m * (1.0 / w);
+    // (Divided entry by entry: 1/w alone may overflow for a subnormal w.)
+    let n = DMat3::from_cols(m.x_axis / w, m.y_axis / w, m.z_axis / w);
     if !n.is_finite() {
         return Err(HomogeneousError::NonFinite);
     }
@@ -851,6 +852,13 @@ mod tests {
         assert_eq!(
             sentence(tr(1.0, 0.0) * sc(1e13)),
             "a uniform scale by 1e13, then a translation by (1, 0)"
+        );
+        // A subnormal w is a legitimate (huge) scale; its reciprocal overflows but the divided
+        // entries do not.
+        let tiny_w = DMat3::from_cols(DVec3::X * 1e-300, DVec3::Y * 1e-300, DVec3::Z * 1e-310);
+        assert_eq!(
+            sentence(tiny_w),
+            "a uniform scale by 1e10 (after dividing the matrix by its projective entry w = 1e-310)"
         );
         // Rounding noise in one translation component is zeroed relative to the other.
         assert_eq!(sentence(tr(2.0, 1e-17)), "a translation by (2, 0)");
