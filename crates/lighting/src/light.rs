@@ -28,16 +28,16 @@
 //! replaces an area light by a point at its centre with the emitter's radiant intensity
 //! `I(θ') = L·A·cos θ'` (a sphere: `L·πr²`), exact in the limit of a small or distant light.
 
-use glam::{Vec2, Vec3};
+use glam::{DVec3, Vec2, Vec3};
 use std::f32::consts::PI;
 
 use crate::phong::{Phong, PhongTerms};
 use crate::sampling::{
     safe_sqrt, sample_uniform_disk_concentric, sample_uniform_sphere, sample_uniform_triangle,
-    spherical_direction, uniform_sphere_pdf,
+    uniform_sphere_pdf,
 };
 use crate::{LightingError, check_color, check_direction, check_range, debug_assert_unit};
-use infographe_math::geometry::orthonormal_basis;
+use infographe_math::geometry::{orthonormal_basis, orthonormal_basis_f64};
 
 /// Distance attenuation `1/(c + l·d + q·d²)` of point and spot lights (the OpenGL fixed
 /// pipeline's three coefficients). Physically, light falls off as `1/d²`
@@ -410,10 +410,14 @@ pub fn shade_phong(
 /// How an area light chooses its points.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum AreaSampling {
-    /// Uniform over the area, density converted to solid angle by `r²/|cos θ'|`.
+    /// Uniform over the area, density converted to solid angle by `r²/|cos θ'|`. Unbiased, but
+    /// its estimate has a heavy tail when the shaded point is close to the emitter (the
+    /// `1/r²` of the few points next to it): 4e5 samples of a unit sphere from `1.0002 R` read
+    /// 0.07 instead of 3.14. Use it to compare strategies, not near emitters.
     Area,
-    /// Uniform over the solid angle the emitter subtends (sphere, rectangle); disks and meshes
-    /// fall back to [`AreaSampling::Area`].
+    /// Uniform over the solid angle the emitter subtends (sphere: its cone, computed in f64 so
+    /// that it stays exact right down to the surface; rectangle: the spherical rectangle above
+    /// 3e-4 sr, area sampling below); disks and meshes fall back to [`AreaSampling::Area`].
     #[default]
     SolidAngle,
 }
@@ -440,7 +444,8 @@ pub enum Emitter {
         /// Radius.
         radius: f32,
     },
-    /// A sphere, emitting outward.
+    /// A sphere, emitting outward: a point on or inside it receives nothing (`sample_li` is
+    /// `None`, `pdf_li` is 0 there).
     Sphere {
         /// Centre.
         center: Vec3,
@@ -808,37 +813,23 @@ impl AreaLight {
         }
     }
 
-    /// `sin² θ_max` of the cone a sphere subtends from `p`, when solid-angle sampling applies
-    /// (sphere, `SolidAngle`, `p` outside).
-    fn sphere_cone(&self, p: Vec3) -> Option<(Vec3, f32, f32)> {
-        if self.sampling != AreaSampling::SolidAngle {
-            return None;
-        }
+    /// The cone a sphere subtends from `p`, in f64, when `p` is outside it (`None` for
+    /// other emitters, and for a point on or inside the sphere, which the outward emission
+    /// never reaches).
+    fn sphere_view(&self, p: Vec3) -> Option<SphereView> {
         if let Emitter::Sphere { center, radius } = &self.emitter {
-            let dc2 = (*center - p).length_squared();
-            let r2 = radius * radius;
-            (dc2 > r2 * 1.0001).then_some((*center, *radius, r2 / dc2))
+            SphereView::new(p, *center, *radius)
         } else {
             None
         }
     }
 
-    /// `1 − cos θ_max` from `sin² θ_max`, accurate for tiny cones (`sin²/2` below 1.5°, where
-    /// `1 − √(1 − s²)` would cancel), as pbrt-v4 `Sphere::Sample`.
-    fn one_minus_cos_max(sin2_max: f32) -> f32 {
-        if sin2_max < 0.000_685_23 {
-            sin2_max / 2.0
-        } else {
-            1.0 - safe_sqrt(1.0 - sin2_max)
-        }
-    }
-
     /// See [`Light::sample_li`].
     pub fn sample_li(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
-        // Solid-angle strategies.
-        if let Some((center, radius, sin2_max)) = self.sphere_cone(p) {
-            return self.sample_sphere_cone(p, u, center, radius, sin2_max);
+        if let Emitter::Sphere { .. } = &self.emitter {
+            return self.sample_sphere(p, u);
         }
+        // Solid-angle strategy of the rectangle.
         if let Some(sr) = self.solid_angle_rect(p) {
             let y = sr.sample(u);
             let d = y - p;
@@ -890,50 +881,50 @@ impl AreaLight {
         })
     }
 
-    fn sample_sphere_cone(
-        &self,
-        p: Vec3,
-        u: Vec2,
-        center: Vec3,
-        radius: f32,
-        sin2_max: f32,
-    ) -> Option<LightSample> {
-        // pbrt-v4 Sphere::Sample: choose θ in the cone, then find the point of the sphere it
-        // sees through the angle α at the centre, without intersecting a ray.
-        let sin_max = sin2_max.sqrt();
-        let omc = Self::one_minus_cos_max(sin2_max);
-        let (cos_theta, sin2_theta) = if sin2_max < 0.000_685_23 {
-            let s2 = sin2_max * u.x;
-            (safe_sqrt(1.0 - s2), s2)
-        } else {
-            let c = 1.0 - u.x * omc;
-            (c, (1.0 - c * c).max(0.0))
+    /// [`AreaLight::sample_li`] for a sphere, in f64 (see [`SphereView`]).
+    fn sample_sphere(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
+        let view = self.sphere_view(p)?;
+        let wi = match self.sampling {
+            AreaSampling::SolidAngle => view.sample_cone(u),
+            AreaSampling::Area => {
+                // A uniform point of the sphere; the far half of the sphere hides behind the
+                // near one, so a point on it is refused (its direction is also that of a
+                // point in front, which is the one a shadow ray would reach).
+                let n = sample_uniform_sphere(u).as_dvec3();
+                let y = view.center + view.radius * n;
+                if n.dot(view.p - y) <= 0.0 {
+                    return None;
+                }
+                (y - view.p).normalize()
+            }
         };
-        let cos_alpha =
-            sin2_theta / sin_max + cos_theta * safe_sqrt(1.0 - sin2_theta / (sin_max * sin_max));
-        let sin_alpha = safe_sqrt(1.0 - cos_alpha * cos_alpha);
-        let phi = u.y * 2.0 * PI;
-        let axis = (center - p).normalize();
-        let (b1, b2) = orthonormal_basis(axis);
-        let w = spherical_direction(sin_alpha, cos_alpha, phi);
-        // The point's normal points back toward p's side: −w in the frame of the axis.
-        let n = -(b1 * w.x + b2 * w.y + axis * w.z);
-        let y = center + radius * n;
-        let d = y - p;
-        let dist = d.length();
-        if dist.is_nan() || dist <= 0.0 {
-            return None;
-        }
-        let wi = d / dist;
-        Some(LightSample {
+        // The point, normal and density all follow from the returned f32 direction, so that
+        // `pdf_li(p, wi)` gives exactly the same density (MIS needs the pair consistent).
+        let wi = wi.as_vec3().normalize();
+        let hit = view.hit(wi)?;
+        let pdf = self.sphere_pdf(&view, &hit);
+        (pdf.is_finite() && pdf > 0.0 && self.radiance != Vec3::ZERO).then(|| LightSample {
             wi,
             li: self.radiance,
-            pdf: 1.0 / (2.0 * PI * omc),
-            distance: dist,
-            point: Some(y),
-            normal: Some(n),
+            pdf,
+            distance: hit.t as f32,
+            point: Some(hit.point.as_vec3()),
+            normal: Some(hit.normal.as_vec3().normalize()),
             delta: false,
         })
+    }
+
+    /// The density per steradian of the direction of `hit` for the sphere's strategy.
+    fn sphere_pdf(&self, view: &SphereView, hit: &SphereHit) -> f32 {
+        match self.sampling {
+            AreaSampling::SolidAngle => {
+                (1.0 / (std::f64::consts::TAU * view.one_minus_cos_max)) as f32
+            }
+            AreaSampling::Area => {
+                let area = 4.0 * std::f64::consts::PI * view.radius * view.radius;
+                (hit.t * hit.t / (hit.cos_light * area)) as f32
+            }
+        }
     }
 
     /// See [`Light::pdf_li`]: the density of `wi` for the strategy in use; 0 if the ray from
@@ -941,18 +932,22 @@ impl AreaLight {
     /// which is the one a BSDF-sampled ray finds: the right one for MIS.)
     pub fn pdf_li(&self, p: Vec3, wi: Vec3) -> f32 {
         debug_assert_unit("pdf_li direction", wi);
-        if let Some((center, _, sin2_max)) = self.sphere_cone(p) {
-            let cos = wi.dot((center - p).normalize());
-            let cos_max = 1.0 - Self::one_minus_cos_max(sin2_max);
-            return if cos >= cos_max && self.intersect(p, wi).is_some() {
-                1.0 / (2.0 * PI * Self::one_minus_cos_max(sin2_max))
-            } else {
-                0.0
+        if let Emitter::Sphere { .. } = &self.emitter {
+            return match self.sphere_view(p).and_then(|v| v.hit(wi).map(|h| (v, h))) {
+                Some((view, hit)) if self.radiance != Vec3::ZERO => {
+                    let pdf = self.sphere_pdf(&view, &hit);
+                    if pdf.is_finite() { pdf } else { 0.0 }
+                }
+                _ => 0.0,
             };
         }
         let Some((t, _, n)) = self.intersect(p, wi) else {
             return 0.0;
         };
+        // The back of a one-sided emitter sends nothing, and `sample_li` never returns it.
+        if self.le(n, -wi) == Vec3::ZERO {
+            return 0.0;
+        }
         if let Some(sr) = self.solid_angle_rect(p) {
             return 1.0 / sr.solid_angle;
         }
@@ -1015,6 +1010,105 @@ impl AreaLight {
             point: Some(c),
             normal: n,
             delta: true,
+        })
+    }
+}
+
+/// A sphere as seen from a point outside it, in f64.
+///
+/// In f32 the cone's geometry cancels close to the surface: with `d = R(1 + ε)`,
+/// `cos θ_max = √(1 − R²/d²) ≈ √(2ε)` comes from `1 − R²/d²` computed with an absolute error
+/// of an ulp, and pbrt-v4's construction of the point through the angle α at the centre
+/// (`sin α = √(1 − cos²α)`, `cos α ≈ 1`) multiplies that error by `R/(d − R)`: the review
+/// measured directions whose cosine was off by 0.76 from the sampled one at `d = 1.0001 R`
+/// (irradiance +29 %). Here `d² − R²` is exact to an ulp of `d²` in f64 (products of f32 are
+/// exact in f64), `1 − cos θ_max = sin²θ_max/(1 + cos θ_max)` has no cancellation, the
+/// returned direction *is* the sampled one, and the point is the ray's near intersection
+/// `t = (d² − R²)/(d cos θ + √(R² − d² sin²θ))` (the product of the roots over the larger one,
+/// without cancellation). The relative error of the density is then a few f64 ulps divided by
+/// `ε`: at `ε = 2⁻²³` (the smallest gap an f32 position can leave next to `R = 1`) that is
+/// ~1e-9, so cone sampling stays exact to f32 right down to the surface.
+struct SphereView {
+    p: DVec3,
+    center: DVec3,
+    radius: f64,
+    /// `d² − R²`, `d` the distance from `p` to the centre.
+    gap: f64,
+    /// `1 − cos θ_max`.
+    one_minus_cos_max: f64,
+    /// `cos θ_max`.
+    cos_max: f64,
+    /// Unit vector from `p` to the centre, and a basis completing it.
+    axis: DVec3,
+    b1: DVec3,
+    b2: DVec3,
+}
+
+/// Where a direction from [`SphereView::p`] meets the sphere first.
+struct SphereHit {
+    t: f64,
+    point: DVec3,
+    normal: DVec3,
+    /// `cos θ'` between the normal and the direction back to `p`, `> 0`.
+    cos_light: f64,
+}
+
+impl SphereView {
+    fn new(p: Vec3, center: Vec3, radius: f32) -> Option<Self> {
+        let (p, center, radius) = (p.as_dvec3(), center.as_dvec3(), radius as f64);
+        let v = center - p;
+        let d2 = v.length_squared();
+        let r2 = radius * radius;
+        let gap = d2 - r2;
+        if !(gap > 0.0 && d2.is_finite()) {
+            return None;
+        }
+        let sin2_max = r2 / d2;
+        let cos_max = (gap / d2).sqrt();
+        let axis = v / d2.sqrt();
+        let (b1, b2) = orthonormal_basis_f64(axis);
+        Some(SphereView {
+            p,
+            center,
+            radius,
+            gap,
+            one_minus_cos_max: sin2_max / (1.0 + cos_max),
+            cos_max,
+            axis,
+            b1,
+            b2,
+        })
+    }
+
+    /// A direction uniform in the cone: `1 − cos θ = u₀ (1 − cos θ_max)`, `φ = 2πu₁`.
+    fn sample_cone(&self, u: Vec2) -> DVec3 {
+        let omc = u.x as f64 * self.one_minus_cos_max;
+        let cos_theta = 1.0 - omc;
+        let sin_theta = (omc * (2.0 - omc)).max(0.0).sqrt();
+        let (sin_phi, cos_phi) = (std::f64::consts::TAU * u.y as f64).sin_cos();
+        sin_theta * cos_phi * self.b1 + sin_theta * sin_phi * self.b2 + cos_theta * self.axis
+    }
+
+    /// The near intersection of the ray from `p` along the unit `wi`, `None` if it misses
+    /// (or grazes: a tangent direction has no density).
+    fn hit(&self, wi: Vec3) -> Option<SphereHit> {
+        let w = wi.as_dvec3().normalize();
+        let v = self.center - self.p;
+        let along = w.dot(v);
+        // `d² sin²θ` from the cross product, without the cancellation of `d² − along²`.
+        let perp2 = w.cross(v).length_squared();
+        let disc = self.radius * self.radius - perp2;
+        if !(along > 0.0 && disc > 0.0 && w.dot(self.axis) >= self.cos_max) {
+            return None;
+        }
+        let root = disc.sqrt();
+        let t = self.gap / (along + root);
+        let point = self.p + t * w;
+        Some(SphereHit {
+            t,
+            point,
+            normal: (point - self.center) / self.radius,
+            cos_light: root / self.radius,
         })
     }
 }

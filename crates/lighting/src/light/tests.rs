@@ -197,42 +197,96 @@ fn disk_and_sphere_irradiance_closed_forms() {
 }
 
 #[test]
+fn sphere_light_irradiance_close_to_the_surface() {
+    // The shaded point at the origin (normal +z) just outside a unit sphere of radiance 1
+    // centred at (0, 0, d): the sphere subtends a cone wholly above the horizon, so
+    // E = π sin²θ_max = π/d². Close to the surface the f32 cone trigonometry used to cancel
+    // (√(1 − cos²α) with cos α ≈ 1 amplified by R/ε): bias +29 % at d = 1.0001, +0.14 % at
+    // 1.001; below 1.0001 area sampling took over, whose heavy tail read 0.004 instead of 3.14.
+    // The estimator is 2π(1 − cos θ_max)·cos θ with cos θ uniform on [cos θ_max, 1]: relative
+    // σ ≈ 0.58/√n per sample at the hemisphere limit, so 1e5 samples give σ ≈ 0.2 % and the
+    // estimate must lie within 4σ (a correct sampler fails with probability 6e-5). The point
+    // returned must also be on the sphere and along wi at the returned distance (f32 rounding
+    // of coordinates ≈ 1: a few 1e-7; asserted 1e-5).
+    for (k, d) in [1.000_01f32, 1.0001, 1.001, 1.01].into_iter().enumerate() {
+        let center = Vec3::new(0.0, 0.0, d);
+        let light = ok(AreaLight::sphere(center, 1.0, Vec3::ONE)).into_light();
+        let (est, sigma) = estimate_irradiance(&light, 100_000, 60 + k as u64);
+        let exact = std::f64::consts::PI / (d as f64 * d as f64);
+        assert!(
+            (est - exact).abs() < 4.0 * sigma && sigma < 0.01 * exact,
+            "d = {d}: {est} ± {sigma} vs π/d² = {exact}"
+        );
+        let mut rng = Rng::new(70 + k as u64);
+        for _ in 0..1000 {
+            let s = light
+                .sample_li(Vec3::ZERO, rng.next_vec2())
+                .unwrap_or_else(|| panic!("d = {d}: no sample"));
+            let y = s.point.unwrap_or_else(|| panic!("no point"));
+            assert!(
+                ((y - center).length() - 1.0).abs() < 1e-5,
+                "d = {d}: {y} off the sphere"
+            );
+            assert!(
+                (y - s.distance * s.wi).length() < 1e-5,
+                "d = {d}: {y} not along wi"
+            );
+        }
+    }
+}
+
+/// Solid angle of the triangle `a, b, c` seen from the origin (Van Oosterom and Strackee
+/// 1983), in f64: `tan(Ω/2) = |a·(b×c)| / (|a||b||c| + (a·b)|c| + (a·c)|b| + (b·c)|a|)`.
+fn triangle_solid_angle(a: DVec3, b: DVec3, c: DVec3) -> f64 {
+    let (la, lb, lc) = (a.length(), b.length(), c.length());
+    let num = a.dot(b.cross(c)).abs();
+    let den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+    2.0 * num.atan2(den)
+}
+
+#[test]
 fn area_lights_sample_pdf_matches_pdf_li() {
-    // The density returned with a sample equals pdf_li for that direction, to the f32
-    // rounding of two different computations of the same r²/cos θ' (or 1/Ω). The sampled point
-    // and the re-intersected one differ by a few ulps of |y| ≈ 2 (≈ 1e-6), which moves cos θ'
-    // by ≈ 1e-6/R absolute, so the relative pdf error is bounded by 1e-4 + 4e-6/cos θ' (the
-    // 1e-4 covers the acos-based solid angle of the spherical rectangle, measured ≤ 3e-5).
-    // On a sphere the re-intersection adds the conditioning of a near-tangent ray: its
-    // discriminant is R² cos²θ' with an absolute error of a few ulps of R² (≈ 1e-7), so cos²θ'
-    // is off by ≈ 1e-7/(R² cos²θ') relative, hence the 2e-7/cos²θ' term (R = 0.6). Measured:
-    // 1.3e-3 at cos θ' ≈ 7e-3 on the area-sampled sphere, against a bound of 4.8e-3 there.
-    // Within 0.6° of the silhouette (cos θ' < 0.01, 0.5 % of the sphere's area) the tangent
-    // ray is so ill-conditioned that the two computations disagree wholesale (measured ×100
-    // at cos θ' = 5e-5): those samples are skipped, and counted.
-    let lights = [
-        ok(AreaLight::rectangle(
-            Vec3::new(-1.0, -1.0, 1.0),
-            Vec3::new(0.0, 2.0, 0.0),
-            Vec3::new(1.5, 0.0, 0.0),
-            Vec3::ONE,
-        )),
+    // Every sample's density is checked twice, with no sample skipped:
+    //
+    // 1. Against `pdf_li` of the returned direction (what MIS evaluates for the same
+    //    direction found by BSDF sampling). The sphere derives point, normal and density from
+    //    the returned f32 direction in both functions, so they agree exactly, even at the
+    //    silhouette (where re-intersecting an f32 ray used to disagree ×100 with the density
+    //    of the point it was aimed at). The planar emitters re-intersect the ray in f32: the
+    //    point moves by a few ulps of |y| ≈ 2 (≈ 1e-6), which moves cos θ' by ≈ 1e-6/R, so
+    //    the relative error is bounded by 1e-4 + 4e-6/cos θ' (the 1e-4 covers the acos-based
+    //    solid angle of the spherical rectangle, measured ≤ 3e-5).
+    // 2. Against an independent f64 evaluation in this test from the returned point and
+    //    normal: `|y|²/(|n·wi| A)` for area sampling, `1/(2π(1 − √(1 − R²/d²)))` for the
+    //    sphere's cone, `1/Ω` by Van Oosterom–Strackee for the spherical rectangle. The
+    //    returned f32 point (|y| ≤ 3) and normal are rounded by ≤ 2e-7 absolute per
+    //    coordinate, which moves |y|² by ≤ 4e-7 relative and n·wi by ≤ 4e-7 absolute, so the
+    //    relative error is ≤ 1e-5 + 1e-6/cos θ' (the 1e-5 also covers the f32 density
+    //    arithmetic of the planar lights, ≈ 1e-6, and the spherical rectangle's acos, 3e-5,
+    //    is given 1e-4 as above). Measured (seed 35): planar lights ≤ 5.5e-7 against
+    //    `pdf_li` and ≤ 2.3e-7 against the independent density; the area-sampled sphere
+    //    reaches cos θ' = 3.3e-5 with an independent error of 1.3e-4, i.e. 2.7e-7/cos θ'.
+    let sphere_c = Vec3::new(0.0, 0.5, 2.0);
+    let rect = |s| {
         ok(AreaLight::rectangle(
             Vec3::new(-1.0, -1.0, 1.0),
             Vec3::new(0.0, 2.0, 0.0),
             Vec3::new(1.5, 0.0, 0.0),
             Vec3::ONE,
         ))
-        .with_sampling(AreaSampling::Area),
+        .with_sampling(s)
+    };
+    let lights = [
+        rect(AreaSampling::SolidAngle),
+        rect(AreaSampling::Area),
         ok(AreaLight::disk(
             Vec3::new(0.2, 0.0, 1.0),
             Vec3::new(0.0, 0.3, -1.0),
             0.8,
             Vec3::ONE,
         )),
-        ok(AreaLight::sphere(Vec3::new(0.0, 0.5, 2.0), 0.6, Vec3::ONE)),
-        ok(AreaLight::sphere(Vec3::new(0.0, 0.5, 2.0), 0.6, Vec3::ONE))
-            .with_sampling(AreaSampling::Area),
+        ok(AreaLight::sphere(sphere_c, 0.6, Vec3::ONE)),
+        ok(AreaLight::sphere(sphere_c, 0.6, Vec3::ONE)).with_sampling(AreaSampling::Area),
         ok(AreaLight::mesh(
             &[[
                 Vec3::new(-1.0, 0.0, 1.0),
@@ -244,30 +298,67 @@ fn area_lights_sample_pdf_matches_pdf_li() {
     ];
     let mut rng = Rng::new(35);
     for (i, light) in lights.iter().enumerate() {
-        let light = Light::Area(light.clone());
+        let independent = |s: &LightSample| -> f64 {
+            let y = s.point.unwrap_or_else(|| panic!("no point")).as_dvec3();
+            let n = s.normal.unwrap_or_else(|| panic!("no normal")).as_dvec3();
+            let w = s.wi.as_dvec3();
+            match (&light.emitter, light.sampling) {
+                (Emitter::Sphere { center, radius }, AreaSampling::SolidAngle) => {
+                    let sin2 = (*radius as f64).powi(2) / center.as_dvec3().length_squared();
+                    1.0 / (std::f64::consts::TAU * (1.0 - (1.0 - sin2).sqrt()))
+                }
+                (
+                    Emitter::Rectangle {
+                        corner,
+                        edge_u,
+                        edge_v,
+                    },
+                    AreaSampling::SolidAngle,
+                ) => {
+                    let c = [
+                        *corner,
+                        *corner + *edge_u,
+                        *corner + *edge_u + *edge_v,
+                        *corner + *edge_v,
+                    ]
+                    .map(|v| v.as_dvec3());
+                    1.0 / (triangle_solid_angle(c[0], c[1], c[2])
+                        + triangle_solid_angle(c[0], c[2], c[3]))
+                }
+                _ => y.length_squared() / (n.dot(w).abs() * light.area() as f64),
+            }
+        };
+        let light_ = Light::Area(light.clone());
         let mut count = 0;
         for _ in 0..10_000 {
-            if let Some(s) = light.sample_li(Vec3::ZERO, rng.next_vec2()) {
-                let pdf = light.pdf_li(Vec3::ZERO, s.wi);
-                let cos_light = s.normal.map_or(1.0, |n| n.dot(s.wi).abs());
-                if cos_light < 0.01 {
-                    count += 1;
-                    continue;
-                }
-                let tol = 1e-4 + 4e-6 / cos_light + 2e-7 / (cos_light * cos_light);
-                assert!(
-                    (pdf / s.pdf - 1.0).abs() < tol,
-                    "light {i}: {} vs pdf_li {pdf}",
-                    s.pdf
-                );
-                count += 1;
-            }
+            let Some(s) = light_.sample_li(Vec3::ZERO, rng.next_vec2()) else {
+                continue;
+            };
+            count += 1;
+            let cos_light = s.normal.map_or(1.0, |n| n.dot(s.wi).abs()) as f64;
+            let pdf_li = light_.pdf_li(Vec3::ZERO, s.wi);
+            let err_li = (pdf_li as f64 / s.pdf as f64 - 1.0).abs();
+            let err_ind = (independent(&s) / s.pdf as f64 - 1.0).abs();
+            let sphere = matches!(light.emitter, Emitter::Sphere { .. });
+            let tol_li = if sphere { 0.0 } else { 1e-4 + 4e-6 / cos_light };
+            let tol_ind = if i == 0 {
+                1e-4
+            } else {
+                1e-5 + 1e-6 / cos_light
+            };
+            assert!(
+                err_li <= tol_li && err_ind <= tol_ind,
+                "light {i}: pdf {} vs pdf_li {pdf_li} (tolerance {tol_li:.1e}), independent {} \
+                 (tolerance {tol_ind:.1e}), cos θ' = {cos_light}",
+                s.pdf,
+                independent(&s),
+            );
         }
         // Every light faces the origin, so no sample may be lost, except for the area-sampled
         // sphere, whose points on the far side are refused: the visible cap is the fraction
         // (1 − R/d)/2 of the area; the count must be within 4σ of the binomial mean.
         if i == 4 {
-            let f = 0.5 * (1.0 - 0.6 / Vec3::new(0.0, 0.5, 2.0).length());
+            let f = 0.5 * (1.0 - 0.6 / sphere_c.length());
             let sigma = (10_000.0 * f * (1.0 - f)).sqrt();
             assert!(
                 (count as f32 - 10_000.0 * f).abs() < 4.0 * sigma,
@@ -275,6 +366,50 @@ fn area_lights_sample_pdf_matches_pdf_li() {
             );
         } else {
             assert_eq!(count, 10_000, "light {i}: only {count} valid samples");
+        }
+    }
+}
+
+#[test]
+fn one_sided_lights_pdf_li_zero_from_behind() {
+    // From behind a one-sided rectangle, disk or mesh, `sample_li` returns nothing, and
+    // `pdf_li` must agree (it used to return the density of the back face, which MIS would
+    // then weigh against a sample that can never occur). Two-sided, both sides emit.
+    let rect = ok(AreaLight::rectangle(
+        Vec3::new(-1.0, -1.0, 1.0),
+        Vec3::new(2.0, 0.0, 0.0),
+        Vec3::new(0.0, 2.0, 0.0),
+        Vec3::ONE,
+    ));
+    let lights = [
+        rect.clone(),
+        rect.clone().with_sampling(AreaSampling::Area),
+        ok(AreaLight::disk(Vec3::Z, Vec3::Z, 0.8, Vec3::ONE)),
+        ok(AreaLight::mesh(
+            &[[
+                Vec3::new(-1.0, -1.0, 1.0),
+                Vec3::new(1.0, -1.0, 1.0),
+                Vec3::new(0.0, 1.0, 1.0),
+            ]],
+            Vec3::ONE,
+        )),
+    ];
+    let mut rng = Rng::new(36);
+    for (i, light) in lights.iter().enumerate() {
+        // All these emit toward +z (their normal), so the origin, below, is behind them.
+        for two_sided in [false, true] {
+            let light = Light::Area(light.clone().two_sided(two_sided));
+            for _ in 0..200 {
+                let u = rng.next_vec2();
+                let aim = (Vec3::new(0.3 * (u.x - 0.5), 0.3 * (u.y - 0.5), 1.0)).normalize();
+                let pdf = light.pdf_li(Vec3::ZERO, aim);
+                let s = light.sample_li(Vec3::ZERO, u);
+                assert_eq!(
+                    (pdf > 0.0, s.is_some()),
+                    (two_sided, two_sided),
+                    "light {i}, two-sided {two_sided}: pdf_li {pdf}, sample {s:?}"
+                );
+            }
         }
     }
 }
