@@ -78,4 +78,59 @@ pub enum CurveError {
     /// An argument is out of its domain (non-positive accuracy, ...).
     #[error("invalid argument: {0}")]
     InvalidArgument(&'static str),
+    /// The abscissae span `xₙ − x₀` overflows f64: piece widths and evaluations would be
+    /// infinite.
+    #[error("abscissa span {first} .. {last} overflows f64")]
+    SpanOverflow {
+        /// The first abscissa.
+        first: f64,
+        /// The last abscissa.
+        last: f64,
+    },
+    /// A 2D position lies outside the range the triangulation accepts: every non-zero
+    /// coordinate must satisfy `MIN ≤ |c| ≤ MAX` (spade's exact-predicate limits,
+    /// [`crate::scattered::MIN_COORDINATE`] = 2⁻¹⁴² and [`crate::scattered::MAX_COORDINATE`]
+    /// = 2²⁰¹).
+    #[error(
+        "position {index} has a coordinate {value:e} outside the accepted range: 0 or {min:e} ≤ |c| ≤ {max:e}"
+    )]
+    CoordinateOutOfRange {
+        /// Index of the offending position.
+        index: usize,
+        /// The offending coordinate.
+        value: f64,
+        /// The smallest accepted non-zero magnitude.
+        min: f64,
+        /// The largest accepted magnitude.
+        max: f64,
+    },
+    /// A function the algorithm sampled (a curve, its speed) returned NaN or ±∞.
+    #[error("the curve is not finite at parameter {t}")]
+    NonFiniteAt {
+        /// The parameter where it was sampled.
+        t: f64,
+    },
+    /// An adaptive algorithm spent its evaluation budget before meeting the accuracy; the
+    /// best estimate so far is carried.
+    #[error(
+        "accuracy not reached within {evaluations} evaluations: estimate {estimate}, error estimate {error_estimate:e}"
+    )]
+    NotConverged {
+        /// The best estimate reached.
+        estimate: f64,
+        /// Its heuristic error estimate (sum of the unresolved refinement differences).
+        error_estimate: f64,
+        /// The evaluations spent.
+        evaluations: usize,
+    },
+    /// The output would exceed a size limit (points of a polyline, pixels of a canvas, nodes).
+    #[error("{what}: {requested} exceeds the limit {limit}")]
+    TooLarge {
+        /// What was too large.
+        what: &'static str,
+        /// The size asked for, or reached when the work was stopped.
+        requested: usize,
+        /// The limit.
+        limit: usize,
+    },
 }

@@ -8,7 +8,9 @@
 //! the refined estimate is returned, whose error is far smaller than that difference for
 //! smooth speeds). The error estimate is heuristic, not a proof: for speeds with square-root
 //! cusps (a cubic with a cusp) convergence is slower but the refinement criterion still
-//! holds in the tests.
+//! holds in the tests. The attainable accuracy is floored at [`attainable_accuracy`]`(L)`
+//! (≈ 1.4e-14 relative) and the work at [`INTEGRATE_MAX_EVALS`] speed evaluations, so no
+//! request runs for more than milliseconds.
 
 use crate::interp::Interpolant;
 use crate::{CurveError, Result, Vector};
@@ -38,6 +40,12 @@ pub trait ParamCurveArclen<V: Vector>: ParamCurveDeriv<V> {
 
     /// The length of the piece between parameters `t0` and `t1` (negative when `t1 < t0`),
     /// within `accuracy`. `accuracy` must be positive and finite.
+    ///
+    /// The attainable accuracy is [`attainable_accuracy`]`(L)` ≈ 1.4e-14·L: a finer request
+    /// is raised to it (f64 rounding of the panel sums cannot do better). A speed that is
+    /// NaN somewhere is [`CurveError::NonFiniteAt`]; a speed too noisy or too rough to reach
+    /// the accuracy in [`INTEGRATE_MAX_EVALS`] evaluations is [`CurveError::NotConverged`],
+    /// which carries the best estimate.
     fn arclen_range(&self, t0: f64, t1: f64, accuracy: f64) -> Result<f64> {
         if !(accuracy > 0.0 && accuracy.is_finite()) {
             return Err(CurveError::InvalidArgument(
@@ -48,13 +56,14 @@ pub trait ParamCurveArclen<V: Vector>: ParamCurveDeriv<V> {
             return Err(CurveError::InvalidArgument("parameters must be finite"));
         }
         let speed = |t: f64| self.deriv(t).norm();
-        Ok(integrate(&speed, t0, t1, accuracy))
+        integrate(&speed, t0, t1, accuracy)
     }
 
     /// The parameter `t` at which the length from the start of the domain equals `s`, with
     /// `|arclen(t₀, t) − s| < accuracy`. `s` is clamped to `[0, arclen]`. Safeguarded Newton:
     /// the step `(S(t) − s)/|C'(t)|` is taken when it stays inside the bracket, a bisection
-    /// otherwise (zero speed, cusps).
+    /// otherwise (zero speed, cusps). As for [`ParamCurveArclen::arclen_range`], an accuracy
+    /// finer than `4·attainable_accuracy(L)` (L the whole length) is raised to it.
     fn inv_arclen(&self, s: f64, accuracy: f64) -> Result<f64> {
         if !s.is_finite() {
             return Err(CurveError::InvalidArgument("arc length must be finite"));
@@ -62,8 +71,11 @@ pub trait ParamCurveArclen<V: Vector>: ParamCurveDeriv<V> {
         let (t0, t1) = self.domain();
         // Each length below is within accuracy/4; stopping at |S − s| ≤ accuracy/2 keeps the
         // true error under 3/4 of the accuracy.
+        let total = self.arclen_range(t0, t1, 0.25 * accuracy)?;
+        // Every partial length is at most the total, so its own floor is at most the
+        // total's: a quarter of this accuracy is attainable for all of them.
+        let accuracy = accuracy.max(4.0 * attainable_accuracy(total));
         let acc = 0.25 * accuracy;
-        let total = self.arclen_range(t0, t1, acc)?;
         if s <= 0.0 {
             return Ok(t0);
         }
@@ -122,6 +134,8 @@ const GL_W: [f64; 8] = [
     0.101_228_536_290_377_06,
 ];
 
+/// One 8-point panel (the test reference for the quadrature inside [`integrate`]).
+#[cfg(test)]
 fn gauss_legendre(f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> f64 {
     let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
     GL_X.iter()
@@ -131,34 +145,153 @@ fn gauss_legendre(f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> f64 {
         * half
 }
 
+/// The accuracy floor of [`integrate`], in units of `ε·L̂` (L̂ = the first estimate of
+/// `∫|f|`): rounding makes every panel estimate wrong by a few `ε` relative (8-term sums of
+/// speeds themselves a few ulps off), so the refinement differences of a panel never drop
+/// below ~10·ε of its value; 64 leaves a factor ≥ 4 between that noise and the share of the
+/// accuracy a panel gets (its value × accuracy/(2L̂)).
+pub const ACCURACY_FLOOR_ULPS: f64 = 64.0;
+
+/// The evaluation budget of one [`integrate`] call (2¹⁸ integrand evaluations, 16 per
+/// refinement step: ~16 000 panels, a few milliseconds for a curve's speed). The tests'
+/// hardest attainable case (a cusp inside a panel, accuracy 1e-10) needs measured 928.
+pub const INTEGRATE_MAX_EVALS: usize = 1 << 18;
+
+/// The accuracy [`integrate`] can attain on an integral of magnitude `magnitude`:
+/// `ACCURACY_FLOOR_ULPS·ε·|magnitude|`. Requests finer than this are raised to it.
+pub fn attainable_accuracy(magnitude: f64) -> f64 {
+    ACCURACY_FLOOR_ULPS * f64::EPSILON * magnitude.abs()
+}
+
 /// Adaptive Gauss–Legendre integration of `f` over `[a, b]` to absolute `accuracy`.
-pub fn integrate(f: &dyn Fn(f64) -> f64, a: f64, b: f64, accuracy: f64) -> f64 {
+///
+/// The accuracy actually aimed at is `max(accuracy, attainable_accuracy(L̂))`, with `L̂` the
+/// first estimate of `∫|f|` (four 8-point panels): a finer request cannot be met in f64 and
+/// used to recurse to the depth cap everywhere (minutes). Errors: [`CurveError::NonFiniteAt`]
+/// when `f` returns NaN or ±∞ at a node, [`CurveError::NotConverged`] (carrying the best
+/// estimate) when [`INTEGRATE_MAX_EVALS`] evaluations do not reach the accuracy — a noisy or
+/// non-smooth integrand.
+pub fn integrate(f: &dyn Fn(f64) -> f64, a: f64, b: f64, accuracy: f64) -> Result<f64> {
+    integrate_with_budget(f, a, b, accuracy, INTEGRATE_MAX_EVALS)
+}
+
+/// One refinement job: a panel, its one-panel estimate, its share of the accuracy, the
+/// depth left, and half its parent's refinement difference (its share of the error estimate
+/// if the budget runs out before it is refined).
+struct Panel {
+    a: f64,
+    b: f64,
+    whole: f64,
+    tol: f64,
+    depth: u32,
+    parent_diff: f64,
+}
+
+/// [`integrate`] with an explicit evaluation budget.
+pub fn integrate_with_budget(
+    f: &dyn Fn(f64) -> f64,
+    a: f64,
+    b: f64,
+    accuracy: f64,
+    max_evals: usize,
+) -> Result<f64> {
     if a == b {
-        return 0.0;
+        return Ok(0.0);
     }
+    // Cells, so that the quadrature closure and the loop below can both read them.
+    let evals = core::cell::Cell::new(0usize);
+    let bad = core::cell::Cell::new(None);
+    let quad = |pa: f64, pb: f64| {
+        evals.set(evals.get() + GL_X.len());
+        let (mid, half) = (0.5 * (pa + pb), 0.5 * (pb - pa));
+        GL_X.iter()
+            .zip(GL_W)
+            .map(|(x, w)| {
+                let t = mid + half * x;
+                let v = f(t);
+                if !v.is_finite() && bad.get().is_none() {
+                    bad.set(Some(t));
+                }
+                w * v
+            })
+            .sum::<f64>()
+            * half
+    };
     // Four initial panels so that a feature in the middle of the domain is not missed by a
     // single coarse estimate agreeing with itself by accident; half the accuracy is kept in
     // reserve for the heuristic error estimate.
     const PANELS: usize = 4;
-    let tol = 0.5 * accuracy / PANELS as f64;
-    (0..PANELS)
-        .map(|k| {
-            let pa = a + (b - a) * (k as f64 / PANELS as f64);
-            let pb = a + (b - a) * ((k + 1) as f64 / PANELS as f64);
-            let whole = gauss_legendre(f, pa, pb);
-            adapt(f, pa, pb, whole, tol, 48)
-        })
-        .sum()
-}
-
-fn adapt(f: &dyn Fn(f64) -> f64, a: f64, b: f64, whole: f64, tol: f64, depth: u32) -> f64 {
-    let m = 0.5 * (a + b);
-    let (left, right) = (gauss_legendre(f, a, m), gauss_legendre(f, m, b));
-    let refined = left + right;
-    if (refined - whole).abs() <= tol || depth == 0 || m <= a.min(b) || m >= a.max(b) {
-        return refined;
+    let mut stack: Vec<Panel> = Vec::with_capacity(64);
+    let mut magnitude = 0.0;
+    for k in 0..PANELS {
+        let pa = a + (b - a) * (k as f64 / PANELS as f64);
+        let pb = a + (b - a) * ((k + 1) as f64 / PANELS as f64);
+        let whole = quad(pa, pb);
+        magnitude += whole.abs();
+        stack.push(Panel {
+            a: pa,
+            b: pb,
+            whole,
+            tol: 0.0,
+            depth: 48,
+            parent_diff: whole.abs(),
+        });
     }
-    adapt(f, a, m, left, 0.5 * tol, depth - 1) + adapt(f, m, b, right, 0.5 * tol, depth - 1)
+    if let Some(t) = bad.get() {
+        return Err(CurveError::NonFiniteAt { t });
+    }
+    let tol = 0.5 * accuracy.max(attainable_accuracy(magnitude)) / PANELS as f64;
+    for p in &mut stack {
+        p.tol = tol;
+    }
+    let (mut sum, mut compensation) = (0.0, 0.0);
+    while let Some(p) = stack.pop() {
+        let m = 0.5 * (p.a + p.b);
+        let (left, right) = (quad(p.a, m), quad(m, p.b));
+        if let Some(t) = bad.get() {
+            return Err(CurveError::NonFiniteAt { t });
+        }
+        let refined = left + right;
+        let diff = (refined - p.whole).abs();
+        if diff <= p.tol || p.depth == 0 || m <= p.a.min(p.b) || m >= p.a.max(p.b) {
+            // Kahan summation: thousands of accepted panels must not add their own rounding
+            // on top of the floor.
+            let y = refined - compensation;
+            let t = sum + y;
+            compensation = (t - sum) - y;
+            sum = t;
+            continue;
+        }
+        if evals.get() >= max_evals {
+            // Out of budget: the unresolved panels contribute their refined estimates and
+            // their refinement differences as the error estimate.
+            let rest: f64 = stack.iter().map(|q| q.whole).sum();
+            let error_estimate = diff + stack.iter().map(|q| q.parent_diff).sum::<f64>();
+            return Err(CurveError::NotConverged {
+                estimate: sum + refined + rest,
+                error_estimate,
+                evaluations: evals.get(),
+            });
+        }
+        let depth = p.depth - 1;
+        stack.push(Panel {
+            a: p.a,
+            b: m,
+            whole: left,
+            tol: 0.5 * p.tol,
+            depth,
+            parent_diff: 0.5 * diff,
+        });
+        stack.push(Panel {
+            a: m,
+            b: p.b,
+            whole: right,
+            tol: 0.5 * p.tol,
+            depth,
+            parent_diff: 0.5 * diff,
+        });
+    }
+    Ok(sum)
 }
 
 /// The graph of an explicit function `y = f(x)` as the plane curve `(x, f(x))`, the course's
@@ -418,6 +551,186 @@ mod tests {
         let ms = [0.0, 1.0, 3.0];
         let g = Graph::new(crate::hermite::CubicHermite::new(&xs, &ys, &ms).unwrap());
         assert!((g.arclen(1e-12).unwrap() - parabola_length(1.5)).abs() < 1e-12);
+    }
+
+    /// Ellipse perimeter by the Gauss–Kummer series π(a+b)·Σ C(½,n)²hⁿ, h = ((a−b)/(a+b))²:
+    /// for b = a/2, h = 1/9 and 40 terms leave a remainder below 9⁻⁴⁰, far under rounding.
+    fn ellipse_perimeter(a: f64, b: f64) -> f64 {
+        let h = ((a - b) / (a + b)).powi(2);
+        let (mut c, mut hn, mut sum) = (1.0f64, 1.0, 1.0);
+        for n in 1..40 {
+            c *= (0.5 - (n - 1) as f64) / n as f64;
+            hn *= h;
+            sum += c * c * hn;
+        }
+        core::f64::consts::PI * (a + b) * sum
+    }
+
+    /// The ellipse `(a cos t, b sin t)`, `t ∈ [0, 2π]`, counting its derivative evaluations.
+    fn ellipse(
+        a: f64,
+        b: f64,
+        count: &core::cell::Cell<usize>,
+    ) -> FnCurve<impl Fn(f64) -> DVec2, impl Fn(f64) -> DVec2 + '_> {
+        FnCurve::with_deriv(
+            (0.0, core::f64::consts::TAU),
+            move |t: f64| DVec2::new(a * t.cos(), b * t.sin()),
+            move |t: f64| {
+                count.set(count.get() + 1);
+                DVec2::new(-a * t.sin(), b * t.cos())
+            },
+        )
+    }
+
+    /// A fixture value of `reference/arclen_reference.txt` (mpmath, 20 digits).
+    fn mpmath_length(name: &str) -> f64 {
+        include_str!("../reference/arclen_reference.txt")
+            .lines()
+            .find_map(|l| l.strip_prefix(name)?.trim().parse().ok())
+            .unwrap()
+    }
+
+    #[test]
+    fn arclen_non_constant_speed_error_is_below_accuracy() {
+        // Speeds that vary, so the adaptive split is exercised: an ellipse (a/b = 2), the
+        // semicubical parabola on [−1, 1.3] (its |t|-shaped cusp at t = 0 is not a panel
+        // boundary: panels start at −1 + 2.3k/4 and halve from there, never landing on 0),
+        // and two cubic Béziers next to a cusp (speed minima ~0.015 and ~1.5e-4 near t = ½),
+        // against mpmath's 40-digit quadrature. Every reference is exact to ≤ 1e-15 relative,
+        // far below the smallest accuracy swept (1e-10).
+        let count = core::cell::Cell::new(0);
+        let e = ellipse(3.0, 1.5, &count);
+        let cusp = FnCurve::with_deriv(
+            (-1.0, 1.3),
+            |t: f64| DVec2::new(t * t, t * t * t),
+            |t: f64| DVec2::new(2.0 * t, 3.0 * t * t),
+        );
+        let bez = |p2x: f64| {
+            Bezier::new(&[
+                DVec2::ZERO,
+                DVec2::ONE,
+                DVec2::new(p2x, 1.0),
+                DVec2::new(1.0, 0.0),
+            ])
+            .unwrap()
+        };
+        let (near, sharp) = (bez(0.02), bez(0.0002));
+        let mut splits = 0;
+        for i in 1..=10 {
+            let acc = 0.1f64.powi(i);
+            count.set(0);
+            let cases: [(&str, f64, f64); 4] = [
+                (
+                    "ellipse",
+                    e.arclen(acc).unwrap(),
+                    ellipse_perimeter(3.0, 1.5),
+                ),
+                (
+                    "interior cusp",
+                    cusp.arclen(acc).unwrap(),
+                    cusp_length(1.0) + cusp_length(1.3),
+                ),
+                (
+                    "near-cusp Bézier",
+                    near.arclen(acc).unwrap(),
+                    mpmath_length("bezier_near_cusp"),
+                ),
+                (
+                    "sharp near-cusp Bézier",
+                    sharp.arclen(acc).unwrap(),
+                    mpmath_length("bezier_sharp_cusp"),
+                ),
+            ];
+            // More than the 5 initial+first-refinement panel evaluations (4·8 + 4·16 = 96)
+            // means the ellipse was split adaptively.
+            splits += usize::from(count.get() > 96);
+            for (name, got, exact) in cases {
+                assert!(
+                    (got - exact).abs() < acc,
+                    "{name}, accuracy {acc:e}: error {:e}",
+                    got - exact
+                );
+            }
+        }
+        // Measured: 96 evaluations (no split) down to 1e-6, 224 at 1e-7 … 1e-9, 352 at 1e-10.
+        assert!(splits >= 4, "the ellipse was split at {splits} accuracies");
+    }
+
+    #[test]
+    fn arclen_unattainable_accuracy_is_floored_and_bounded() {
+        // The review's cases: an ellipse 1e10 × 5e9 asked for 1e-6 (140 s before the floor:
+        // every panel recursed to depth 48) and a circle of radius 10 asked for 1e-14 (9.3 s).
+        // Now the accuracy is raised to attainable_accuracy(L) and the work is counted.
+        let count = core::cell::Cell::new(0);
+        let (a, b) = (1e10, 5e9);
+        let e = ellipse(a, b, &count);
+        let exact = ellipse_perimeter(a, b);
+        let got = e.arclen(1e-6).unwrap();
+        assert!(
+            (got - exact).abs() < attainable_accuracy(exact),
+            "{:e} vs floor {:e}",
+            got - exact,
+            attainable_accuracy(exact)
+        );
+        assert!(
+            count.get() <= INTEGRATE_MAX_EVALS,
+            "{} evaluations",
+            count.get()
+        );
+        let circle = Circle {
+            center: DVec2::ZERO,
+            r: 10.0,
+        };
+        let l = circle.arclen(1e-14).unwrap();
+        assert!((l - 20.0 * core::f64::consts::PI).abs() < attainable_accuracy(l));
+        // Inverse arc length at an unattainable accuracy: the same floor (×4) applies, and the
+        // Newton iteration stops within it instead of bisecting 200 times at full cost.
+        count.set(0);
+        let unit = ellipse(1.0, 0.5, &count);
+        let total = ellipse_perimeter(1.0, 0.5);
+        let t = unit.inv_arclen(0.3 * total, 1e-16).unwrap();
+        let back = unit.arclen_range(0.0, t, 1e-12).unwrap();
+        assert!((back - 0.3 * total).abs() < 4.0 * attainable_accuracy(total) + 1e-12);
+        // Measured 963 evaluations (the total plus a few Newton steps); 20 000 is a 20× margin
+        // and still 10⁴ times less than one depth-48 recursion.
+        assert!(count.get() <= 20_000, "{} evaluations", count.get());
+    }
+
+    #[test]
+    fn arclen_reports_noise_and_nan() {
+        // A speed with a 1e-6 relative wobble at frequency 1e9: no panel wider than ~1e-9 can
+        // resolve it, so 1e-10 cannot be reached within the budget. The error carries the best
+        // estimate, which is within the wobble's size (1e-6·L) of the length of the smooth
+        // part.
+        let noisy = FnCurve::with_deriv(
+            (0.0, 1.0),
+            |t: f64| DVec2::new(t, 0.0),
+            |t: f64| DVec2::new(1.0 + 1e-6 * (1e9 * t).sin(), 0.0),
+        );
+        match noisy.arclen(1e-10) {
+            Err(CurveError::NotConverged {
+                estimate,
+                evaluations,
+                ..
+            }) => {
+                assert!((estimate - 1.0).abs() < 1e-6, "{estimate}");
+                assert!(evaluations <= INTEGRATE_MAX_EVALS + 16);
+            }
+            other => panic!("{other:?}"),
+        }
+        // NaN speed past t = 0.7: reported, not recursed on (NaN never passes the acceptance
+        // test, so it used to refine to the depth cap).
+        let nan = FnCurve::with_deriv(
+            (0.0, 1.0),
+            |t: f64| DVec2::new(t, 0.0),
+            |t: f64| {
+                if t > 0.7 { DVec2::NAN } else { DVec2::X }
+            },
+        );
+        assert!(matches!(
+            nan.arclen(1e-3),
+            Err(CurveError::NonFiniteAt { t }) if t > 0.7
+        ));
     }
 
     #[test]
