@@ -152,11 +152,8 @@ impl CubicHermite<f64> {
         let h: Vec<f64> = xs.windows(2).map(|w| w[1] - w[0]).collect();
         let delta = secants(xs, ys);
         if n == 2 {
-            return Ok(Self::from_parts(
-                xs.to_vec(),
-                ys.to_vec(),
-                vec![delta[0]; 2],
-            ));
+            // A line: its slope can overflow too (a rise of 1 over a subnormal gap).
+            return Self::checked(xs, ys, vec![delta[0]; 2]);
         }
         let mut m = vec![0.0; n];
         for k in 1..n - 1 {
@@ -431,6 +428,12 @@ mod tests {
             CubicHermite::catmull_rom(&[0.0, 1.0, 1.0], &[0.0, 1.0, 2.0]),
             Err(CurveError::Duplicate { index: 2, .. })
         ));
+        // Two points a subnormal gap apart: the line's slope 1/5e-324 overflows and is
+        // refused like the general case (it used to give slopes [inf, inf], eval(0) = NaN).
+        assert_eq!(
+            CubicHermite::pchip(&[0.0, 5e-324], &[0.0, 1.0]),
+            Err(CurveError::Overflow("slopes"))
+        );
         // Two points: every rule gives the line.
         let p = CubicHermite::pchip(&[0.0, 2.0], &[1.0, 5.0]).unwrap();
         assert!((p.eval(1.0) - 3.0).abs() < 1e-15);

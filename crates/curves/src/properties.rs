@@ -40,8 +40,19 @@ fn abscissae(max: usize) -> impl Strategy<Value = Vec<f64>> {
         (0.01f64..2.0).prop_map(Gap::Abs),
         Just(Gap::Abs(1e3)),
     ];
-    (any::<i16>(), prop::collection::vec(gap, 1..max)).prop_map(|(start, gaps)| {
-        let mut xs = vec![f64::from(start) * 0.01];
+    // Start at 0 a quarter of the time, so that ulp gaps are subnormal (5e-324): the
+    // smallest spacings f64 has, where a rise of 1 overflows every slope.
+    let start = prop_oneof![
+        1 => Just(0.0),
+        3 => any::<i16>().prop_map(|s| f64::from(s) * 0.01),
+    ];
+    // Two points a third of the time: the line case has its own code path in every method.
+    let gaps = prop_oneof![
+        1 => prop::collection::vec(gap.clone(), 1..2),
+        2 => prop::collection::vec(gap, 1..max),
+    ];
+    (start, gaps).prop_map(|(start, gaps)| {
+        let mut xs = vec![start];
         for g in gaps {
             let last = *xs.last().unwrap();
             xs.push(match g {
