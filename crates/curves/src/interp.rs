@@ -41,7 +41,8 @@ pub fn validate<V: Vector>(
     Ok(())
 }
 
-/// Checks abscissae alone: at least `needed`, finite, strictly increasing.
+/// Checks abscissae alone: at least `needed`, finite, strictly increasing, and a span
+/// `xₙ − x₀` that is finite (so that every piece width is, too).
 pub fn validate_nodes(xs: &[f64], method: &'static str, needed: usize) -> Result<()> {
     if xs.len() < needed {
         return Err(CurveError::TooFewPoints {
@@ -61,6 +62,11 @@ pub fn validate_nodes(xs: &[f64], method: &'static str, needed: usize) -> Result
         if next < prev {
             return Err(CurveError::NotSorted { index, prev, next });
         }
+    }
+    if let (Some(&first), Some(&last)) = (xs.first(), xs.last())
+        && !(last - first).is_finite()
+    {
+        return Err(CurveError::SpanOverflow { first, last });
     }
     Ok(())
 }
@@ -196,6 +202,33 @@ mod tests {
             Err(CurveError::Duplicate { index: 2, x: 1.0 })
         );
         assert_eq!(validate(&ok, &[1.0, 2.0, 3.0], "m", 2), Ok(()));
+    }
+
+    #[test]
+    fn validate_refuses_an_overflowing_span() {
+        // h = 1e308 − (−1e308) overflowed to ∞ and Linear gave eval(0) = 0·∞… = 0 (NaN-free
+        // but wrong: the line through (−1e308, 0), (1e308, 1) is ½ there). The splines build
+        // on the same validation.
+        let xs = [-1e308, 1e308];
+        let err = CurveError::SpanOverflow {
+            first: -1e308,
+            last: 1e308,
+        };
+        assert_eq!(Linear::new(&xs, &[0.0, 1.0]), Err(err.clone()));
+        assert_eq!(
+            crate::spline::CubicSpline::natural(&xs, &[0.0, 1.0]),
+            Err(err.clone())
+        );
+        assert_eq!(
+            crate::hermite::CubicHermite::pchip(&[-1e308, 0.0, 1e308], &[0.0, 0.5, 1.0]),
+            Err(CurveError::SpanOverflow {
+                first: -1e308,
+                last: 1e308
+            })
+        );
+        // Half the range is fine, and exact at the midpoint.
+        let l = Linear::new(&[-5e307, 5e307], &[0.0, 1.0]).unwrap();
+        assert_eq!(l.eval(0.0), 0.5);
     }
 
     #[test]

@@ -8,6 +8,7 @@
 //! over its segments (so joints are not blended twice) and is composited once with `over`.
 
 use crate::flatten::distance_to_segment;
+use crate::{CurveError, Result};
 use glam::DVec2;
 
 /// An RGB canvas in linear light, row 0 at the top, pixel centres at half-integers.
@@ -18,14 +19,29 @@ pub struct Canvas {
     pixels: Vec<[f32; 3]>,
 }
 
+/// The most pixels a [`Canvas`] may have (2²⁸, 3 GiB of linear RGB): a plot is far smaller,
+/// and a larger request is a bug or hostile input, refused before allocating.
+pub const MAX_CANVAS_PIXELS: usize = 1 << 28;
+
 impl Canvas {
-    /// A canvas filled with `background` (linear RGB).
-    pub fn new(width: usize, height: usize, background: [f32; 3]) -> Self {
-        Self {
+    /// A canvas filled with `background` (linear RGB). Errors with
+    /// [`CurveError::TooLarge`] when `width·height` overflows or exceeds
+    /// [`MAX_CANVAS_PIXELS`].
+    pub fn new(width: usize, height: usize, background: [f32; 3]) -> Result<Self> {
+        let too_large = CurveError::TooLarge {
+            what: "canvas pixels",
+            requested: width.saturating_mul(height),
+            limit: MAX_CANVAS_PIXELS,
+        };
+        let count = width.checked_mul(height).ok_or(too_large.clone())?;
+        if count > MAX_CANVAS_PIXELS {
+            return Err(too_large);
+        }
+        Ok(Self {
             width,
             height,
-            pixels: vec![background; width * height],
-        }
+            pixels: vec![background; count],
+        })
     }
 
     /// Width in pixels.
@@ -38,9 +54,9 @@ impl Canvas {
         self.height
     }
 
-    /// The linear-light pixel at column `x`, row `y`.
-    pub fn pixel(&self, x: usize, y: usize) -> [f32; 3] {
-        self.pixels[y * self.width + x]
+    /// The linear-light pixel at column `x`, row `y`; `None` outside the canvas.
+    pub fn pixel(&self, x: usize, y: usize) -> Option<[f32; 3]> {
+        (x < self.width && y < self.height).then(|| self.pixels[y * self.width + x])
     }
 
     /// Draws the polyline `points` (pixel coordinates) with the given linear colour and width
@@ -161,7 +177,7 @@ mod tests {
 
     /// Coverage of column x: how much of white was painted over black.
     fn column_sum(c: &Canvas, x: usize) -> f32 {
-        (0..c.height()).map(|y| c.pixel(x, y)[0]).sum()
+        (0..c.height()).map(|y| c.pixel(x, y).unwrap()[0]).sum()
     }
 
     #[test]
@@ -171,7 +187,7 @@ mod tests {
         // (f32 accumulation of ≤ 5 terms: 1e-5).
         for width in [1.0, 1.5, 2.0, 3.0] {
             for offset in [0.0, 0.25, 0.5, 0.8] {
-                let mut c = Canvas::new(20, 20, [0.0; 3]);
+                let mut c = Canvas::new(20, 20, [0.0; 3]).unwrap();
                 let y = 10.0 + offset;
                 c.draw_polyline(
                     &[DVec2::new(-5.0, y), DVec2::new(8.0, y), DVec2::new(30.0, y)],
@@ -191,7 +207,7 @@ mod tests {
 
     #[test]
     fn canvas_encodes_srgb_and_clips() {
-        let mut c = Canvas::new(4, 3, [0.0; 3]);
+        let mut c = Canvas::new(4, 3, [0.0; 3]).unwrap();
         c.fill_rect(1, 1, 10, 10, [1.0, 0.214_041_14, 0.0]);
         let px = c.to_srgb8();
         assert_eq!(px.len(), 4 * 3 * 3);
@@ -209,6 +225,27 @@ mod tests {
         assert_eq!(srgb_encode(0.0), 0.0);
         // 1.055·1 − 0.055 in f32: within 1 ulp of 1.
         assert!((srgb_encode(1.0) - 1.0).abs() <= f32::EPSILON);
+    }
+
+    #[test]
+    fn canvas_sizes_are_checked_and_pixel_is_fallible() {
+        // w·h overflowed (a wrapped product allocates a small buffer that pixel() then indexes
+        // out of bounds) or allocated without limit.
+        for (w, h) in [(usize::MAX, 2), (1 << 15, 1 << 14)] {
+            assert!(matches!(
+                Canvas::new(w, h, [0.0; 3]),
+                Err(CurveError::TooLarge {
+                    limit: MAX_CANVAS_PIXELS,
+                    ..
+                })
+            ));
+        }
+        let c = Canvas::new(3, 2, [0.5; 3]).unwrap();
+        assert_eq!(c.pixel(2, 1), Some([0.5; 3]));
+        assert_eq!(c.pixel(3, 0), None);
+        assert_eq!(c.pixel(0, 2), None);
+        // Zero-sized canvases are valid and empty.
+        assert_eq!(Canvas::new(0, 7, [0.0; 3]).unwrap().to_srgb8().len(), 0);
     }
 
     #[test]

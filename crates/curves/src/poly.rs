@@ -63,8 +63,57 @@ pub fn runge_deriv(x: f64) -> f64 {
     -50.0 * x / (d * d)
 }
 
+/// The largest `n` the node generators accept (2²⁴: 128 MiB of nodes); [`try_equispaced`],
+/// [`try_chebyshev_points`] and [`try_chebyshev_roots`] refuse more with
+/// [`CurveError::TooLarge`].
+pub const MAX_NODES: usize = 1 << 24;
+
+/// The largest degree [`Barycentric::chebyshev`] accepts (2¹⁶, Chebfun's default maximum of
+/// 65 537 points): its set-up computes the node derivatives in O(n²), ~4·10⁹ operations there.
+pub const MAX_CHEBYSHEV_DEGREE: usize = 1 << 16;
+
+fn check_node_count(n: usize, what: &'static str, limit: usize) -> Result<()> {
+    if n > limit {
+        Err(CurveError::TooLarge {
+            what,
+            requested: n,
+            limit,
+        })
+    } else {
+        Ok(())
+    }
+}
+
+/// [`equispaced`], refusing `n > MAX_NODES` with [`CurveError::TooLarge`].
+pub fn try_equispaced(n: usize, a: f64, b: f64) -> Result<Vec<f64>> {
+    check_node_count(n, "equispaced nodes", MAX_NODES)?;
+    Ok(equispaced_unchecked(n, a, b))
+}
+
+/// [`chebyshev_points`], refusing `n > MAX_NODES` with [`CurveError::TooLarge`].
+pub fn try_chebyshev_points(n: usize, a: f64, b: f64) -> Result<Vec<f64>> {
+    check_node_count(n, "Chebyshev points", MAX_NODES)?;
+    Ok(chebyshev_points_unchecked(n, a, b))
+}
+
+/// [`chebyshev_roots`], refusing `n > MAX_NODES` with [`CurveError::TooLarge`].
+pub fn try_chebyshev_roots(n: usize, a: f64, b: f64) -> Result<Vec<f64>> {
+    check_node_count(n, "Chebyshev roots", MAX_NODES)?;
+    Ok(chebyshev_roots_unchecked(n, a, b))
+}
+
 /// `n + 1` equispaced nodes on `[a, b]`, endpoints exact.
+///
+/// # Panics
+///
+/// When `n > MAX_NODES` (`usize::MAX` used to abort on a capacity overflow); see
+/// [`try_equispaced`] for the fallible twin.
 pub fn equispaced(n: usize, a: f64, b: f64) -> Vec<f64> {
+    assert!(n <= MAX_NODES, "equispaced: n = {n} exceeds MAX_NODES");
+    equispaced_unchecked(n, a, b)
+}
+
+fn equispaced_unchecked(n: usize, a: f64, b: f64) -> Vec<f64> {
     if n == 0 {
         return vec![0.5 * (a + b)];
     }
@@ -79,7 +128,19 @@ pub fn equispaced(n: usize, a: f64, b: f64) -> Vec<f64> {
 /// The `n + 1` Chebyshev points of the second kind (the extrema of Tₙ) on `[a, b]`,
 /// increasing, endpoints included. Computed as `sin(π(2j−n)/(2n))` so that the set is exactly
 /// symmetric (Trefethen, ATAP ch. 2).
+///
+/// # Panics
+///
+/// When `n > MAX_NODES`; see [`try_chebyshev_points`].
 pub fn chebyshev_points(n: usize, a: f64, b: f64) -> Vec<f64> {
+    assert!(
+        n <= MAX_NODES,
+        "chebyshev_points: n = {n} exceeds MAX_NODES"
+    );
+    chebyshev_points_unchecked(n, a, b)
+}
+
+fn chebyshev_points_unchecked(n: usize, a: f64, b: f64) -> Vec<f64> {
     if n == 0 {
         return vec![0.5 * (a + b)];
     }
@@ -101,7 +162,16 @@ pub fn chebyshev_points(n: usize, a: f64, b: f64) -> Vec<f64> {
 
 /// The `n + 1` Chebyshev points of the first kind (the roots of Tₙ₊₁) on `[a, b]`, increasing,
 /// endpoints excluded.
+///
+/// # Panics
+///
+/// When `n > MAX_NODES`; see [`try_chebyshev_roots`].
 pub fn chebyshev_roots(n: usize, a: f64, b: f64) -> Vec<f64> {
+    assert!(n <= MAX_NODES, "chebyshev_roots: n = {n} exceeds MAX_NODES");
+    chebyshev_roots_unchecked(n, a, b)
+}
+
+fn chebyshev_roots_unchecked(n: usize, a: f64, b: f64) -> Vec<f64> {
     let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
     let m = (n + 1) as f64;
     (0..=n)
@@ -292,14 +362,16 @@ impl<V: Vector> Barycentric<V> {
 
     /// Interpolates `f` at the n+1 Chebyshev points of the second kind on `[a, b]`, with the
     /// closed-form weights `(−1)ʲδⱼ` (δ = ½ at the ends, 1 inside), O(n) set-up. Always well
-    /// conditioned (Λₙ ≤ (2/π)log(n+1)+1).
+    /// conditioned (Λₙ ≤ (2/π)log(n+1)+1). Degrees above [`MAX_CHEBYSHEV_DEGREE`] are
+    /// [`CurveError::TooLarge`].
     pub fn chebyshev(n: usize, a: f64, b: f64, f: impl Fn(f64) -> V) -> Result<Self> {
         if !(a.is_finite() && b.is_finite() && a < b) {
             return Err(CurveError::InvalidArgument(
                 "Chebyshev interval must be finite with a < b",
             ));
         }
-        let xs = chebyshev_points(n, a, b);
+        check_node_count(n, "Chebyshev degree", MAX_CHEBYSHEV_DEGREE)?;
+        let xs = chebyshev_points_unchecked(n, a, b);
         let ys: Vec<V> = xs.iter().map(|&x| f(x)).collect();
         validate(&xs, &ys, "Chebyshev interpolation", 1)?;
         let weights: Vec<f64> = (0..=n)
@@ -753,6 +825,47 @@ mod tests {
         let r = chebyshev_roots(4, 0.0, 2.0);
         assert!(r.iter().all(|&x| x > 0.0 && x < 2.0));
         assert_eq!(equispaced(4, 1.0, 3.0), vec![1.0, 1.5, 2.0, 2.5, 3.0]);
+    }
+
+    #[test]
+    fn node_counts_have_a_documented_maximum() {
+        // usize::MAX used to panic (capacity overflow in 0..=n).
+        for n in [MAX_CHEBYSHEV_DEGREE + 1, usize::MAX] {
+            assert!(matches!(
+                Barycentric::chebyshev(n, -1.0, 1.0, |x| x),
+                Err(CurveError::TooLarge {
+                    limit: MAX_CHEBYSHEV_DEGREE,
+                    ..
+                })
+            ));
+        }
+        for n in [MAX_NODES + 1, usize::MAX] {
+            for r in [
+                try_equispaced(n, 0.0, 1.0),
+                try_chebyshev_points(n, 0.0, 1.0),
+                try_chebyshev_roots(n, 0.0, 1.0),
+            ] {
+                assert!(matches!(
+                    r,
+                    Err(CurveError::TooLarge {
+                        limit: MAX_NODES,
+                        ..
+                    })
+                ));
+            }
+        }
+        assert_eq!(
+            try_equispaced(4, 0.0, 1.0).unwrap(),
+            equispaced(4, 0.0, 1.0)
+        );
+        assert_eq!(
+            try_chebyshev_points(7, -2.0, 3.0).unwrap(),
+            chebyshev_points(7, -2.0, 3.0)
+        );
+        assert_eq!(
+            try_chebyshev_roots(7, -2.0, 3.0).unwrap(),
+            chebyshev_roots(7, -2.0, 3.0)
+        );
     }
 
     #[test]

@@ -7,6 +7,13 @@ use crate::{CurveError, Result, Vector};
 use glam::DVec2;
 use spade::{DelaunayTriangulation, FloatTriangulation, Point2, Triangulation};
 
+/// The smallest non-zero coordinate magnitude a position may have: 2⁻¹⁴² (spade's
+/// `MIN_ALLOWED_VALUE`, below which its exact orientation predicates could underflow).
+pub const MIN_COORDINATE: f64 = spade::MIN_ALLOWED_VALUE;
+/// The largest coordinate magnitude a position may have: 2²⁰¹ (spade's `MAX_ALLOWED_VALUE`,
+/// above which its predicates could overflow).
+pub const MAX_COORDINATE: f64 = spade::MAX_ALLOWED_VALUE;
+
 /// Values of type `V` at scattered 2D positions, triangulated once.
 pub struct Scattered<V> {
     triangulation: DelaunayTriangulation<Point2<f64>>,
@@ -23,7 +30,9 @@ impl<V: Vector> core::fmt::Debug for Scattered<V> {
 
 impl<V: Vector> Scattered<V> {
     /// Triangulates the positions. Needs at least three non-collinear, distinct, finite
-    /// positions (spade's range limits: |coordinate| < 2²⁰¹, not subnormal).
+    /// positions, each coordinate 0 or of magnitude in [[`MIN_COORDINATE`],
+    /// [`MAX_COORDINATE`]] = [2⁻¹⁴², 2²⁰¹] (spade's range for its exact predicates; outside it
+    /// is [`CurveError::CoordinateOutOfRange`]). Rescale data outside that range first.
     pub fn new(positions: &[DVec2], values: &[V]) -> Result<Self> {
         if positions.len() != values.len() {
             return Err(CurveError::LengthMismatch {
@@ -46,9 +55,26 @@ impl<V: Vector> Scattered<V> {
             if !p.is_finite() {
                 return Err(CurveError::NonFiniteX { index });
             }
-            let handle = triangulation
-                .insert(Point2::new(p.x, p.y))
-                .map_err(|_| CurveError::NonFiniteX { index })?;
+            for value in [p.x, p.y] {
+                if value != 0.0 && !(MIN_COORDINATE..=MAX_COORDINATE).contains(&value.abs()) {
+                    return Err(CurveError::CoordinateOutOfRange {
+                        index,
+                        value,
+                        min: MIN_COORDINATE,
+                        max: MAX_COORDINATE,
+                    });
+                }
+            }
+            // The range was checked above, so spade's own refusals (NaN, too small, too
+            // large) cannot happen; map them to the same error all the same.
+            let handle = triangulation.insert(Point2::new(p.x, p.y)).map_err(|_| {
+                CurveError::CoordinateOutOfRange {
+                    index,
+                    value: p.x,
+                    min: MIN_COORDINATE,
+                    max: MAX_COORDINATE,
+                }
+            })?;
             // spade merges a repeated position into the existing vertex: a duplicate.
             if handle.index() != index {
                 return Err(CurveError::Duplicate { index, x: p.x });
@@ -189,5 +215,36 @@ mod tests {
             Scattered::new(&tri, &[1.0, f64::NAN, 3.0]),
             Err(CurveError::NonFiniteValue { index: 1 })
         ));
+    }
+
+    #[test]
+    fn scattered_range_errors_name_the_range() {
+        // Finite positions outside spade's range were reported as NonFiniteX.
+        for (p, value) in [
+            (DVec2::new(1e-50, 0.0), 1e-50),
+            (DVec2::new(0.0, -1e70), -1e70),
+        ] {
+            let err = Scattered::new(&[p, DVec2::X, DVec2::Y], &[1.0, 2.0, 3.0]).unwrap_err();
+            assert_eq!(
+                err,
+                CurveError::CoordinateOutOfRange {
+                    index: 0,
+                    value,
+                    min: MIN_COORDINATE,
+                    max: MAX_COORDINATE,
+                }
+            );
+            assert!(err.to_string().contains("outside the accepted range"));
+        }
+        // The limits themselves are accepted (and so is an exact 0).
+        let s = Scattered::new(
+            &[
+                DVec2::new(MIN_COORDINATE, 0.0),
+                DVec2::new(MAX_COORDINATE, 0.0),
+                DVec2::new(0.0, MAX_COORDINATE),
+            ],
+            &[1.0, 2.0, 3.0],
+        );
+        assert!(s.is_ok(), "{s:?}");
     }
 }

@@ -51,6 +51,7 @@ pub fn bspline_kernel_deriv(x: f64) -> f64 {
 /// A uniform cubic B-spline curve `C(t) = Σᵢ Pᵢ B₃(t − i)` over control points `P₀ … Pₘ₋₁`,
 /// defined on `t ∈ [1, m − 2]` where four kernels overlap and sum to one. It approximates
 /// (does not pass through) the control points; it is C² and lies in their convex hull.
+/// Parameters outside the domain clamp to its ends; NaN gives NaN in every component.
 #[derive(Debug, Clone, PartialEq)]
 pub struct UniformBSpline<V> {
     points: Vec<V>,
@@ -75,6 +76,11 @@ impl<V: Vector> UniformBSpline<V> {
     }
 
     fn local(&self, t: f64, kernel: fn(f64) -> f64) -> V {
+        // NaN would land in piece 1 with every kernel weight 0 (NaN fails each range test):
+        // the zero vector, a plausible-looking point. Propagate it instead.
+        if t.is_nan() {
+            return V::zero().scaled(f64::NAN);
+        }
         let m = self.points.len();
         let (t0, t1) = (1.0, (m - 2) as f64);
         let t = t.clamp(t0, t1);
@@ -412,6 +418,17 @@ mod tests {
             let fd = (bspline_kernel(x + h) - bspline_kernel(x - h)) / (2.0 * h);
             assert!((bspline_kernel_deriv(x) - fd).abs() < 1e-9, "{x}");
         }
+    }
+
+    #[test]
+    fn uniform_bspline_propagates_nan() {
+        // eval(NaN) used to be the zero vector (every kernel weight 0), not NaN.
+        let pts: Vec<DVec2> = (1..=5).map(|k| DVec2::splat(k as f64)).collect();
+        let c = UniformBSpline::new(&pts).unwrap();
+        assert!(c.eval(f64::NAN).is_nan());
+        assert!(ParamCurveDeriv::deriv(&c, f64::NAN).is_nan());
+        // Infinite parameters clamp to the ends, as documented.
+        assert_eq!(c.eval(f64::INFINITY), c.eval(3.0));
     }
 
     #[test]
