@@ -59,17 +59,40 @@ fn chebyshev_series(n: usize, colour: [f32; 3]) -> Result<Series> {
     })
 }
 
+/// The data rectangle and where it lands in the picture.
+const VIEW: View = View {
+    x: (-1.08, 1.08),
+    y: (-0.45, 1.35),
+    pixels: (40.0, 30.0, WIDTH as f64 - 40.0, HEIGHT as f64 - 30.0),
+};
+
+/// The plotted interpolants, in drawing order.
+fn all_series() -> Result<[Series; 4]> {
+    Ok([
+        equispaced_series(5, [0.05, 0.20, 0.85])?,
+        equispaced_series(9, [0.85, 0.05, 0.05])?,
+        chebyshev_series(9, [0.02, 0.55, 0.10])?,
+        chebyshev_series(20, [0.45, 0.05, 0.60])?,
+    ])
+}
+
+/// An interpolant's graph in pixel coordinates.
+fn series_curve<'a>(
+    view: &'a View,
+    poly: &'a Barycentric<f64>,
+) -> FnCurve<impl Fn(f64) -> DVec2 + 'a> {
+    FnCurve::new((-1.0, 1.0), move |x: f64| {
+        view.to_pixel(DVec2::new(x, poly.eval(x)))
+    })
+}
+
 /// Draws the picture into a canvas (no I/O: testable and reusable by other tasks).
 pub fn render() -> Result<Canvas> {
     let white = [1.0, 1.0, 1.0];
     let grey = [0.55, 0.55, 0.55];
     let light = [0.85, 0.85, 0.85];
-    let mut canvas = Canvas::new(WIDTH, HEIGHT, white);
-    let view = View {
-        x: (-1.08, 1.08),
-        y: (-0.45, 1.35),
-        pixels: (40.0, 30.0, WIDTH as f64 - 40.0, HEIGHT as f64 - 30.0),
-    };
+    let mut canvas = Canvas::new(WIDTH, HEIGHT, white)?;
+    let view = VIEW;
     let px = |x: f64, y: f64| view.to_pixel(DVec2::new(x, y));
 
     // Grid every 0.25 in x and y, axes darker.
@@ -84,12 +107,7 @@ pub fn render() -> Result<Canvas> {
     canvas.draw_polyline(&[px(view.x.0, 0.0), px(view.x.1, 0.0)], grey, 1.5);
     canvas.draw_polyline(&[px(0.0, view.y.0), px(0.0, view.y.1)], grey, 1.5);
 
-    let series = [
-        equispaced_series(5, [0.05, 0.20, 0.85])?,
-        equispaced_series(9, [0.85, 0.05, 0.05])?,
-        chebyshev_series(9, [0.02, 0.55, 0.10])?,
-        chebyshev_series(20, [0.45, 0.05, 0.60])?,
-    ];
+    let series = all_series()?;
 
     // The function itself, sampled through the same flattener as the interpolants.
     let f = FnCurve::new((-1.0, 1.0), |x: f64| px(x, runge(x)));
@@ -97,8 +115,7 @@ pub fn render() -> Result<Canvas> {
 
     for s in &series {
         let poly = &s.poly;
-        let curve = FnCurve::new((-1.0, 1.0), |x: f64| px(x, poly.eval(x)));
-        draw_curve(&mut canvas, &curve, s.colour, 2.0)?;
+        draw_curve(&mut canvas, &series_curve(&view, poly), s.colour, 2.0)?;
         for &x in poly.nodes() {
             // A zero-length polyline of width 7 is a disc.
             canvas.draw_polyline(&[px(x, runge(x))], s.colour, 7.0);
@@ -139,7 +156,7 @@ pub fn render() -> Result<Canvas> {
         "Chebyshev, degree 9",
         "Chebyshev, degree 20",
     ];
-    let x0 = WIDTH as f64 - 330.0;
+    let x0 = LEGEND_LEFT;
     let colours =
         std::iter::once(([0.0, 0.0, 0.0], 3.0)).chain(series.iter().map(|s| (s.colour, 2.0)));
     for (k, ((colour, w), label)) in colours.zip(labels).enumerate() {
@@ -156,6 +173,13 @@ pub fn render() -> Result<Canvas> {
     }
     Ok(canvas)
 }
+
+/// Left edge of the legend; it spans `[LEGEND_LEFT, WIDTH) × [0, LEGEND_BOTTOM)`.
+const LEGEND_LEFT: f64 = WIDTH as f64 - 330.0;
+/// Bottom of the legend: five rows 28 px apart from y = 50, glyphs 14 px tall (the test
+/// excludes the legend box when it looks for the curves).
+#[cfg(test)]
+const LEGEND_BOTTOM: f64 = 50.0 + 28.0 * 4.0 + 14.0;
 
 /// Samples a pixel-space curve within the tolerance and draws it; points far outside the
 /// picture (the wild degree-9 ends stay inside, but any future series might not) are
@@ -403,22 +427,37 @@ mod tests {
     fn runge_picture_shows_every_curve() {
         let c = render().unwrap();
         assert_eq!((c.width(), c.height()), (WIDTH, HEIGHT));
-        // Each series colour appears somewhere (antialiasing keeps a few exact pixels on the
-        // 2 px lines: a pixel within 0.05 of the pure colour in every channel).
-        let colours = [
-            [0.05, 0.20, 0.85],
-            [0.85, 0.05, 0.05],
-            [0.02, 0.55, 0.10],
-            [0.45, 0.05, 0.60],
-        ];
-        for colour in colours {
-            let found = (0..HEIGHT).any(|y| {
-                (0..WIDTH).any(|x| {
-                    let p = c.pixel(x, y);
-                    (0..3).all(|i| (p[i] - colour[i]).abs() < 0.05)
+        // Each series is drawn along its own polyline, not only in the legend: sample the
+        // curve's polyline vertices inside the plot and outside the legend box and count the
+        // pixels there whose colour is within 0.25 per channel of the series colour. A pixel
+        // whose centre is ≤ √2/2 px from a 2 px line has coverage ≥ 0.79, so its colour is
+        // within 0.21·|white − colour| ≤ 0.21 of the series colour; misses come from later
+        // curves and node discs drawn over it. Measured fractions 0.946, 0.956, 0.890, 1.000
+        // (149–273 vertices each); assert ≥ 0.7 each. A series drawn only in the legend scores
+        // ~0 (checked by removing its draw_curve call: 0.013, its node discs).
+        let view = VIEW;
+        for s in all_series().unwrap() {
+            let points = flatten(&series_curve(&view, &s.poly), TOLERANCE_PX).unwrap();
+            let inside: Vec<DVec2> = points
+                .into_iter()
+                .filter(|p| {
+                    p.x >= 1.0
+                        && p.y >= 1.0
+                        && p.x < (WIDTH - 1) as f64
+                        && p.y < (HEIGHT - 1) as f64
+                        && !(p.x >= LEGEND_LEFT - 4.0 && p.y < LEGEND_BOTTOM + 4.0)
                 })
-            });
-            assert!(found, "{colour:?} missing");
+                .collect();
+            assert!(inside.len() > 100, "{} points inside", inside.len());
+            let hits = inside
+                .iter()
+                .filter(|p| {
+                    let px = c.pixel(p.x as usize, p.y as usize).unwrap();
+                    (0..3).all(|i| (px[i] - s.colour[i]).abs() < 0.25)
+                })
+                .count();
+            let fraction = hits as f64 / inside.len() as f64;
+            assert!(fraction >= 0.7, "{:?}: {fraction}", s.colour);
         }
         // Every character of the legend has a glyph.
         for label in [
