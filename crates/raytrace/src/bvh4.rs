@@ -1,5 +1,5 @@
-//! A 4-wide BVH collapsed from the binary obvhs BVH, traversed with one SIMD slab test for
-//! four children (glam's `Vec4` is one SSE register).
+//! Wide BVHs (4 or 8 children per node) collapsed from the binary obvhs BVH, traversed with
+//! SIMD slab tests, four children per glam `Vec4` (one SSE register): [`Bvh4`] and [`Bvh8`].
 //!
 //! The collapse keeps the binary tree's leaves (same primitive slots), so the set of
 //! primitives reachable by a ray is the same and the conservative slab test is the binary
@@ -12,33 +12,39 @@ use glam::{Vec3, Vec4};
 
 use crate::bvh::{Bvh, TIE_SLACK};
 
-/// Traversal stack entries: each level leaves at most 3 siblings pending, so depth < STACK/3
-/// fits (the 940k-triangle bunny has depth 13). Small, because it is zeroed for every ray.
-const STACK: usize = 48;
+/// Traversal stack entries: each level leaves at most `4L − 1` siblings pending, so trees with
+/// `depth·(4L − 1) < STACK` fit (the 940k-triangle bunny: depth 13 at 4 wide). Small, because
+/// it is zeroed for every ray.
+const STACK: usize = 64;
 
 /// Exit widening `2γ₃` (see [`crate::bvh`]).
 const EXIT_WIDEN: f32 = 2.0 * 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
 
-/// Four children's boxes in SoA layout, and what each child is.
+/// `4L` children's boxes in SoA layout (`L` groups of four lanes), and what each child is.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
-pub struct Node4 {
-    lo: [Vec4; 3],
-    hi: [Vec4; 3],
+pub struct Node4<const L: usize> {
+    lo: [[Vec4; L]; 3],
+    hi: [[Vec4; L]; 3],
     /// Inner child: node index; leaf child: first primitive slot.
-    child: [u32; 4],
+    child: [[u32; 4]; L],
     /// 0 for inner children, the primitive count for leaves, `u32::MAX` for empty lanes.
-    count: [u32; 4],
+    count: [[u32; 4]; L],
 }
 
-/// The wide BVH.
+/// The wide BVH with `4L` children per node.
 #[derive(Debug, Clone, Default)]
-pub struct Bvh4 {
-    nodes: Vec<Node4>,
+pub struct BvhWide<const L: usize> {
+    nodes: Vec<Node4<L>>,
     /// When the root itself is a leaf: its slot range.
     root_leaf: Option<(u32, u32)>,
     depth: usize,
 }
+
+/// The 4-wide BVH.
+pub type Bvh4 = BvhWide<1>;
+/// The 8-wide BVH (two SSE slab tests per node).
+pub type Bvh8 = BvhWide<2>;
 
 /// Per-ray data of the 4-wide slab test.
 #[derive(Debug, Clone, Copy)]
@@ -67,9 +73,9 @@ impl Ray4 {
     }
 }
 
-impl Bvh4 {
+impl<const L: usize> BvhWide<L> {
     /// Collapses a binary BVH: each wide node takes the binary children, and repeatedly
-    /// opens the inner child with the largest surface area until it has four.
+    /// opens the inner child with the largest surface area until it has `4L`.
     pub fn from_binary(b: &Bvh) -> Self {
         let Some(root) = b.nodes.first() else {
             return Self::default();
@@ -99,7 +105,7 @@ impl Bvh4 {
         };
         let n = &b.nodes[binary];
         let mut kids = vec![n.first as usize, n.first as usize + 1];
-        while kids.len() < 4 {
+        while kids.len() < 4 * L {
             let open = kids
                 .iter()
                 .enumerate()
@@ -113,52 +119,59 @@ impl Bvh4 {
         }
         let index = self.nodes.len();
         self.nodes.push(Node4 {
-            lo: [Vec4::INFINITY; 3],
-            hi: [Vec4::NEG_INFINITY; 3],
-            child: [0; 4],
-            count: [u32::MAX; 4],
+            lo: [[Vec4::INFINITY; L]; 3],
+            hi: [[Vec4::NEG_INFINITY; L]; 3],
+            child: [[0; 4]; L],
+            count: [[u32::MAX; 4]; L],
         });
         let mut node = self.nodes[index];
-        for (lane, &k) in kids.iter().enumerate() {
+        for (k_lane, &k) in kids.iter().enumerate() {
+            let (g, lane) = (k_lane / 4, k_lane % 4);
             let c = b.nodes[k];
             for a in 0..3 {
-                node.lo[a][lane] = c.min[a];
-                node.hi[a][lane] = c.max[a];
+                node.lo[a][g][lane] = c.min[a];
+                node.hi[a][g][lane] = c.max[a];
             }
             if c.count > 0 {
-                node.child[lane] = c.first;
-                node.count[lane] = c.count;
+                node.child[g][lane] = c.first;
+                node.count[g][lane] = c.count;
             } else {
-                node.count[lane] = 0;
-                node.child[lane] = self.build(b, k, depth + 1);
+                node.count[g][lane] = 0;
+                node.child[g][lane] = self.build(b, k, depth + 1);
             }
         }
         self.nodes[index] = node;
         index as u32
     }
 
-    /// The lanes whose boxes meet `(0, t_max]`, and their entry distances.
+    /// The lanes whose boxes meet `(0, t_max]` (bit `4g + lane`), and their entry distances.
     #[inline(always)]
-    fn slab4(node: &Node4, r: &Ray4, t_max: f32) -> (u32, Vec4) {
-        let mut tn = Vec4::ZERO;
-        let mut tf = Vec4::splat(t_max + t_max * TIE_SLACK);
-        // (t_max is widened along with the exits below; harmless: it is only a cull bound.)
-        for a in 0..3 {
-            let (near, far) = if r.neg[a] {
-                (node.hi[a], node.lo[a])
-            } else {
-                (node.lo[a], node.hi[a])
-            };
-            let t0 = (near - r.origin[a]) * r.inv[a];
-            let t1 = (far - r.origin[a]) * r.inv[a];
-            tn = tn.max(t0);
-            tf = tf.min(t1);
+    fn slab4(node: &Node4<L>, r: &Ray4, t_max: f32) -> (u32, [Vec4; L]) {
+        let mut mask = 0u32;
+        let mut entries = [Vec4::ZERO; L];
+        for (g, entry) in entries.iter_mut().enumerate() {
+            let mut tn = Vec4::ZERO;
+            // (t_max is widened along with the exits below; harmless: it is only a cull bound.)
+            let mut tf = Vec4::splat(t_max + t_max * TIE_SLACK);
+            for a in 0..3 {
+                let (near, far) = if r.neg[a] {
+                    (node.hi[a][g], node.lo[a][g])
+                } else {
+                    (node.lo[a][g], node.hi[a][g])
+                };
+                let t0 = (near - r.origin[a]) * r.inv[a];
+                let t1 = (far - r.origin[a]) * r.inv[a];
+                tn = tn.max(t0);
+                tf = tf.min(t1);
+            }
+            // Widening the smallest exit is widening each (x ↦ max(x, x·(1+w)) is monotone).
+            let tf = tf.max(tf * (1.0 + EXIT_WIDEN));
+            // Empty lanes have the inverted box [+∞, −∞]: entry +∞, exit −∞ for either sign
+            // of a finite non-zero 1/d, so they never pass.
+            mask |= tn.cmple(tf).bitmask() << (4 * g);
+            *entry = tn;
         }
-        // Widening the smallest exit is widening each (x ↦ max(x, x·(1+w)) is monotone).
-        let tf = tf.max(tf * (1.0 + EXIT_WIDEN));
-        // Empty lanes have the inverted box [+∞, −∞]: entry +∞, exit −∞ for either sign of
-        // a finite non-zero 1/d, so they never pass.
-        (tn.cmple(tf).bitmask(), tn)
+        (mask, entries)
     }
 
     /// Closest-hit traversal, `leaf(slot, &mut t_max)` as [`Bvh::traverse_closest`].
@@ -178,7 +191,7 @@ impl Bvh4 {
         if self.nodes.is_empty() {
             return;
         }
-        // Each level pushes at most 3 siblings.
+        // Each level leaves at most 4L − 1 siblings pending.
         let mut stack = [(0u32, 0.0f32); STACK];
         let mut sp = 0usize;
         let mut node = 0u32;
@@ -186,24 +199,25 @@ impl Bvh4 {
             let n = &self.nodes[node as usize];
             let (mask, tn) = Self::slab4(n, ray, t_max);
             // Visit leaves at once, collect inner children ordered near to far.
-            let mut inner = [(0u32, 0.0f32); 4];
+            let mut inner = [(0u32, 0.0f32); 8];
             let mut ni = 0;
             let mut m = mask;
             while m != 0 {
-                let lane = m.trailing_zeros() as usize;
+                let k = m.trailing_zeros() as usize;
                 m &= m - 1;
-                if n.count[lane] > 0 {
-                    let first = n.child[lane];
-                    for s in first..first + n.count[lane] {
+                let (g, lane) = (k >> 2, k & 3);
+                if n.count[g][lane] > 0 {
+                    let first = n.child[g][lane];
+                    for s in first..first + n.count[g][lane] {
                         leaf(s, &mut t_max);
                     }
-                } else {
-                    inner[ni] = (n.child[lane], tn[lane]);
+                } else if ni < inner.len() {
+                    inner[ni] = (n.child[g][lane], tn[g][lane]);
                     ni += 1;
                 }
             }
             // Far children first onto the stack so the nearest is popped next.
-            // Insertion sort, farthest first (at most four entries).
+            // Insertion sort, farthest first (at most 4L entries).
             for a in 1..ni {
                 let mut b = a;
                 while b > 0 && inner[b - 1].1 < inner[b].1 {
@@ -247,15 +261,16 @@ impl Bvh4 {
             let n = &self.nodes[node as usize];
             let (mut m, _) = Self::slab4(n, ray, t_max);
             while m != 0 {
-                let lane = m.trailing_zeros() as usize;
+                let k = m.trailing_zeros() as usize;
                 m &= m - 1;
-                if n.count[lane] > 0 {
-                    let first = n.child[lane];
-                    if (first..first + n.count[lane]).any(&mut leaf) {
+                let (g, lane) = (k >> 2, k & 3);
+                if n.count[g][lane] > 0 {
+                    let first = n.child[g][lane];
+                    if (first..first + n.count[g][lane]).any(&mut leaf) {
                         return true;
                     }
                 } else if sp < stack.len() {
-                    stack[sp] = n.child[lane];
+                    stack[sp] = n.child[g][lane];
                     sp += 1;
                 }
             }
@@ -274,6 +289,61 @@ impl Bvh4 {
 
     /// Whether the tree is shallow enough for the fixed traversal stack.
     pub fn fits_stack(&self) -> bool {
-        self.depth * 3 < STACK
+        self.depth * (4 * L - 1) < STACK
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bvh::BuildQuality;
+
+    /// Every leaf whose box the ray crosses (exact f64 slab) is offered to the callback, by
+    /// both widths, for closest-hit (never lowering t_max) and any-hit (never stopping).
+    fn check_width<const L: usize>() {
+        let mut boxes = Vec::new();
+        for i in 0..12 {
+            for j in 0..12 {
+                for k in 0..6 {
+                    let lo = Vec3::new(i as f32, j as f32, k as f32) * 1.5;
+                    boxes.push((lo, lo + Vec3::ONE));
+                }
+            }
+        }
+        let bin = Bvh::build(&boxes, BuildQuality::Medium);
+        let wide = BvhWide::<L>::from_binary(&bin);
+        assert!(wide.fits_stack());
+        let mut rng = crate::testing::SplitMix(L as u64);
+        for _ in 0..400 {
+            let o = rng.vector(20.0) + Vec3::splat(8.0);
+            let d = rng.unit_vector();
+            let r = Ray4::new(o, d).unwrap();
+            let (mut seen, mut seen_any) = (vec![false; boxes.len()], vec![false; boxes.len()]);
+            wide.traverse_closest(&r, f32::INFINITY, |s, _| {
+                seen[bin.primitives[s as usize] as usize] = true
+            });
+            wide.traverse_any(&r, f32::INFINITY, |s| {
+                seen_any[bin.primitives[s as usize] as usize] = true;
+                false
+            });
+            for (idx, (lo, hi)) in boxes.iter().enumerate() {
+                let (o, d) = (o.as_dvec3(), d.as_dvec3());
+                let ta = (lo.as_dvec3() - o) / d;
+                let tb = (hi.as_dvec3() - o) / d;
+                if ta.min(tb).max_element().max(0.0) < ta.max(tb).min_element() {
+                    assert!(
+                        seen[idx] && seen_any[idx],
+                        "width {}: box {idx} culled",
+                        4 * L
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn wide_bvh_visits_every_crossed_box() {
+        check_width::<1>();
+        check_width::<2>();
     }
 }

@@ -16,6 +16,11 @@ use infographe_math::geometry::cross;
 
 use crate::bvh::{BuildQuality, Bvh, SlabRay, closer};
 use crate::bvh4::{Bvh4, Ray4};
+
+/// The wide tree used for rays with finite `1/d`. 8 wide measured the same instructions per
+/// ray as 4 wide on the bunny and its 940k subdivision (callgrind: 108M vs 110M for 2×16k
+/// rays) with 25% more L1 misses (256-byte nodes), so 4 wide it is.
+type Wide = Bvh4;
 use crate::error::RaytraceError;
 use crate::ray::{Ray, SurfaceHit};
 use crate::triangle::{TriangleHit, TriangleRay, intersect_triangle_arrays, triangle_hit_point};
@@ -137,7 +142,7 @@ pub struct MeshGeometry {
     /// The BVH over the non-degenerate triangles.
     pub bvh: Bvh,
     /// The same tree collapsed 4-wide (the fast path for rays with finite `1/d`).
-    bvh4: Bvh4,
+    bvh4: Wide,
     /// Triangle vertices in BVH slot order: `packed[slot] = (p0, p1, p2)`.
     packed: Vec<[[f32; 3]; 3]>,
     /// Original triangle index of each slot.
@@ -190,7 +195,7 @@ impl MeshGeometry {
             .collect();
         let mut bvh = bvh;
         bvh.primitives = (0..slot_triangle.len() as u32).collect();
-        let bvh4 = Bvh4::from_binary(&bvh);
+        let bvh4 = Wide::from_binary(&bvh);
         Ok(Self {
             mesh,
             bvh,
