@@ -59,12 +59,15 @@ pub enum ColorError {
     /// A wavelength outside the range a table covers.
     #[error("wavelength {0} nm is outside the tabulated range")]
     WavelengthOutOfRange(f64),
-    /// A blackbody temperature that is not a positive finite number of kelvins.
-    #[error("temperature {0} K is not positive and finite")]
+    /// A blackbody temperature outside (0, `MAX_BLACKBODY_K`] (3e305 K).
+    #[error("temperature {0} K is outside (0, 3e305] K")]
     InvalidTemperature(f64),
     /// The normalising luminance (Y of the reference white) is zero.
     #[error("reference luminance is zero: cannot normalise")]
     ZeroLuminance,
+    /// An intermediate result overflowed f64 (samples near f64::MAX).
+    #[error("{0} overflowed f64")]
+    Overflow(&'static str),
     /// X + Y + Z is zero (or negative): black has no chromaticity.
     #[error("X + Y + Z = {0}: no chromaticity")]
     NoChromaticity(f64),

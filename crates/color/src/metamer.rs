@@ -174,8 +174,8 @@ pub fn metamer(
     if t == 0.0 {
         return Err(ColorError::NoMetamer);
     }
-    let black = &black * t;
-    let spectrum = stimulus + &black;
+    let black = (&black * t)?;
+    let spectrum = (stimulus + &black)?;
     Ok(Metamer {
         spectrum,
         black,
@@ -274,10 +274,11 @@ mod tests {
         };
         for k in 0..CANDIDATES {
             let b = metameric_black(&d65, &candidate(k)).unwrap();
-            let xyz = Observer::Cie1931.tristimulus(&(&b * Illuminant::D65.spectrum()));
+            let xyz = Observer::Cie1931.tristimulus(&(&b * Illuminant::D65.spectrum()).unwrap());
             // Relative to the candidate's own (un-projected) response, the residue is
             // rounding: measured < 1e-15.
-            let raw = Observer::Cie1931.tristimulus(&(&candidate(k) * Illuminant::D65.spectrum()));
+            let raw = Observer::Cie1931
+                .tristimulus(&(&candidate(k) * Illuminant::D65.spectrum()).unwrap());
             let scale = raw.to_array().iter().fold(0.0f64, |m, v| m.max(v.abs()));
             assert!(
                 xyz.to_array().iter().all(|v| v.abs() < 1e-12 * scale),

@@ -5,6 +5,28 @@ use std::sync::OnceLock;
 use crate::spectrum::{GRID_LEN, GRID_START_NM, GRID_STEP_NM, Spectrum, grid_wavelength};
 use crate::{Chromaticity, ColorError, Xyz, tables};
 
+/// The normalisation of relative tristimulus values: the reference white's Y.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum YScale {
+    /// Y of the reference white is 1 (the crate's default; what the RGB, Lab and Oklab
+    /// conversions here expect).
+    #[default]
+    One,
+    /// Y of the reference white is 100 (CIE 015's percent convention; colour-science's
+    /// `sd_to_XYZ` default).
+    Hundred,
+}
+
+impl YScale {
+    /// The reference white's Y: 1 or 100.
+    pub fn factor(self) -> f64 {
+        match self {
+            YScale::One => 1.0,
+            YScale::Hundred => 100.0,
+        }
+    }
+}
+
 /// A CIE standard colorimetric observer: colour-matching functions x̄, ȳ, z̄ on the grid.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Observer {
@@ -73,13 +95,38 @@ impl Observer {
     }
 
     /// XYZ of a self-luminous stimulus, scaled so that `reference` (an illuminant, in the
-    /// same units) has Y = 1.
+    /// same units) has Y = 1. Errors: [`ColorError::ZeroLuminance`] when the reference's Y is
+    /// 0, [`ColorError::Overflow`] when a tristimulus sum overflows f64 (samples near
+    /// f64::MAX) — never ZeroLuminance for a reference that is merely huge.
     pub fn emission_to_xyz(self, s: &Spectrum, reference: &Spectrum) -> Result<Xyz, ColorError> {
+        self.emission_to_xyz_scaled(s, reference, YScale::One)
+    }
+
+    /// [`Observer::emission_to_xyz`] with the reference's Y equal to 1 or 100.
+    pub fn emission_to_xyz_scaled(
+        self,
+        s: &Spectrum,
+        reference: &Spectrum,
+        scale: YScale,
+    ) -> Result<Xyz, ColorError> {
         let y_ref = self.tristimulus(reference).y;
-        if y_ref == 0.0 || !y_ref.is_finite() {
+        if !y_ref.is_finite() {
+            return Err(ColorError::Overflow("reference tristimulus"));
+        }
+        if y_ref == 0.0 {
             return Err(ColorError::ZeroLuminance);
         }
-        Ok(self.tristimulus(s).scale(1.0 / y_ref))
+        let xyz = self.tristimulus(s);
+        if !xyz.to_array().iter().all(|v| v.is_finite()) {
+            return Err(ColorError::Overflow("tristimulus"));
+        }
+        // Divide rather than multiply by 1/Y: a subnormal Y's reciprocal overflows.
+        let k = scale.factor();
+        let out = Xyz::from_array(xyz.to_array().map(|v| v / y_ref * k));
+        if !out.to_array().iter().all(|v| v.is_finite()) {
+            return Err(ColorError::Overflow("normalised tristimulus"));
+        }
+        Ok(out)
     }
 
     /// XYZ of a surface with spectral reflectance `r` under `illuminant`, scaled so that the
@@ -91,16 +138,23 @@ impl Observer {
         r: &Spectrum,
         illuminant: &Spectrum,
     ) -> Result<Xyz, ColorError> {
-        self.emission_to_xyz(&(r * illuminant), illuminant)
+        self.reflectance_to_xyz_scaled(r, illuminant, YScale::One)
+    }
+
+    /// [`Observer::reflectance_to_xyz`] with the perfect white reflector at Y = 1 or 100
+    /// (CIE 015's `k = 100 / Σ S ȳ Δλ`, colour-science's `sd_to_XYZ` default).
+    pub fn reflectance_to_xyz_scaled(
+        self,
+        r: &Spectrum,
+        illuminant: &Spectrum,
+        scale: YScale,
+    ) -> Result<Xyz, ColorError> {
+        self.emission_to_xyz_scaled(&(r * illuminant)?, illuminant, scale)
     }
 
     /// The white point of `illuminant` for this observer (Y = 1).
     pub fn white_point(self, illuminant: &Spectrum) -> Result<Xyz, ColorError> {
-        let y = self.tristimulus(illuminant).y;
-        if y == 0.0 || !y.is_finite() {
-            return Err(ColorError::ZeroLuminance);
-        }
-        Ok(self.tristimulus(illuminant).scale(1.0 / y))
+        self.emission_to_xyz(illuminant, illuminant)
     }
 
     /// The spectral locus: the chromaticity of every grid wavelength, 360 nm first.
@@ -204,6 +258,29 @@ impl Illuminant {
 mod tests {
     use super::*;
     use crate::fixture;
+
+    #[test]
+    fn emission_to_xyz_reports_overflow_not_zero_luminance() {
+        // A reference whose Σ S·ȳ overflows (samples near f64::MAX) used to be reported as
+        // ZeroLuminance (the old NaN reference cannot be built any more: arithmetic refuses
+        // it).
+        let huge = Spectrum::constant(f64::MAX).unwrap();
+        let one = Spectrum::constant(1.0).unwrap();
+        for o in [Observer::Cie1931, Observer::Cie1964] {
+            assert_eq!(
+                o.emission_to_xyz(&one, &huge),
+                Err(ColorError::Overflow("reference tristimulus"))
+            );
+            assert_eq!(
+                o.emission_to_xyz(&huge, &one),
+                Err(ColorError::Overflow("tristimulus"))
+            );
+            assert_eq!(
+                o.emission_to_xyz(&one, &Spectrum::zero()),
+                Err(ColorError::ZeroLuminance)
+            );
+        }
+    }
 
     #[test]
     fn tables_are_on_the_grid() {

@@ -14,6 +14,13 @@ pub const GRID_STEP_NM: f64 = 1.0;
 /// Number of samples on the grid (360, 361, …, 830).
 pub const GRID_LEN: usize = 471;
 
+/// The hottest temperature [`Spectrum::blackbody`] accepts, in K. In the Rayleigh–Jeans
+/// limit (c₂/λT → 0) the per-nm radiance at 360 nm is `c₁·T/(π·c₂·λ⁴)·1e-9` ≈ 493·T
+/// W·sr⁻¹·m⁻²·nm⁻¹, which exceeds f64::MAX (1.8e308) at T ≈ 3.65e305 K; 3e305 keeps a margin
+/// for rounding. (The naive `c₁/(π λ⁵ expm1(·))` order overflowed from T ≈ 1e299, so
+/// 1e300 K used to be refused as non-finite.)
+pub const MAX_BLACKBODY_K: f64 = 3e305;
+
 /// Planck's first radiation constant c₁ = 2πhc² in W·m², the value CIE 015:2004 and
 /// colour-science use.
 pub const PLANCK_C1: f64 = 3.741771e-16;
@@ -139,7 +146,7 @@ impl Spectrum {
                 }
                 let (w0, w1) = (wavelengths[k], wavelengths[k + 1]);
                 let t = (wl - w0) / (w1 - w0);
-                values[k] + t * (values[k + 1] - values[k])
+                lerp(values[k], values[k + 1], t)
             };
             out.push(v);
         }
@@ -168,13 +175,15 @@ impl Spectrum {
 
     /// Planck's law: spectral radiance of a blackbody at `temperature_k`, in
     /// W·sr⁻¹·m⁻²·nm⁻¹, `L(λ) = c₁ / (π λ⁵ (exp(c₂/(λT)) − 1))` with [`PLANCK_C1`] and
-    /// [`PLANCK_C2`] (refractive index 1). Any positive finite temperature works: at very
-    /// low temperatures the visible radiance underflows to 0 (still a valid spectrum).
+    /// [`PLANCK_C2`] (refractive index 1). Every positive temperature up to
+    /// [`MAX_BLACKBODY_K`] works: at very low temperatures the visible radiance underflows to
+    /// 0 (still a valid spectrum); above the limit the radiance at 360 nm itself exceeds
+    /// f64::MAX and the temperature is refused with [`ColorError::InvalidTemperature`].
     pub fn blackbody(temperature_k: f64) -> Result<Self, ColorError> {
-        if !(temperature_k.is_finite() && temperature_k > 0.0) {
+        if !(temperature_k.is_finite() && temperature_k > 0.0 && temperature_k <= MAX_BLACKBODY_K) {
             return Err(ColorError::InvalidTemperature(temperature_k));
         }
-        Self::from_fn(|wl| planck_radiance(wl * 1e-9, temperature_k) * 1e-9)
+        Self::from_fn(|wl| planck_per_unit(wl * 1e-9, temperature_k, 1e-9))
     }
 
     /// The grid values, 360 nm first.
@@ -191,7 +200,7 @@ impl Spectrum {
         let x = (wavelength_nm - GRID_START_NM) / GRID_STEP_NM;
         let i = (x.floor() as usize).min(GRID_LEN - 2);
         let t = x - i as f64;
-        Some(self.values[i] + t * (self.values[i + 1] - self.values[i]))
+        Some(lerp(self.values[i], self.values[i + 1], t))
     }
 
     /// Applies `f` to every sample (the result must stay finite).
@@ -244,48 +253,75 @@ impl Spectrum {
     }
 }
 
-/// Planck's law in SI units: spectral radiance in W·sr⁻¹·m⁻³ at `wavelength_m`.
-pub fn planck_radiance(wavelength_m: f64, temperature_k: f64) -> f64 {
-    // expm1 keeps the Rayleigh–Jeans end (c₂/λT small) accurate.
-    PLANCK_C1
-        / (std::f64::consts::PI
-            * wavelength_m.powi(5)
-            * (PLANCK_C2 / (wavelength_m * temperature_k)).exp_m1())
+/// `v0·(1 − t) + v1·t` for t ∈ [0, 1], clamped to the interval between `v0` and `v1` (where
+/// the exact value lies): no intermediate overflows (`v1 − v0` did for ±1e308, giving NaN),
+/// and rounding cannot push the result past f64::MAX.
+fn lerp(v0: f64, v1: f64, t: f64) -> f64 {
+    (v0 * (1.0 - t) + v1 * t).clamp(v0.min(v1), v0.max(v1))
 }
 
+/// Planck's law in SI units: spectral radiance in W·sr⁻¹·m⁻³ at `wavelength_m`.
+pub fn planck_radiance(wavelength_m: f64, temperature_k: f64) -> f64 {
+    planck_per_unit(wavelength_m, temperature_k, 1.0)
+}
+
+/// Planck's law times `unit` (1e-9 for per-nm radiance), ordered so that the large factor
+/// `1/expm1(c₂/λT)` (≈ λT/c₂ at high temperatures) multiplies an already small prefactor:
+/// the per-nm radiance stays finite up to T ≈ 5e305 K where the value itself exceeds f64.
+/// expm1 keeps the Rayleigh–Jeans end (c₂/λT small) accurate.
+fn planck_per_unit(wavelength_m: f64, temperature_k: f64, unit: f64) -> f64 {
+    let prefactor = PLANCK_C1 * unit / (std::f64::consts::PI * wavelength_m.powi(5));
+    prefactor / (PLANCK_C2 / (wavelength_m * temperature_k)).exp_m1()
+}
+
+/// Element-wise combination keeping the finite invariant: the first non-finite result (an
+/// overflow, or a NaN/∞ factor) is [`ColorError::NonFinite`] at that grid index.
+fn checked(values: impl Iterator<Item = f64>) -> Result<Spectrum, ColorError> {
+    let values: Vec<f64> = values.collect();
+    if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+        return Err(ColorError::NonFinite { index });
+    }
+    Ok(Spectrum { values })
+}
+
+// Arithmetic returns `Result`: a sum, difference, product or scaling can overflow (1e200²)
+// or be handed NaN (`s * f64::NAN`), and a Spectrum is finite by construction. Write
+// `(&a * &b)?`.
 macro_rules! binary_op {
-    ($trait:ident, $method:ident, $op:tt) => {
+    ($trait:ident, $method:ident, $op:tt, $doc:literal) => {
         impl $trait<&Spectrum> for &Spectrum {
-            type Output = Spectrum;
-            fn $method(self, rhs: &Spectrum) -> Spectrum {
-                Spectrum { values: self.values.iter().zip(&rhs.values).map(|(a, b)| a $op b).collect() }
+            type Output = Result<Spectrum, ColorError>;
+            #[doc = $doc]
+            fn $method(self, rhs: &Spectrum) -> Result<Spectrum, ColorError> {
+                checked(self.values.iter().zip(&rhs.values).map(|(a, b)| a $op b))
             }
         }
         impl $trait for Spectrum {
-            type Output = Spectrum;
-            fn $method(self, rhs: Spectrum) -> Spectrum {
+            type Output = Result<Spectrum, ColorError>;
+            #[doc = $doc]
+            fn $method(self, rhs: Spectrum) -> Result<Spectrum, ColorError> {
                 &self $op &rhs
             }
         }
     };
 }
-binary_op!(Add, add, +);
-binary_op!(Sub, sub, -);
+binary_op!(Add, add, +, "Sample-wise sum; `NonFinite` on overflow.");
+binary_op!(Sub, sub, -, "Sample-wise difference; `NonFinite` on overflow.");
 // The product of two spectra is the component-wise one: light × reflectance.
-binary_op!(Mul, mul, *);
+binary_op!(Mul, mul, *, "Sample-wise product (light × reflectance); `NonFinite` on overflow.");
 
 impl Mul<f64> for &Spectrum {
-    type Output = Spectrum;
-    fn mul(self, k: f64) -> Spectrum {
-        Spectrum {
-            values: self.values.iter().map(|v| v * k).collect(),
-        }
+    type Output = Result<Spectrum, ColorError>;
+    /// Scaling; `NonFinite` when `k` is NaN/∞ or the product overflows.
+    fn mul(self, k: f64) -> Result<Spectrum, ColorError> {
+        checked(self.values.iter().map(|v| v * k))
     }
 }
 
 impl Mul<f64> for Spectrum {
-    type Output = Spectrum;
-    fn mul(self, k: f64) -> Spectrum {
+    type Output = Result<Spectrum, ColorError>;
+    /// Scaling; `NonFinite` when `k` is NaN/∞ or the product overflows.
+    fn mul(self, k: f64) -> Result<Spectrum, ColorError> {
         &self * k
     }
 }
@@ -429,10 +465,59 @@ mod tests {
     fn arithmetic_is_componentwise() {
         let a = Spectrum::from_fn(|w| w).unwrap();
         let b = Spectrum::constant(2.0).unwrap();
-        assert_eq!((&a * &b).at(500.0), Some(1000.0));
-        assert_eq!((&a + &b).at(500.0), Some(502.0));
-        assert_eq!((&a - &b).at(500.0), Some(498.0));
-        assert_eq!((&a * 0.5).at(500.0), Some(250.0));
+        assert_eq!((&a * &b).unwrap().at(500.0), Some(1000.0));
+        assert_eq!((&a + &b).unwrap().at(500.0), Some(502.0));
+        assert_eq!((&a - &b).unwrap().at(500.0), Some(498.0));
+        assert_eq!((&a * 0.5).unwrap().at(500.0), Some(250.0));
+    }
+
+    #[test]
+    fn arithmetic_keeps_the_finite_invariant() {
+        // The review's cases: each used to build a Spectrum holding NaN or ∞.
+        let one = Spectrum::constant(1.0).unwrap();
+        assert_eq!(&one * f64::NAN, Err(ColorError::NonFinite { index: 0 }));
+        assert_eq!(
+            &one * f64::INFINITY,
+            Err(ColorError::NonFinite { index: 0 })
+        );
+        let big = Spectrum::constant(1e200).unwrap();
+        assert_eq!(&big * &big, Err(ColorError::NonFinite { index: 0 }));
+        let max = Spectrum::constant(f64::MAX).unwrap();
+        assert_eq!(&max + &max, Err(ColorError::NonFinite { index: 0 }));
+        assert_eq!(
+            &max - &(&max * -1.0).unwrap(),
+            Err(ColorError::NonFinite { index: 0 })
+        );
+        // Interpolating between ±1e308 overflowed v1 − v0 and gave NaN at 450 nm; the
+        // weighted form gives the exact 0 there, and every sample stays in [−1e308, 1e308].
+        let r = Spectrum::from_samples(&[400.0, 500.0], &[-1e308, 1e308]).unwrap();
+        assert_eq!(r.at(450.0), Some(0.0));
+        assert!(r.values().iter().all(|v| v.is_finite() && v.abs() <= 1e308));
+        let m = Spectrum::from_samples(&[400.0, 401.0], &[f64::MAX, f64::MAX]).unwrap();
+        assert_eq!(m.at(400.3), Some(f64::MAX));
+    }
+
+    #[test]
+    fn blackbody_is_finite_up_to_its_documented_maximum() {
+        // 1e300 K used to be refused as NonFinite although the doc promised any temperature.
+        // Rayleigh–Jeans: L(λ) → c₁T/(π c₂ λ⁴) once c₂/λT ≪ 1 (relative correction
+        // c₂/(2λT) ≈ 2e-296 here, invisible); both forms round ~6 operations, so they agree
+        // within ~1e-15 relative: allow 1e-14.
+        for t in [1e300, MAX_BLACKBODY_K] {
+            let s = Spectrum::blackbody(t).unwrap();
+            for (i, &v) in s.values().iter().enumerate().step_by(47) {
+                let wl = grid_wavelength(i) * 1e-9;
+                let rj = PLANCK_C1 * 1e-9 / (std::f64::consts::PI * PLANCK_C2 * wl.powi(4)) * t;
+                assert!(
+                    (v / rj - 1.0).abs() < 1e-14,
+                    "{t:e} K, {wl:e}: {v:e} vs {rj:e}"
+                );
+            }
+        }
+        assert_eq!(
+            Spectrum::blackbody(1e306),
+            Err(ColorError::InvalidTemperature(1e306))
+        );
     }
 
     #[test]

@@ -11,8 +11,12 @@ pub fn reflected_rgb(light: Rgb, surface: Rgb) -> Rgb {
     light.modulate(surface)
 }
 
-/// The spectrum reflected by a surface of reflectance `reflectance` under `light`.
-pub fn reflected_spectrum(light: &Spectrum, reflectance: &Spectrum) -> Spectrum {
+/// The spectrum reflected by a surface of reflectance `reflectance` under `light`;
+/// [`ColorError::NonFinite`] if the product overflows.
+pub fn reflected_spectrum(
+    light: &Spectrum,
+    reflectance: &Spectrum,
+) -> Result<Spectrum, ColorError> {
     light * reflectance
 }
 
