@@ -665,4 +665,49 @@ mod tests {
         assert!(checked > 1000 && shadowed > 50, "{checked} {shadowed}");
         assert!(world.shadow_mask(&cam, 3).is_err());
     }
+    #[test]
+    fn whitted_directional_and_spot_shadows() {
+        // A ball over a floor; a directional light straight down and a spot light above
+        // aimed down: the floor point under the ball is dark for both, a point aside is lit
+        // by both (the spot's cone covers it), a point outside the cone only by the sun.
+        let mut scene = Scene::new();
+        let floor = scene.add_geometry(Geometry::Shape(Shape::Planar(
+            Planar::plane(Vec3::ZERO, Vec3::Y).unwrap(),
+        )));
+        let ball = scene.add_geometry(Geometry::Shape(Shape::Sphere(
+            Sphere::new(Vec3::new(0.0, 1.0, 0.0), 0.5).unwrap(),
+        )));
+        scene.add_instance(floor, None, 0).unwrap();
+        scene.add_instance(ball, None, 0).unwrap();
+        scene.commit();
+        let sun = Light::directional(Vec3::NEG_Y, Vec3::splat(1.0)).unwrap();
+        let spot = Light::spot(
+            Vec3::new(0.0, 4.0, 0.0),
+            Vec3::NEG_Y,
+            30.0,
+            35.0,
+            Vec3::splat(16.0),
+        )
+        .unwrap();
+        let key = SampleKey {
+            seed: 0,
+            pixel: (0, 0),
+            sample: 0,
+        };
+        let at = |x: f32| Ray::new(Vec3::new(x, 3.0, 2.0), Vec3::new(0.0, -3.0, -2.0));
+        for (lights, lit_aside, lit_far) in
+            [(vec![sun.clone()], true, true), (vec![spot], true, false)]
+        {
+            let world = World {
+                scene: scene.clone(),
+                materials: vec![lambert(Vec3::splat(0.5))],
+                lights,
+                background: Vec3::ZERO,
+            };
+            let w = Integrator::Whitted { max_depth: 2 };
+            assert_eq!(world.li(&at(0.0), w, key), Vec3::ZERO);
+            assert_eq!(world.li(&at(1.2), w, key).x > 0.0, lit_aside);
+            assert_eq!(world.li(&at(3.5), w, key).x > 0.0, lit_far);
+        }
+    }
 }
