@@ -104,7 +104,7 @@ impl BlendState {
 
     /// Whether this is the over operator's state (any constant).
     #[inline]
-    fn is_over(&self) -> bool {
+    pub fn is_over(&self) -> bool {
         let o = BlendState::over();
         self.color_equation == o.color_equation
             && self.alpha_equation == o.alpha_equation
@@ -133,10 +133,7 @@ impl BlendState {
     #[inline]
     pub fn blend(&self, s: Vec4, d: Vec4) -> Vec4 {
         if self.is_over() {
-            // The same operations as the general path below, without the factor dispatch.
-            let rgb = s * Vec4::splat(s.w) + d * Vec4::splat(1.0 - s.w);
-            let a = s * Vec4::ONE + d * Vec4::ZERO;
-            return Vec4::new(rgb.x, rgb.y, rgb.z, a.w);
+            return blend_over(s, d);
         }
         let c = self.constant;
         let rgb_factor = |f: BlendFactor| -> Vec4 {
@@ -182,6 +179,15 @@ impl BlendState {
         );
         Vec4::new(rgb.x, rgb.y, rgb.z, a.w)
     }
+}
+
+/// The over operator, `S.α·S + (1 − S.α)·D` for colour and `S.α` for alpha, with the same
+/// operations as [`BlendState::blend`]'s general path (so the same bits).
+#[inline]
+pub fn blend_over(s: Vec4, d: Vec4) -> Vec4 {
+    let rgb = s * Vec4::splat(s.w) + d * Vec4::splat(1.0 - s.w);
+    let a = s * Vec4::ONE + d * Vec4::ZERO;
+    Vec4::new(rgb.x, rgb.y, rgb.z, a.w)
 }
 
 #[cfg(test)]
@@ -277,8 +283,8 @@ mod tests {
             let s = Vec4::new(r(), r(), r(), r());
             let d = Vec4::new(r(), r(), r(), r());
             let mut general = BlendState::over();
-            // SrcAlphaSaturate for alpha with ONE... the general dispatch: use ConstantAlpha
-            // with a constant alpha of 1 so `is_over` is false but the factors are equal.
+            // The general dispatch with equal factors: alpha's source factor ConstantAlpha with
+            // a constant alpha of 1 instead of ONE, so `is_over` is false.
             general.src_alpha = BlendFactor::ConstantAlpha;
             general.constant = Vec4::ONE;
             assert_eq!(

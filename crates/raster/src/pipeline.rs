@@ -21,7 +21,9 @@ use crate::setup::{
     for_each_block, signed_area2, snap,
 };
 use crate::shader::{FragmentInput, FragmentShader, Interpolation, MAX_VARYINGS, VertexShader};
-use crate::state::{CullMode, FrontFace, PipelineState, ProvokingVertex, ViewportMatrix};
+use crate::state::{
+    CompareFunc, CullMode, FrontFace, PipelineState, ProvokingVertex, ViewportMatrix,
+};
 use crate::target::{RenderTarget, TILE, Tile};
 
 /// Triangles per batch.
@@ -80,6 +82,10 @@ struct Ctx<'a> {
     vh: f32,
     dmin: f32,
     dmax: f32,
+    /// Whether an opaque source skips blending (decided once per draw).
+    opaque_skip: bool,
+    /// Whether the blend state is the over operator (its fast formula, decided once).
+    over: bool,
 }
 
 /// Draws an indexed triangle list.
@@ -170,6 +176,8 @@ pub fn draw<VS: VertexShader, FS: FragmentShader>(
         vh: vp.height,
         dmin: vp.min_depth,
         dmax: vp.max_depth,
+        opaque_skip: state.blend.is_some_and(|b| b.opaque_passes_source()),
+        over: state.blend.is_some_and(|b| b.is_over()),
     };
 
     // Vertex stage: each vertex once, results by index.
@@ -452,6 +460,17 @@ fn emit(
     });
 }
 
+/// Blends a source colour into a stored sample, with the over operator's formula when the
+/// draw's state is over.
+#[inline]
+fn blend_one(ctx: &Ctx<'_>, b: &crate::blend::BlendState, src: Vec4, dst: [f32; 4]) -> [f32; 4] {
+    if ctx.over {
+        crate::blend::blend_over(src, Vec4::from_array(dst)).to_array()
+    } else {
+        b.blend(src, Vec4::from_array(dst)).to_array()
+    }
+}
+
 /// Barycentric coordinates (oriented order) at a sample position, from the exact edge
 /// functions.
 #[inline]
@@ -628,8 +647,8 @@ fn shade_block_single<FS: FragmentShader>(
                 }
                 let dst = &mut tile.color[idx];
                 *dst = match &blend {
-                    Some(bs) if !(out.color.w == 1.0 && bs.opaque_passes_source()) => {
-                        bs.blend(out.color, Vec4::from_array(*dst)).to_array()
+                    Some(bs) if !(ctx.opaque_skip && out.color.w == 1.0) => {
+                        blend_one(ctx, bs, out.color, *dst)
                     }
                     _ => out.color.to_array(),
                 };
@@ -705,8 +724,8 @@ fn shade_block_single<FS: FragmentShader>(
                     }
                     let dst = &mut tile.color[idx];
                     *dst = match &blend {
-                        Some(bs) if !(out.color.w == 1.0 && bs.opaque_passes_source()) => {
-                            bs.blend(out.color, Vec4::from_array(*dst)).to_array()
+                        Some(bs) if !(ctx.opaque_skip && out.color.w == 1.0) => {
+                            blend_one(ctx, bs, out.color, *dst)
                         }
                         _ => out.color.to_array(),
                     };
@@ -768,11 +787,29 @@ fn shade_full_block<FS: FragmentShader>(
     let base = ly0 * TILE as usize + lx0;
     let mut pass = [true; 16];
     if let Some(ds) = ctx.state.depth {
-        for t in 0..16 {
-            pass[t] = ds.func.passes(
-                code[t],
-                tile.depth[base + (t >> 2) * TILE as usize + (t & 3)],
-            );
+        // The stored codes of the block's four rows, then one compare loop per function (the
+        // match hoisted out of the loop so that it vectorises).
+        let mut stored = [0u32; 16];
+        for j in 0..4 {
+            let r = base + j * TILE as usize;
+            stored[4 * j..4 * j + 4].copy_from_slice(&tile.depth[r..r + 4]);
+        }
+        fn cmp16(
+            pass: &mut [bool; 16],
+            a: &[u32; 16],
+            b: &[u32; 16],
+            f: impl Fn(u32, u32) -> bool,
+        ) {
+            for t in 0..16 {
+                pass[t] = f(a[t], b[t]);
+            }
+        }
+        match ds.func {
+            CompareFunc::Less => cmp16(&mut pass, &code, &stored, |a, b| a < b),
+            CompareFunc::LessEqual => cmp16(&mut pass, &code, &stored, |a, b| a <= b),
+            CompareFunc::Greater => cmp16(&mut pass, &code, &stored, |a, b| a > b),
+            CompareFunc::GreaterEqual => cmp16(&mut pass, &code, &stored, |a, b| a >= b),
+            f => cmp16(&mut pass, &code, &stored, |a, b| f.passes(a, b)),
         }
     }
     let derivs = fs.uses_derivatives();
@@ -835,8 +872,8 @@ fn shade_full_block<FS: FragmentShader>(
             }
             let dst = &mut tile.color[idx];
             *dst = match &blend {
-                Some(bs) if !(out.color.w == 1.0 && bs.opaque_passes_source()) => {
-                    bs.blend(out.color, Vec4::from_array(*dst)).to_array()
+                Some(bs) if !(ctx.opaque_skip && out.color.w == 1.0) => {
+                    blend_one(ctx, bs, out.color, *dst)
                 }
                 _ => out.color.to_array(),
             };
@@ -1095,8 +1132,8 @@ fn shade_block<FS: FragmentShader>(
                     }
                     let dst = &mut tile.color[local + k];
                     *dst = match &ctx.state.blend {
-                        Some(b) if !(out.color.w == 1.0 && b.opaque_passes_source()) => {
-                            b.blend(out.color, Vec4::from_array(*dst)).to_array()
+                        Some(b) if !(ctx.opaque_skip && out.color.w == 1.0) => {
+                            blend_one(ctx, b, out.color, *dst)
                         }
                         _ => out.color.to_array(),
                     };
@@ -1143,6 +1180,8 @@ mod tests {
             vh: vp.height,
             dmin: 0.0,
             dmax: 1.0,
+            opaque_skip: false,
+            over: false,
         };
         let mut seed = 99u64;
         let mut rnd = || {
