@@ -3,8 +3,11 @@
 //! spectral locus (dominant wavelength) or through the line of purples (then the colour
 //! is given by its complementary wavelength, flagged as such).
 //!
-//! The locus is the 1 nm polyline of the observer's chromaticities, closed by the straight
-//! 830 → 360 nm purple line; wavelengths are interpolated linearly along the segment hit,
+//! The locus is the 1 nm polyline of the observer's chromaticities up to the wavelength of
+//! maximum x, closed by the straight purple line back to 360 nm ([`Observer::horseshoe`]:
+//! the purple line is the convex hull's edge; the CIE 1964 locus folds back after 701 nm, so
+//! closing at 830 nm, as colour-science does, puts real mixtures outside). Wavelengths are
+//! interpolated linearly along the segment hit,
 //! so results are not snapped to whole nanometres (colour-science snaps to the nearest
 //! sample). Beyond ~699 nm the CIE 1931 locus folds back and forth by ~1e-7 in xy (the
 //! CMFs are nearly proportional there), so no chromaticity determines a wavelength in that
@@ -58,7 +61,7 @@ fn cross(ax: f64, ay: f64, bx: f64, by: f64) -> f64 {
 
 /// The exit of the ray `white + t·d`, t > 0, through the closed locus polygon.
 fn exit(observer: Observer, white: Chromaticity, dx: f64, dy: f64) -> Option<Exit> {
-    let locus = observer.spectral_locus();
+    let locus = observer.horseshoe();
     let n = locus.len();
     // (t, wavelength or NaN for the purple line, point)
     let mut hits: Vec<(f64, f64, Chromaticity)> = Vec::new();
@@ -225,16 +228,101 @@ mod tests {
                 "{r:?}: {d:?}"
             );
             // Points and purity: a ratio of distances, measured 6.7e-16 relative; asserted 1e-12.
+            // On the purple side colour-science closes the locus at 830 nm and this crate at
+            // 829 nm (the CIE 1931 maximum of x, see Observer::horseshoe): the two purple lines
+            // share 360 nm and differ by δ = |xy(829) − xy(830)| = 3.1e-7 at the red end, so
+            // the crossing with the ray moves along the ray by at most δ/|sin θ| (θ the angle
+            // between ray and purple line), and the purity by that over |b − w|.
+            let l = Observer::Cie1931.spectral_locus();
+            let shift = if snapped < 0.0 {
+                let (e, b) = (l[469].1, l[0].1);
+                let (ex, ey) = (e.x - b.x, e.y - b.y);
+                let (dx, dy) = (xy.x - white.x, xy.y - white.y);
+                let sin = cross(dx, dy, ex, ey).abs() / (dx.hypot(dy) * ex.hypot(ey));
+                l[469].1.distance(l[470].1) / sin
+            } else {
+                0.0
+            };
             assert!(
-                d.boundary.distance(boundary) < 1e-12 && d.locus_point.distance(locus) < 1e-12,
+                d.boundary.distance(boundary) < 1e-12 + shift
+                    && d.locus_point.distance(locus) < 1e-12,
                 "{r:?}: {d:?}"
             );
             assert!(
-                (d.excitation_purity / purity - 1.0).abs() < 1e-12,
+                (d.excitation_purity / purity - 1.0).abs()
+                    < 1e-12 + shift / boundary.distance(white),
                 "{r:?}: {d:?}"
             );
         }
         assert_eq!(purples, 15);
+    }
+
+    #[test]
+    fn horseshoe_exits_match_reference_for_both_observers() {
+        // reference/horseshoe.csv: 39 chromaticities per observer and white (D65, E): random
+        // ones, purples, the red end (696–701 nm) and 701 nm + k·400 nm mixtures, against an
+        // independent numpy implementation of the same hull horseshoe on colour-science's
+        // CMFs. Same intersection arithmetic, so the same tolerances as the test above
+        // (rounding only: 1e-6 nm, 1e-12 in xy and relative purity). colour-science itself is
+        // the reference only where it finds the same boundary (cs_agrees = 1): it closes the
+        // locus at 830 nm, which for the 10° observer is inside the hull.
+        let recs = fixture::records("hull");
+        assert_eq!(recs.len(), 156);
+        let (mut agree, mut red_end, mut purples) = (0, 0, 0);
+        for r in &recs {
+            let observer = match r[0] {
+                "cie1931" => Observer::Cie1931,
+                _ => Observer::Cie1964,
+            };
+            let n = |i: usize| fixture::num(r[i]);
+            let white = Chromaticity::new(n(1), n(2));
+            let xy = Chromaticity::new(n(3), n(4));
+            let d = dominant_wavelength(observer, xy, white).unwrap();
+            let kind = if r[5] == "C" {
+                WavelengthKind::Complementary
+            } else {
+                WavelengthKind::Dominant
+            };
+            assert_eq!(d.kind, kind, "{r:?}: {d:?}");
+            assert!((d.wavelength_nm - n(6)).abs() < 1e-6, "{r:?}: {d:?}");
+            assert!(d.boundary.distance(Chromaticity::new(n(7), n(8))) < 1e-12);
+            assert!(d.locus_point.distance(Chromaticity::new(n(9), n(10))) < 1e-12);
+            assert!((d.excitation_purity / n(11) - 1.0).abs() < 1e-12, "{r:?}");
+            // Every case is inside the horseshoe, so its purity is at most 1 (up to rounding).
+            assert!(observer.contains_chromaticity(xy), "{r:?}");
+            assert!(d.excitation_purity <= 1.0 + 1e-12, "{r:?}: {d:?}");
+            if r[12] == "1" {
+                agree += 1;
+                assert!((d.excitation_purity / n(14) - 1.0).abs() < 1e-12, "{r:?}");
+                assert!((d.wavelength_nm - n(13).abs()).abs() <= 1.0 + 1e-9, "{r:?}");
+            }
+            red_end += usize::from(kind == WavelengthKind::Dominant && d.wavelength_nm > 695.0);
+            purples += usize::from(kind == WavelengthKind::Complementary);
+        }
+        // The file's coverage: colour-science agrees on 75 (all non-purple cases away from
+        // the red tail), 71 purples, 14 dominant wavelengths past 695 nm.
+        assert_eq!((agree, purples, red_end), (75, 71, 14));
+    }
+
+    #[test]
+    fn cie1964_mixture_past_the_fold_is_inside_with_purity_below_one() {
+        // mono(701) + 0.01·mono(400) for the 10° observer, xy ≈ (0.677, 0.259): a physical
+        // light, outside the polygon closed at 830 nm (purity above 1 before), inside the hull.
+        let o = Observer::Cie1964;
+        let t = o.table();
+        let xyz = crate::Xyz::from_array(std::array::from_fn(|k| t[341][k] + 0.01 * t[40][k]));
+        let xy = xyz.chromaticity().unwrap();
+        assert!(
+            (xy.x - 0.677).abs() < 1e-3 && (xy.y - 0.259).abs() < 1e-3,
+            "{xy:?}"
+        );
+        assert!(o.contains_chromaticity(xy));
+        let white = Chromaticity::new(0.313_823_8, 0.331_009_9);
+        let d = dominant_wavelength(o, xy, white).unwrap();
+        assert!(d.excitation_purity <= 1.0, "{d:?}");
+        // The horseshoe ends at 701 nm for this observer and at 829 nm for CIE 1931.
+        assert_eq!(o.horseshoe().last().unwrap().0, 701.0);
+        assert_eq!(Observer::Cie1931.horseshoe().last().unwrap().0, 829.0);
     }
 
     #[test]

@@ -5,10 +5,16 @@ use crate::Xyz;
 
 const TEXT: &str = include_str!("../reference/reference.csv");
 
-/// The fields after the tag of every record with `tag`.
+/// The second fixture (`reference/horseshoe.csv`, made by
+/// `reference/make_horseshoe_reference.py`): both observers' horseshoe exits, Sprague
+/// resampling.
+const HORSESHOE: &str = include_str!("../reference/horseshoe.csv");
+
+/// The fields after the tag of every record with `tag` (in either fixture file).
 pub(crate) fn records(tag: &str) -> Vec<Vec<&'static str>> {
     let v: Vec<Vec<&str>> = TEXT
         .lines()
+        .chain(HORSESHOE.lines())
         .filter(|l| !l.starts_with('#'))
         .filter_map(|l| {
             let mut f = l.split(',');

@@ -178,6 +178,30 @@ impl Observer {
         })
     }
 
+    /// The boundary of the horseshoe: the spectral locus from 360 nm up to the wavelength
+    /// of maximum x, where the polygon is closed by the line of purples back to 360 nm.
+    ///
+    /// The line of purples must join the *extreme* ends of the locus (the edge of its convex
+    /// hull), not simply the last tabulated sample: the CIE 1964 10° locus folds back from
+    /// 701 nm (x = 0.7204) to 830 nm (x = 0.7115), so closing at 830 nm cut off a sliver of
+    /// real mixtures (`mono(701) + 0.01·mono(400)` came out outside, purity > 1). For the
+    /// CIE 1931 2° observer the maximum is at 829 nm and the tail only jitters by ~1e-7, so
+    /// the truncation changes nothing visible. 360 nm is the blue hull vertex for both.
+    pub fn horseshoe(self) -> &'static [(f64, Chromaticity)] {
+        static H1931: OnceLock<Vec<(f64, Chromaticity)>> = OnceLock::new();
+        static H1964: OnceLock<Vec<(f64, Chromaticity)>> = OnceLock::new();
+        let cell = match self {
+            Observer::Cie1931 => &H1931,
+            Observer::Cie1964 => &H1964,
+        };
+        cell.get_or_init(|| {
+            let l = self.spectral_locus();
+            // The first sample of maximum x (ties keep the shorter wavelength).
+            let end = (0..l.len()).fold(0, |best, i| if l[i].1.x > l[best].1.x { i } else { best });
+            l[..=end].to_vec()
+        })
+    }
+
     /// The chromaticity of monochromatic light at `wavelength_nm` (CMFs interpolated
     /// linearly between 1 nm samples).
     pub fn locus_chromaticity(self, wavelength_nm: f64) -> Result<Chromaticity, ColorError> {
@@ -188,10 +212,11 @@ impl Observer {
     }
 
     /// Whether `xy` lies inside (or on) the horseshoe: the spectral locus closed by the
-    /// line of purples. Points outside are not the chromaticity of any physical light.
+    /// line of purples ([`Observer::horseshoe`]). Points outside are not the chromaticity of
+    /// any physical light.
     pub fn contains_chromaticity(self, xy: Chromaticity) -> bool {
-        let l = self.spectral_locus();
-        // Even–odd rule; the closed polygon is the locus plus the 830 → 360 nm edge.
+        let l = self.horseshoe();
+        // Even–odd rule; the closed polygon is the locus plus the purple edge back to 360 nm.
         let mut inside = false;
         let n = l.len();
         for i in 0..n {
