@@ -282,8 +282,11 @@ impl CubeMap {
 
     /// Lookup at an explicit λ (GLSL `textureLod`); mag/min/mip filters and LOD clamps from
     /// the sampler, wrap modes and anisotropy ignored (cube maps are seamless and isotropic).
+    /// NaN components of `dir` read as 0 (as NaN coordinates of a 2D lookup do), an infinite
+    /// direction as its limit (the infinite components as ±1, the others 0); the zero
+    /// direction, which has no face, reads transparent black.
     pub fn sample_lod(&self, s: &Sampler, dir: Vec3, lod: f32) -> Vec4 {
-        let Some((f, st)) = direction_to_face(dir) else {
+        let Some((f, st)) = direction_to_face(sanitize_direction(dir)) else {
             return Vec4::ZERO;
         };
         let lambda = lod::apply_lod_params(lod, &s.lod);
@@ -308,8 +311,10 @@ impl CubeMap {
 
     /// Lookup with the window derivatives of the direction (GLSL `textureGrad` on a cube):
     /// λ from the derivatives of `(s, t)` on the selected face, `∂s/∂x = ½(∂sc/∂x·|ma| −
-    /// sc·∂|ma|/∂x)/ma²` (GL 4.6 eq. 8.4).
+    /// sc·∂|ma|/∂x)/ma²` (GL 4.6 eq. 8.4). Non-finite directions as in
+    /// [`CubeMap::sample_lod`]; NaN derivatives give the base level.
     pub fn sample(&self, s: &Sampler, dir: Vec3, ddir_dx: Vec3, ddir_dy: Vec3) -> Vec4 {
+        let dir = sanitize_direction(dir);
         let Some((f, sc, tc, ma)) = direction_to_face_sc_tc(dir) else {
             return Vec4::ZERO;
         };
@@ -334,6 +339,18 @@ impl CubeMap {
             &lod::LodParams::default(),
         );
         self.sample_lod(s, dir, l)
+    }
+}
+
+/// NaN components as 0; an infinite direction as its limit (infinite components ±1, the
+/// others 0), so that every lookup reads a defined texel.
+#[inline]
+fn sanitize_direction(d: Vec3) -> Vec3 {
+    let d = Vec3::select(d.is_nan_mask(), Vec3::ZERO, d);
+    if d.is_finite() {
+        d
+    } else {
+        Vec3::select(d.is_finite_mask(), Vec3::ZERO, d.signum())
     }
 }
 
@@ -529,6 +546,33 @@ mod tests {
                 // Convex combinations of 0.3 (corner averages included): f32 rounding only.
                 assert!((v - Vec4::splat(0.3)).abs().max_element() < 1e-6, "{v}");
             }
+        }
+    }
+
+    #[test]
+    fn cube_non_finite_directions_read_defined_texels() {
+        // NaN components read as 0 (the 2D samplers' rule), infinite directions as their
+        // limit; they used to read transparent black whatever the map held.
+        let cube = CubeMap::from_fn(8, |d| d.extend(1.0) * 0.5 + Vec4::splat(0.5)).unwrap();
+        let (dx, dy) = (Vec3::new(0.01, 0.0, 0.0), Vec3::new(0.0, 0.0, 0.01));
+        for s in [Sampler::nearest(), Sampler::trilinear()] {
+            for (r, same) in [
+                (Vec3::new(f32::NAN, 1.0, 0.2), Vec3::new(0.0, 1.0, 0.2)),
+                (Vec3::new(0.3, f32::NAN, -1.0), Vec3::new(0.3, 0.0, -1.0)),
+                (Vec3::new(f32::INFINITY, 2.0, 0.0), Vec3::X),
+                (
+                    Vec3::new(f32::INFINITY, f32::NEG_INFINITY, 1.0),
+                    Vec3::new(1.0, -1.0, 0.0),
+                ),
+            ] {
+                let v = cube.sample(&s, r, dx, dy);
+                assert!(v.is_finite() && v.w == 1.0, "{s:?} {r}: {v}");
+                assert_eq!(v, cube.sample(&s, same, dx, dy), "{s:?} {r}");
+                assert_eq!(cube.sample_lod(&s, r, 0.5), cube.sample_lod(&s, same, 0.5));
+            }
+            // The zero direction has no face: documented transparent black.
+            assert_eq!(cube.sample(&s, Vec3::ZERO, dx, dy), Vec4::ZERO);
+            assert_eq!(cube.sample(&s, Vec3::NAN, dx, dy), Vec4::ZERO);
         }
     }
 }

@@ -59,8 +59,13 @@ pub enum TextureError {
         /// Height in texels.
         height: usize,
     },
-    /// The image is larger than the sampler's 32-bit texel arithmetic supports.
-    #[error("{origin}: image too large ({width}×{height}); at most 2^24 texels per side")]
+    /// The image is larger than the sampler's 32-bit texel arithmetic supports
+    /// ([`crate::texture::MAX_SIDE`] per side, [`crate::texture::MAX_TEXELS`] in all), or the
+    /// system refused the allocation.
+    #[error(
+        "{origin}: image too large ({width}×{height}); at most 2^24 texels per side and 2^31 \
+         texels in all (or the allocation was refused)"
+    )]
     TooLarge {
         /// The data's origin.
         origin: Origin,

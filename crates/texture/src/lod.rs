@@ -21,6 +21,13 @@ use glam::Vec2;
 /// most drivers report 16+; we use the GL 4.6 minimum-maximum of 16 as in llvmpipe).
 pub const MAX_LOD_BIAS: f32 = 16.0;
 
+/// The largest anisotropy the samplers use: GL implementations report 16 as
+/// `MAX_TEXTURE_MAX_ANISOTROPY`; 64 is allowed here (the ratios the LOD tests sweep). Larger
+/// requests, in [`crate::Sampler::anisotropic`], [`crate::Sampler::ewa`] or written directly
+/// into [`crate::Anisotropy`], are clamped to it, so an anisotropic lookup takes at most 64
+/// probes and an EWA ellipse is at most 64 times longer than wide.
+pub const MAX_ANISOTROPY: u32 = 64;
+
 /// LOD parameters of a sampler: bias and clamps (GL `TEXTURE_LOD_BIAS`, `MIN_LOD`, `MAX_LOD`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LodParams {
@@ -91,8 +98,10 @@ pub fn lambda(dst_dx: Vec2, dst_dy: Vec2, width: usize, height: usize, p: &LodPa
 }
 
 /// The anisotropic probe count and λ: `N = min(⌈P_max/P_min⌉, max_aniso)` (at least 1) and
-/// `λ_base = log2(P_max / N)` (before bias and clamps). `P_min = 0` (a degenerate footprint)
-/// gives `N = max_aniso`.
+/// `λ_base = log2(P_max / N)` (before bias and clamps), `max_aniso` first clamped to
+/// `1..=`[`MAX_ANISOTROPY`]. `P_min = 0` (a degenerate footprint, e.g. one derivative zero)
+/// is the extension's formula in the limit: `⌈P_max/0⌉ = ∞`, so `N = max_aniso` probes over
+/// the segment, at `λ = log2(P_max/N)`; a zero footprint (`P_max = 0` too) gives `N = 1`.
 #[inline]
 pub fn anisotropic_probes(
     dst_dx: Vec2,
@@ -103,7 +112,7 @@ pub fn anisotropic_probes(
 ) -> (u32, f32) {
     let (px, py) = footprint_lengths(dst_dx, dst_dy, width, height);
     let (pmax, pmin) = if px >= py { (px, py) } else { (py, px) };
-    let max_aniso = max_aniso.max(1);
+    let max_aniso = max_aniso.clamp(1, MAX_ANISOTROPY);
     let ratio = pmax / pmin;
     // NaN (0/0) and ∞ both fall in the `else` branch, giving 1 and max_aniso respectively.
     let n = if ratio <= max_aniso as f64 {

@@ -10,6 +10,8 @@
 //! - Anisotropic: `N` probes at `λ = log2(P_max/N)` spread over the major axis at
 //!   `−½ + k/(N + 1)`, `k = 1..N` (EXT_texture_filter_anisotropic), each probe filtered with
 //!   the sampler's min/mip filters.
+//! - NaN coordinates read as 0 in every filter (nearest did so through `floor_index`; the
+//!   others now too, instead of returning NaN colours).
 //! - EWA: Heckbert's elliptical weighted average with a Gaussian, after pbrt-v4
 //!   `util/mipmap.cpp` (`MIPMap::Filter`/`MIPMap::EWA`): the ellipse axes are the two
 //!   derivative vectors, the minor axis is stretched so that the eccentricity is at most
@@ -54,12 +56,14 @@ pub enum Anisotropy {
     Off,
     /// GL-style: up to `max` probes along the major axis.
     Probes {
-        /// `TEXTURE_MAX_ANISOTROPY` (1 disables; GPUs cap at 16).
+        /// `TEXTURE_MAX_ANISOTROPY` (1 disables; GPUs cap at 16). Used clamped to
+        /// `1..=`[`lod::MAX_ANISOTROPY`] (64).
         max: u32,
     },
     /// Elliptical weighted average (Gaussian), eccentricity clamped to `max` (pbrt's default 8).
     Ewa {
-        /// Largest major/minor axis ratio before the minor axis is stretched.
+        /// Largest major/minor axis ratio before the minor axis is stretched; used clamped to
+        /// `[1, `[`lod::MAX_ANISOTROPY`]`]` (NaN reads as 1).
         max: f32,
         /// Scale of the ellipse relative to the derivative vectors: 1 is pbrt's (the Gaussian
         /// `exp(−2r²)` reaches `r = 1` at ±1 pixel, σ = ½ px). Smaller scales sharpen and,
@@ -124,17 +128,22 @@ impl Sampler {
             ..Self::bilinear()
         }
     }
-    /// Trilinear probes, at most `max` of them.
+    /// Trilinear probes, at most `max` of them (clamped to `1..=`[`lod::MAX_ANISOTROPY`]).
     pub fn anisotropic(max: u32) -> Self {
         Self {
-            anisotropy: Anisotropy::Probes { max },
+            anisotropy: Anisotropy::Probes {
+                max: max.clamp(1, lod::MAX_ANISOTROPY),
+            },
             ..Self::trilinear()
         }
     }
-    /// pbrt-v4's EWA with eccentricity clamp `max`.
+    /// pbrt-v4's EWA with eccentricity clamp `max` (clamped to `[1, `[`lod::MAX_ANISOTROPY`]`]`).
     pub fn ewa(max: f32) -> Self {
         Self {
-            anisotropy: Anisotropy::Ewa { max, scale: 1.0 },
+            anisotropy: Anisotropy::Ewa {
+                max: clamp_ewa_anisotropy(max),
+                scale: 1.0,
+            },
             ..Self::trilinear()
         }
     }
@@ -157,6 +166,26 @@ impl Sampler {
             0.0
         }
     }
+}
+
+/// The EWA eccentricity bound actually used: `max` in `[1, MAX_ANISOTROPY]`, NaN as 1.
+#[inline]
+fn clamp_ewa_anisotropy(max: f32) -> f32 {
+    if max >= 1.0 {
+        max.min(lod::MAX_ANISOTROPY as f32)
+    } else {
+        1.0
+    }
+}
+
+/// NaN texture coordinates read as 0, in every filter: `floor_index` already sends a NaN to
+/// texel 0 for nearest lookups, and doing the same to the coordinate itself before any
+/// arithmetic keeps the bilinear weights, the anisotropic probes and the EWA centre finite
+/// (otherwise NaN colours). ±∞ are left alone: `floor_index` saturates them and the weights
+/// are clamped.
+#[inline]
+pub(crate) fn nan_to_zero(st: Vec2) -> Vec2 {
+    Vec2::select(st.is_nan_mask(), Vec2::ZERO, st)
 }
 
 /// Access to the levels of one image; level 0 never forces the pyramid to be built.
@@ -183,6 +212,7 @@ fn fetch<T: Texel>(l: &Level<'_, T>, s: &Sampler, i: i32, j: i32) -> T {
 /// Nearest or bilinear reconstruction of one level at `st`.
 #[inline]
 pub(crate) fn filter_level<T: Texel>(l: &Level<'_, T>, s: &Sampler, st: Vec2, f: Filter) -> T {
+    let st = nan_to_zero(st);
     let u = st.x * l.width as f32;
     let v = st.y * l.height as f32;
     match f {
@@ -236,10 +266,12 @@ pub(crate) fn sample_grad<T: Texel, L: Levels<T>>(
     dst_dx: Vec2,
     dst_dy: Vec2,
 ) -> T {
+    let st = nan_to_zero(st);
     let (w, h) = img.base_size();
     match s.anisotropy {
         Anisotropy::Off => filter_lambda(img, s, st, lod::lambda(dst_dx, dst_dy, w, h, &s.lod)),
         Anisotropy::Probes { max } => {
+            // `n ≤ MAX_ANISOTROPY`: the probe loop is bounded whatever `max` says.
             let (n, lb) = lod::anisotropic_probes(dst_dx, dst_dy, w, h, max);
             let lambda = lod::apply_lod_params(lb, &s.lod);
             if n <= 1 {
@@ -290,7 +322,7 @@ fn ewa<T: Texel, L: Levels<T>>(
     }
     let longer = (a0 * scale).length();
     let mut shorter = (a1 * scale).length();
-    let max_aniso = max_aniso.max(1.0);
+    let max_aniso = clamp_ewa_anisotropy(max_aniso);
     if shorter * max_aniso < longer && shorter > 0.0 {
         let k = longer / (shorter * max_aniso);
         a1 *= k;
@@ -302,14 +334,20 @@ fn ewa<T: Texel, L: Levels<T>>(
     }
     let lambda = lod::apply_lod_params(shorter.log2(), &s.lod).max(0.0);
     let q = img.last();
+    // pbrt: at or beyond the last level (the 1×1 one) the result is its single texel. This
+    // also catches λ = ∞ (min_lod = max_lod = ∞), so the level indices below are < q and
+    // cannot overflow (λ is never NaN: `apply_lod_params` and `max` both drop NaNs).
+    if lambda >= q as f32 || lambda.is_nan() {
+        return fetch(&img.level(q), s, 0, 0);
+    }
     let il = lambda.floor();
     let f = lambda - il;
     let il = il as u32;
-    let e0 = ewa_level(img, s, il.min(q), il > q, st, a0, a1);
+    let e0 = ewa_level(img, s, il, st, a0, a1);
     if f == 0.0 {
         return e0;
     }
-    let e1 = ewa_level(img, s, (il + 1).min(q), il + 1 > q, st, a0, a1);
+    let e1 = ewa_level(img, s, il + 1, st, a0, a1);
     e0 * (1.0 - f) + e1 * f
 }
 
@@ -318,15 +356,11 @@ fn ewa_level<T: Texel, L: Levels<T>>(
     img: &L,
     s: &Sampler,
     level: u32,
-    beyond_last: bool,
     st: Vec2,
     d0: Vec2,
     d1: Vec2,
 ) -> T {
     let l = img.level(level);
-    if beyond_last {
-        return fetch(&l, s, 0, 0);
-    }
     let res = Vec2::new(l.width as f32, l.height as f32);
     let c = st * res - Vec2::splat(0.5);
     let (d0, d1) = (d0 * res, d1 * res);

@@ -20,6 +20,12 @@ use std::sync::OnceLock;
 /// coordinates lose texel precision beyond 2^24 anyway).
 pub const MAX_SIDE: usize = 1 << 24;
 
+/// Largest accepted texel count `width·height`, 2^31 (32 GiB of RGBA f32 texels, 43 GiB with
+/// the pyramid): two sides of [`MAX_SIDE`] would ask for 2^48 texels (4.5 PB), which no
+/// machine holds, so such sizes are refused as [`TextureError::TooLarge`] before anything is
+/// allocated or multiplied.
+pub const MAX_TEXELS: usize = 1 << 31;
+
 /// One image and its lazy pyramid.
 #[derive(Debug)]
 pub(crate) struct Image<T> {
@@ -91,7 +97,10 @@ fn check_size(origin: &Origin, width: usize, height: usize) -> Result<(), Textur
             height,
         });
     }
-    if width > MAX_SIDE || height > MAX_SIDE {
+    if width > MAX_SIDE
+        || height > MAX_SIDE
+        || width.checked_mul(height).is_none_or(|n| n > MAX_TEXELS)
+    {
         return Err(TextureError::TooLarge {
             origin: origin.clone(),
             width,
@@ -180,8 +189,9 @@ impl Texture2D {
         height: usize,
         values: &[f32],
     ) -> Result<Self, TextureError> {
+        // The size is checked first, so that `4·w·h` below cannot overflow.
+        check_size(&Origin::Memory, width, height)?;
         if values.len() != width * height * 4 {
-            check_size(&Origin::Memory, width, height)?;
             return Err(TextureError::ChannelCount {
                 origin: Origin::Memory,
                 expected: width * height * 4,
@@ -202,7 +212,8 @@ impl Texture2D {
         f: impl Fn(Vec2) -> Vec4,
     ) -> Result<Self, TextureError> {
         check_size(&Origin::Memory, width, height)?;
-        let mut texels = Vec::with_capacity(width * height);
+        let mut texels = Vec::new();
+        reserve(&mut texels, width, height)?;
         for j in 0..height {
             for i in 0..width {
                 let st = Vec2::new(
@@ -222,7 +233,8 @@ impl Texture2D {
         f: impl Fn(Vec2) -> f32,
     ) -> Result<Self, TextureError> {
         check_size(&Origin::Memory, width, height)?;
-        let mut texels = Vec::with_capacity(width * height);
+        let mut texels = Vec::new();
+        reserve(&mut texels, width, height)?;
         for j in 0..height {
             for i in 0..width {
                 let st = Vec2::new(
@@ -371,6 +383,17 @@ impl Texture2D {
     }
 }
 
+/// Reserves `w·h` texels, reporting an allocation the system refuses as
+/// [`TextureError::TooLarge`] instead of aborting.
+fn reserve<T>(v: &mut Vec<T>, width: usize, height: usize) -> Result<(), TextureError> {
+    v.try_reserve_exact(width * height)
+        .map_err(|_| TextureError::TooLarge {
+            origin: Origin::Memory,
+            width,
+            height,
+        })
+}
+
 fn non_finite(
     origin: Origin,
     k: usize,
@@ -397,7 +420,7 @@ fn non_finite(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sampler::{Filter, MipFilter};
+    use crate::sampler::{Anisotropy, Filter, MipFilter};
     use crate::wrap::WrapMode;
 
     fn ramp() -> Texture2D {
@@ -668,5 +691,154 @@ mod tests {
         // λ = 0 is magnification for this sampler: the fallback is level-0 bilinear exactly.
         let expect = t.sample_level(&s, Vec2::splat(0.5), 0, Filter::Linear);
         assert_eq!(v, expect);
+    }
+
+    #[test]
+    fn texture_anisotropy_clamped_and_degenerate_footprint_bounded() {
+        // `max = u32::MAX` used to overflow `n + 1` (a debug panic; 4e9 probes in release).
+        // The clamp makes it exactly the 64-probe lookup, which for this degenerate footprint
+        // (dy = 0, P_min = 0) is the extension's limit: N = 64 probes spread over the major
+        // axis at λ = log2(P_max/N) = log2(32/64) = −1, i.e. level-0 bilinear at each probe.
+        let t = crate::procedural::checkerboard_texture(64, 8, Vec4::ONE, Vec4::ZERO).unwrap();
+        assert_eq!(
+            Sampler::anisotropic(u32::MAX).anisotropy,
+            Anisotropy::Probes { max: 64 }
+        );
+        let raw = Sampler {
+            anisotropy: Anisotropy::Probes { max: u32::MAX },
+            ..Sampler::trilinear()
+        };
+        let (st, dx) = (Vec2::splat(0.5), Vec2::new(0.5, 0.0));
+        let v = t.sample(&raw, st, dx, Vec2::ZERO);
+        let mut expect = Vec4::ZERO;
+        for k in 1..=64 {
+            let probe = st + dx * (k as f32 / 65.0 - 0.5);
+            expect += t.sample_level(&raw, probe, 0, Filter::Linear);
+        }
+        expect *= 1.0 / 64.0;
+        // Same terms in the same order: only the final product may round differently.
+        assert!((v - expect).abs().max_element() < 1e-6, "{v} vs {expect}");
+        assert_eq!(v, t.sample(&Sampler::anisotropic(64), st, dx, Vec2::ZERO));
+        // EWA's eccentricity bound is clamped the same way, NaN reading as 1.
+        for (max, used) in [
+            (f32::INFINITY, 64.0),
+            (f32::NAN, 1.0),
+            (0.0, 1.0),
+            (8.0, 8.0),
+        ] {
+            let Anisotropy::Ewa { max: m, .. } = Sampler::ewa(max).anisotropy else {
+                panic!("not EWA");
+            };
+            assert_eq!(m, used, "ewa({max})");
+        }
+    }
+
+    #[test]
+    fn texture_ewa_infinite_lod_reads_last_level() {
+        // min_lod = max_lod = ∞ used to overflow the level index (`il + 1` with il = u32::MAX):
+        // a debug panic, NaN in release. At λ ≥ q pbrt returns the last level's texel.
+        let t = crate::procedural::checkerboard_texture(64, 8, Vec4::ONE, Vec4::ZERO).unwrap();
+        let q = t.level_count() as u32 - 1;
+        let last = t.fetch(q, 0, 0).unwrap();
+        for (lo, hi) in [
+            (f32::INFINITY, f32::INFINITY),
+            (7.5, 1e30),
+            (f32::NAN, f32::INFINITY),
+        ] {
+            let s = Sampler {
+                lod: crate::lod::LodParams {
+                    bias: 0.0,
+                    min_lod: lo,
+                    max_lod: hi,
+                },
+                ..Sampler::ewa(8.0)
+            };
+            let v = t.sample(
+                &s,
+                Vec2::splat(0.5),
+                Vec2::new(0.01, 0.0),
+                Vec2::new(0.0, 0.01),
+            );
+            // A NaN min_lod is ignored (GL leaves it undefined): λ = log2(0.64) clamped to 0,
+            // the base level, a finite texel average.
+            if lo.is_nan() {
+                assert!(v.is_finite() && v.min_element() >= 0.0, "{v}");
+            } else {
+                assert_eq!(v, last, "[{lo}, {hi}]");
+            }
+        }
+        // −∞ clamps read the base level (λ is clamped to ≥ 0 before the level choice).
+        let s = Sampler {
+            lod: crate::lod::LodParams {
+                bias: 0.0,
+                min_lod: f32::NEG_INFINITY,
+                max_lod: f32::NEG_INFINITY,
+            },
+            ..Sampler::ewa(8.0)
+        };
+        let v = t.sample(
+            &s,
+            Vec2::splat(0.3),
+            Vec2::new(0.1, 0.0),
+            Vec2::new(0.0, 0.1),
+        );
+        assert!(v.is_finite(), "{v}");
+    }
+
+    #[test]
+    fn texture_nan_coordinates_read_as_zero() {
+        // Every filter maps a NaN coordinate to 0 (nearest always did, through floor_index;
+        // the others returned NaN colours).
+        let t = ramp();
+        let samplers = [
+            Sampler::nearest(),
+            Sampler::bilinear(),
+            Sampler::trilinear(),
+            Sampler::anisotropic(8),
+            Sampler::ewa(8.0),
+        ];
+        let (dx, dy) = (Vec2::new(0.6, 0.0), Vec2::new(0.0, 0.3));
+        for s in samplers {
+            for (st, zeroed) in [
+                (Vec2::new(f32::NAN, 0.3), Vec2::new(0.0, 0.3)),
+                (Vec2::new(0.7, f32::NAN), Vec2::new(0.7, 0.0)),
+                (Vec2::NAN, Vec2::ZERO),
+            ] {
+                let v = t.sample(&s, st, dx, dy);
+                assert!(v.is_finite(), "{s:?} at {st}: {v}");
+                assert_eq!(v, t.sample(&s, zeroed, dx, dy), "{s:?} at {st}");
+                assert_eq!(t.sample_lod(&s, st, 0.7), t.sample_lod(&s, zeroed, 0.7));
+                assert_eq!(
+                    t.sample_level(&s, st, 1, Filter::Linear),
+                    t.sample_level(&s, zeroed, 1, Filter::Linear)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn texture_rejects_sizes_beyond_max_texels() {
+        // `4·w·h` used to be computed before the size check (a debug overflow panic), and two
+        // sides of 2^24 passed the check and asked the allocator for 4.5 PB. Both are now
+        // TooLarge before anything is multiplied or allocated.
+        let too_large =
+            |r: Result<Texture2D, TextureError>| matches!(r, Err(TextureError::TooLarge { .. }));
+        assert!(too_large(Texture2D::from_rgba_flat(usize::MAX / 2, 3, &[])));
+        assert!(too_large(Texture2D::from_rgba_flat(
+            usize::MAX,
+            usize::MAX,
+            &[]
+        )));
+        assert!(too_large(Texture2D::from_fn(MAX_SIDE, MAX_SIDE, |_| {
+            Vec4::ONE
+        })));
+        // 2^16 × 2^16 = 2^32 texels: each side is allowed, the product is not.
+        assert!(too_large(Texture2D::from_fn_r(1 << 16, 1 << 16, |_| 0.0)));
+        assert!(too_large(Texture2D::from_r(1 << 16, 1 << 16, Vec::new())));
+        // At the limit the size passes and the (empty) buffer is what is wrong.
+        assert!(matches!(
+            Texture2D::from_r(1 << 16, 1 << 15, Vec::new()),
+            Err(TextureError::ChannelCount { .. })
+        ));
     }
 }
