@@ -65,6 +65,20 @@ pub enum ColorError {
     /// The normalising luminance (Y of the reference white) is zero.
     #[error("reference luminance is zero: cannot normalise")]
     ZeroLuminance,
+    /// The method needs more samples than were given.
+    #[error("{needed} samples needed, got {got}")]
+    TooFewSamples {
+        /// Minimum number of samples.
+        needed: usize,
+        /// Number given.
+        got: usize,
+    },
+    /// The method needs uniformly spaced wavelengths (Sprague interpolation).
+    #[error("wavelength spacing not uniform at index {index}")]
+    NonUniformSpacing {
+        /// Index of the first wavelength whose gap differs from the first gap.
+        index: usize,
+    },
     /// An intermediate result overflowed f64 (samples near f64::MAX).
     #[error("{0} overflowed f64")]
     Overflow(&'static str),

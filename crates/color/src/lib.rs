@@ -62,8 +62,8 @@ mod tables {
 pub use error::ColorError;
 pub use observer::{Illuminant, Observer, YScale};
 pub use spectrum::{
-    EmBand, Extrapolation, GRID_END_NM, GRID_LEN, GRID_START_NM, GRID_STEP_NM, PLANCK_C1,
-    PLANCK_C2, Spectrum, VISIBLE_NM, grid_wavelength, planck_radiance,
+    EmBand, Extrapolation, GRID_END_NM, GRID_LEN, GRID_START_NM, GRID_STEP_NM, Interpolation,
+    MAX_BLACKBODY_K, PLANCK_C1, PLANCK_C2, Spectrum, VISIBLE_NM, grid_wavelength, planck_radiance,
 };
 pub use xyz::{Chromaticity, XyY, Xyz};
 

@@ -285,6 +285,58 @@ mod tests {
     use crate::fixture;
 
     #[test]
+    fn reflectance_xyz_matches_colour_science_on_both_scales() {
+        // reference/horseshoe.csv: colour.sd_to_XYZ (method "Integration", CIE 1931, D65) of
+        // a 10 nm reflectance resampled to 1 nm linearly and by Sprague, at colour-science's
+        // default scale (Y of the perfect white = 100) and divided by 100. Same sums over
+        // the same 471 samples: ~1e-15 relative; the 1e-6 is asserted.
+        let coarse = fixture::records("coarse");
+        let wl: Vec<f64> = coarse.iter().map(|r| fixture::num(r[0])).collect();
+        let v: Vec<f64> = coarse.iter().map(|r| fixture::num(r[1])).collect();
+        let d65 = Illuminant::D65.spectrum();
+        let mut seen = 0;
+        for r in fixture::records("refl_xyz") {
+            let method = match r[0] {
+                "linear" => crate::Interpolation::Linear,
+                "sprague" => crate::Interpolation::Sprague,
+                // colour-science's implicit default path (sd_to_XYZ on the raw 10 nm data)
+                // is recorded for information: it lands 5e-5 relative from the explicit
+                // Sprague alignment, which is what this crate reproduces.
+                _ => continue,
+            };
+            let scale = if r[1] == "100" {
+                YScale::Hundred
+            } else {
+                YScale::One
+            };
+            let s = Spectrum::from_samples_interpolated(
+                &wl,
+                &v,
+                method,
+                crate::spectrum::Extrapolation::Constant,
+            )
+            .unwrap();
+            let got = Observer::Cie1931
+                .reflectance_to_xyz_scaled(&s, d65, scale)
+                .unwrap();
+            let want = fixture::xyz(&r[2..5]);
+            for (g, w) in got.to_array().iter().zip(want.to_array()) {
+                assert!((g / w - 1.0).abs() < 1e-6, "{r:?}: {got:?}");
+            }
+            seen += 1;
+        }
+        assert_eq!(seen, 4);
+        // The scales differ by exactly 100 (one extra multiplication: ≤ 1 ulp).
+        let white = Spectrum::constant(1.0).unwrap();
+        let one = Observer::Cie1964.reflectance_to_xyz(&white, d65).unwrap();
+        let hundred = Observer::Cie1964
+            .reflectance_to_xyz_scaled(&white, d65, YScale::Hundred)
+            .unwrap();
+        assert_eq!(one.y, 1.0);
+        assert_eq!(hundred.y, 100.0);
+    }
+
+    #[test]
     fn emission_to_xyz_reports_overflow_not_zero_luminance() {
         // A reference whose Σ S·ȳ overflows (samples near f64::MAX) used to be reported as
         // ZeroLuminance (the old NaN reference cannot be built any more: arithmetic refuses

@@ -42,6 +42,64 @@ pub enum Extrapolation {
     Zero,
 }
 
+/// How a spectrum given on an arbitrary wavelength list is interpolated between its samples.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Interpolation {
+    /// Piecewise linear (colour-science's choice for its CIE illuminant tables; exact for the
+    /// 5 nm tables the CIE itself defines by linear interpolation).
+    #[default]
+    Linear,
+    /// Sprague (1880) quintic interpolation, the method CIE 015:2004 §7.2.1 recommends for
+    /// uniformly spaced coarse (5 or 10 nm) data and colour-science's default for uniform
+    /// spectral data (`SpragueInterpolator`): the interpolant passes through every sample
+    /// and is built from six neighbours, with two extra points at each end extrapolated by
+    /// the CIE's boundary coefficients. Needs at least 6 uniformly spaced samples; may
+    /// overshoot slightly (a reflectance can come out a little outside [0, 1]).
+    Sprague,
+}
+
+/// Sprague's boundary coefficients (CIE 167:2005, colour-science's
+/// `SPRAGUE_C_COEFFICIENTS`), divided by 209: two extra points before the first sample from
+/// the first six, two after the last from the last six.
+const SPRAGUE_BOUNDARY: [[f64; 6]; 4] = [
+    [884.0, -1960.0, 3033.0, -2648.0, 1080.0, -180.0],
+    [508.0, -540.0, 488.0, -367.0, 144.0, -24.0],
+    [-24.0, 144.0, -367.0, 488.0, -540.0, 508.0],
+    [-180.0, 1080.0, -2648.0, 3033.0, -1960.0, 884.0],
+];
+
+/// Sprague's quintic on a piece, coefficients a₁…a₅ ×24 of the six samples r₋₂ … r₃.
+const SPRAGUE_WEIGHTS: [[f64; 6]; 5] = [
+    [2.0, -16.0, 0.0, 16.0, -2.0, 0.0],
+    [-1.0, 16.0, -30.0, 16.0, -1.0, 0.0],
+    [-9.0, 39.0, -70.0, 66.0, -33.0, 7.0],
+    [13.0, -64.0, 126.0, -124.0, 61.0, -12.0],
+    [-5.0, 25.0, -50.0, 50.0, -25.0, 5.0],
+];
+
+/// The Sprague interpolant of `n` uniformly spaced samples (`extended` = two boundary
+/// points, the samples, two more) starting at `w0` with spacing `h`, at
+/// `wl ∈ [w0, w0 + (n−1)h]` (colour-science's `SpragueInterpolator` arithmetic).
+fn sprague_at(n: usize, extended: &[f64], w0: f64, h: f64, wl: f64) -> f64 {
+    let x = (wl - w0) / h;
+    // Piece k = [w_k, w_{k+1}); a node is the end of the piece before it (colour-science's
+    // searchsorted − 1), except the first.
+    let k = if x <= 0.0 {
+        0
+    } else {
+        ((x.ceil() as usize).max(1) - 1).min(n - 2)
+    };
+    let t = x - k as f64;
+    // extended[j + 2] is sample j.
+    let r: [f64; 6] = std::array::from_fn(|m| extended[k + m]);
+    // Horner on a₁t + … + a₅t⁵.
+    let y = SPRAGUE_WEIGHTS.iter().rev().fold(0.0, |acc, w| {
+        let a = w.iter().zip(&r).map(|(wi, ri)| wi * ri).sum::<f64>() / 24.0;
+        (acc + a) * t
+    });
+    r[2] + y
+}
+
 /// A spectral distribution sampled on the common grid ([`GRID_LEN`] values, 360–830 nm,
 /// 1 nm apart). Values are in whatever unit the caller uses (radiance per nm, relative
 /// power, reflectance); they are finite but may be negative (differences, metameric blacks).
@@ -104,6 +162,20 @@ impl Spectrum {
         values: &[f64],
         extrapolation: Extrapolation,
     ) -> Result<Self, ColorError> {
+        Self::from_samples_interpolated(wavelengths, values, Interpolation::Linear, extrapolation)
+    }
+
+    /// Resamples onto the grid with a chosen interpolation and extrapolation. With
+    /// [`Interpolation::Sprague`] (what CIE 015 recommends for coarse uniform data and what
+    /// colour-science does by default) the wavelengths must be uniformly spaced (every gap
+    /// within 1e-9 relative of the first: [`ColorError::NonUniformSpacing`]) and at least 6
+    /// (`ColorError::TooFewSamples`).
+    pub fn from_samples_interpolated(
+        wavelengths: &[f64],
+        values: &[f64],
+        interpolation: Interpolation,
+        extrapolation: Extrapolation,
+    ) -> Result<Self, ColorError> {
         if wavelengths.is_empty() {
             return Err(ColorError::Empty);
         }
@@ -123,6 +195,38 @@ impl Spectrum {
             return Err(ColorError::NonMonotonic { index: i + 1 });
         }
         let n = wavelengths.len();
+        let sprague = match interpolation {
+            Interpolation::Linear => None,
+            Interpolation::Sprague => {
+                if n < 6 {
+                    return Err(ColorError::TooFewSamples { needed: 6, got: n });
+                }
+                let h = wavelengths[1] - wavelengths[0];
+                if let Some(i) = wavelengths
+                    .windows(2)
+                    .position(|w| ((w[1] - w[0]) - h).abs() > 1e-9 * h)
+                {
+                    return Err(ColorError::NonUniformSpacing { index: i + 1 });
+                }
+                let extra: [f64; 4] = std::array::from_fn(|row| {
+                    let src = if row < 2 {
+                        &values[..6]
+                    } else {
+                        &values[n - 6..]
+                    };
+                    let c = &SPRAGUE_BOUNDARY[row];
+                    c.iter().zip(src).map(|(a, b)| a * b).sum::<f64>() / 209.0
+                });
+                let mut extended = Vec::with_capacity(n + 4);
+                extended.extend_from_slice(&extra[..2]);
+                extended.extend_from_slice(values);
+                extended.extend_from_slice(&extra[2..]);
+                if let Some(index) = extended.iter().position(|v| !v.is_finite()) {
+                    return Err(ColorError::NonFinite { index });
+                }
+                Some((extended, h))
+            }
+        };
         let mut out = Vec::with_capacity(GRID_LEN);
         // Walk the grid and the samples together: both are sorted.
         let mut k = 0;
@@ -140,6 +244,8 @@ impl Spectrum {
                 } else {
                     0.0
                 }
+            } else if let Some((extended, h)) = &sprague {
+                sprague_at(n, extended, wavelengths[0], *h, wl)
             } else {
                 while wavelengths[k + 1] < wl {
                     k += 1;
@@ -150,7 +256,7 @@ impl Spectrum {
             };
             out.push(v);
         }
-        Ok(Self { values: out })
+        checked(out.into_iter())
     }
 
     /// A monochromatic stimulus of total power `power` at `wavelength_nm`, spread over the
@@ -469,6 +575,66 @@ mod tests {
         assert_eq!((&a + &b).unwrap().at(500.0), Some(502.0));
         assert_eq!((&a - &b).unwrap().at(500.0), Some(498.0));
         assert_eq!((&a * 0.5).unwrap().at(500.0), Some(250.0));
+    }
+
+    #[test]
+    fn sprague_resampling_matches_colour_science() {
+        // reference/horseshoe.csv: a 10 nm reflectance (400–700 nm, 31 samples) resampled to
+        // 1 nm by colour-science's LinearInterpolator and SpragueInterpolator (constant
+        // extrapolation). Same arithmetic up to the order of the sums (Horner here, powers
+        // there): ~10 roundings of values ≤ 1, so 1e-14 (measured 1.1e-16 linear, 5.6e-16
+        // Sprague).
+        let coarse = crate::fixture::records("coarse");
+        let wl: Vec<f64> = coarse.iter().map(|r| crate::fixture::num(r[0])).collect();
+        let v: Vec<f64> = coarse.iter().map(|r| crate::fixture::num(r[1])).collect();
+        let lin = Spectrum::from_samples(&wl, &v).unwrap();
+        let spr = Spectrum::from_samples_interpolated(
+            &wl,
+            &v,
+            Interpolation::Sprague,
+            Extrapolation::Constant,
+        )
+        .unwrap();
+        let (mut e_lin, mut e_spr, mut gap) = (0.0f64, 0.0f64, 0.0f64);
+        for (i, r) in crate::fixture::records("sprague").iter().enumerate() {
+            let (l, s) = (crate::fixture::num(r[1]), crate::fixture::num(r[2]));
+            e_lin = e_lin.max((lin.values()[i] - l).abs());
+            e_spr = e_spr.max((spr.values()[i] - s).abs());
+            gap = gap.max((l - s).abs());
+        }
+        assert!(
+            e_lin < 1e-14 && e_spr < 1e-14,
+            "linear {e_lin:e}, Sprague {e_spr:e}"
+        );
+        // The two methods really differ on this curve (measured 3.8e-3), so the test tells
+        // them apart.
+        assert!(gap > 1e-3, "{gap:e}");
+        // Every sample is reproduced.
+        for (w, x) in wl.iter().zip(&v) {
+            assert!((spr.at(*w).unwrap() - x).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn sprague_refuses_what_it_cannot_do() {
+        let wl = [400.0, 410.0, 420.0, 430.0, 440.0, 450.0];
+        let v = [0.1; 6];
+        let sprague = |w: &[f64], v: &[f64]| {
+            Spectrum::from_samples_interpolated(w, v, Interpolation::Sprague, Extrapolation::Zero)
+        };
+        assert_eq!(
+            sprague(&wl[..5], &v[..5]),
+            Err(ColorError::TooFewSamples { needed: 6, got: 5 })
+        );
+        let uneven = [400.0, 410.0, 420.0, 435.0, 440.0, 450.0];
+        assert_eq!(
+            sprague(&uneven, &v),
+            Err(ColorError::NonUniformSpacing { index: 3 })
+        );
+        // A constant stays constant (the boundary coefficients sum to 209), zero outside.
+        let s = sprague(&wl, &v).unwrap();
+        assert!((s.at(423.0).unwrap() - 0.1).abs() < 1e-15);
+        assert_eq!(s.at(460.0), Some(0.0));
     }
 
     #[test]
