@@ -221,7 +221,7 @@ mod tests {
     fn pinhole_rays_project_to_their_pixel_centres() {
         // Points along each pixel-centre ray, pushed through the rasterizer's P·V and the GL
         // viewport (with y flipped to rows from the top), land on that centre. f32 rounding of
-        // the matrices and the projection: measured max 2.1e-4 px at 3 distances; bound 1e-3.
+        // the matrices and the projection: measured max 4.2e-5 px at 3 distances; bound 1e-3.
         let cam = pinhole(64, 48);
         let pv = cam.proj * cam.view;
         let mut worst = 0.0f32;

@@ -427,7 +427,7 @@ mod tests {
             }
             rmse.push((se / 400.0).sqrt());
         }
-        // The         // log-log slope of RMSE vs N is −½ (NUMERICS.md window [−0.55, −0.45]; measured
+        // The log-log slope of RMSE vs N is −½ (NUMERICS.md window [−0.55, −0.45]; measured
         // −0.508 with RMSE 0.038 → 0.0045 from N = 4 to 256).
         let xs: Vec<f64> = ns.iter().map(|&n| f64::from(n).ln()).collect();
         let ys: Vec<f64> = rmse.iter().map(|r| r.ln()).collect();

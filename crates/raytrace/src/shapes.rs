@@ -459,7 +459,7 @@ mod tests {
         // directions of length 1e-3 … 1e3 aimed at random points inside the disk of radius
         // 0.9 r seen from the origin (a clear hit). The unprojected point o + t·d then lies
         // within a few ulp(|o − c|) of the sphere: the stable form only pays for the rounding
-        // of o + t·d, which is ~ulp(|o|). Measured max: 2.6 ulps over this sweep; bound 8.
+        // of o + t·d, which is ~ulp(|o|). Measured max: 2.8 ulps over this sweep; bound 8.
         let mut rng = SplitMix(7);
         let c = Vec3::new(0.3, -0.2, 0.1);
         let r = 1.0f32;
@@ -495,7 +495,7 @@ mod tests {
             }
         }
         assert!(worst < 8.0, "stable form radial error {worst} ulps");
-        // The textbook form is far worse at 1e5 radii (measured ~1e5 ulps): the comparison
+        // The textbook form is far worse at 1e5 radii (measured 6.8e3 ulps): the comparison
         // the stable form exists for.
         assert!(
             textbook_worst > 100.0 * worst,
