@@ -516,7 +516,7 @@ mod tests {
     #[test]
     fn whitted_glass_fresnel_and_total_internal_reflection() {
         // A glass sphere (η = 1.5) in a white background: energy is split by Fresnel, never
-        // created; at depth 0 there is no light at all (the limit).
+        // created or lost; at depth 0 there is no light at all (the limit).
         let mut scene = Scene::new();
         let ball = scene.add_geometry(Geometry::Shape(Shape::Sphere(
             Sphere::new(Vec3::ZERO, 1.0).unwrap(),
@@ -541,8 +541,12 @@ mod tests {
             let o = Vec3::new(0.0, 0.0, 5.0);
             let d = Vec3::new(rng.f32() - 0.5, rng.f32() - 0.5, -5.0);
             let l = world.li(&Ray::new(o, d), Integrator::Whitted { max_depth: 12 }, key);
-            // Each bounce loses only what escapes past the depth limit: ≤ 1, and most of 1.
-            assert!(l.x <= 1.0 + 1e-5 && l.x > 0.8, "{l}");
+            // Fresnel splits the weight and every branch ends in the white background, except
+            // what is still inside at the depth limit: ≤ R_inside^11 ≈ 0.04^11 (no total
+            // internal reflection for rays that entered a sphere). So L = 1 up to f32
+            // rounding over ≤ 12 levels (~1.4e-6); measured exactly 1.0 on all 200 rays;
+            // bound 1e-5.
+            assert!((l.x - 1.0).abs() <= 1e-5, "{l}");
             assert_eq!(
                 world.li(&Ray::new(o, d), Integrator::Whitted { max_depth: 0 }, key),
                 Vec3::ZERO
