@@ -95,6 +95,11 @@ impl BsdfSample {
 
 /// The GGX (Trowbridge–Reitz) microfacet distribution, anisotropic, as in pbrt-v4
 /// `TrowbridgeReitzDistribution`.
+///
+/// Build with [`Ggx::new`] (or [`Bsdf::conductor`]), which refuses α outside
+/// `[`[`MIN_ALPHA`]`, 10]`. The fields are public for reading; a value written into them
+/// directly is not checked, and the methods use it clamped to that range (NaN as
+/// [`MIN_ALPHA`]), so that `α = 0`, which would divide by zero in `D`, cannot produce NaN.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ggx {
     /// Roughness along the local x axis (`α = roughness²` in the usual artist mapping).
@@ -103,17 +108,57 @@ pub struct Ggx {
     pub alpha_y: f32,
 }
 
+/// The largest accepted GGX α (a surface rougher than α = 10 is indistinguishable from one
+/// at 10 at f32 precision for every angle the tests sample).
+const MAX_ALPHA: f32 = 10.0;
+
 impl Ggx {
+    /// A validated distribution: both α finite and in `[`[`MIN_ALPHA`]`, 10]`.
+    pub fn new(alpha_x: f32, alpha_y: f32) -> Result<Self, LightingError> {
+        Ok(Ggx {
+            alpha_x: check_range(
+                "ggx alpha_x",
+                alpha_x,
+                MIN_ALPHA,
+                MAX_ALPHA,
+                "in [1e-3, 10]",
+            )?,
+            alpha_y: check_range(
+                "ggx alpha_y",
+                alpha_y,
+                MIN_ALPHA,
+                MAX_ALPHA,
+                "in [1e-3, 10]",
+            )?,
+        })
+    }
+
+    /// The α pair actually used: the fields clamped to `[MIN_ALPHA, MAX_ALPHA]`, NaN as
+    /// `MIN_ALPHA` (a no-op for a distribution built by [`Ggx::new`]).
+    #[inline]
+    fn alphas(&self) -> (f32, f32) {
+        // Not `clamp`, which keeps NaN.
+        let c = |a: f32| {
+            if a >= MIN_ALPHA {
+                a.min(MAX_ALPHA)
+            } else {
+                MIN_ALPHA
+            }
+        };
+        (c(self.alpha_x), c(self.alpha_y))
+    }
+
     /// The normal distribution `D(ωm) = 1/(π αx αy cos⁴θm (1 + tan²θm (cos²φ/αx² + sin²φ/αy²))²)`.
     pub fn d(&self, wm: Vec3) -> f32 {
         let t2 = tan2_theta(wm);
         if !t2.is_finite() {
             return 0.0;
         }
+        let (ax, ay) = self.alphas();
         let c4 = wm.z * wm.z * wm.z * wm.z;
         let (c, s) = cos_sin_phi(wm);
-        let e = t2 * ((c / self.alpha_x).powi(2) + (s / self.alpha_y).powi(2));
-        1.0 / (PI * self.alpha_x * self.alpha_y * c4 * (1.0 + e) * (1.0 + e))
+        let e = t2 * ((c / ax).powi(2) + (s / ay).powi(2));
+        1.0 / (PI * ax * ay * c4 * (1.0 + e) * (1.0 + e))
     }
 
     /// Smith's `Λ(ω) = (√(1 + α²tan²θ) − 1)/2`, `α² = αx² cos²φ + αy² sin²φ`.
@@ -122,8 +167,9 @@ impl Ggx {
         if !t2.is_finite() {
             return 0.0;
         }
+        let (ax, ay) = self.alphas();
         let (c, s) = cos_sin_phi(w);
-        let a2 = (c * self.alpha_x).powi(2) + (s * self.alpha_y).powi(2);
+        let a2 = (c * ax).powi(2) + (s * ay).powi(2);
         ((1.0 + a2 * t2).sqrt() - 1.0) / 2.0
     }
 
@@ -146,7 +192,8 @@ impl Ggx {
     /// Visible Normals", JCGT 7(4), 2018, in the form of pbrt-v4 `Sample_wm`.
     pub fn sample_wm(&self, w: Vec3, u: Vec2) -> Vec3 {
         // Transform w to the hemispherical configuration (the distribution stretched to α = 1).
-        let mut wh = Vec3::new(self.alpha_x * w.x, self.alpha_y * w.y, w.z).normalize();
+        let (ax, ay) = self.alphas();
+        let mut wh = Vec3::new(ax * w.x, ay * w.y, w.z).normalize();
         if wh.z < 0.0 {
             wh = -wh;
         }
@@ -165,7 +212,7 @@ impl Ggx {
         // Reproject onto the hemisphere and transform back to the ellipsoid configuration.
         let pz = (1.0 - p.length_squared()).max(0.0).sqrt();
         let nh = p.x * t1 + p.y * t2 + pz * wh;
-        Vec3::new(self.alpha_x * nh.x, self.alpha_y * nh.y, nh.z.max(1e-6)).normalize()
+        Vec3::new(ax * nh.x, ay * nh.y, nh.z.max(1e-6)).normalize()
     }
 }
 
@@ -262,10 +309,8 @@ impl Bsdf {
 
     /// GGX conductor; `alpha ≥` [`MIN_ALPHA`] (isotropic when both are equal).
     pub fn conductor(alpha_x: f32, alpha_y: f32, f0: Vec3) -> Result<Self, LightingError> {
-        let alpha_x = check_range("ggx alpha_x", alpha_x, MIN_ALPHA, 10.0, "in [1e-3, 10]")?;
-        let alpha_y = check_range("ggx alpha_y", alpha_y, MIN_ALPHA, 10.0, "in [1e-3, 10]")?;
         Ok(Bsdf::Conductor {
-            distribution: Ggx { alpha_x, alpha_y },
+            distribution: Ggx::new(alpha_x, alpha_y)?,
             f0: check_reflectance("ggx f0", f0)?,
         })
     }

@@ -43,6 +43,11 @@ use infographe_math::geometry::{orthonormal_basis, orthonormal_basis_f64};
 /// pipeline's three coefficients). Physically, light falls off as `1/d²`
 /// ([`Attenuation::INVERSE_SQUARE`]); the course's equation uses `Iₚ` as given
 /// ([`Attenuation::NONE`]).
+///
+/// [`Attenuation::new`] validates the coefficients (finite, ≥ 0, not all zero). The fields are
+/// public and unchecked when written directly; [`Attenuation::factor`] then returns 0 (no
+/// light) where the denominator is not positive, e.g. all coefficients zero, instead of ∞ or
+/// NaN.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Attenuation {
     /// Constant coefficient `c`.
@@ -85,10 +90,12 @@ impl Attenuation {
         }
     }
 
-    /// The factor at distance `d`.
+    /// The factor at distance `d`; 0 where the denominator is not positive (or is NaN), which
+    /// only unvalidated coefficients can produce (see the type's notes).
     #[inline]
     pub fn factor(&self, d: f32) -> f32 {
-        1.0 / (self.constant + d * (self.linear + d * self.quadratic))
+        let den = self.constant + d * (self.linear + d * self.quadratic);
+        if den > 0.0 { 1.0 / den } else { 0.0 }
     }
 }
 
@@ -260,7 +267,9 @@ impl Light {
         )
     }
 
-    /// The spot's angular falloff for a unit direction `w` leaving the light.
+    /// The spot's angular falloff `smoothstep(cos_outer, cos_inner, cos_theta)`, where
+    /// `cos_theta` is the cosine of the angle between the spot's axis and the unit direction
+    /// from the light toward the lit point: 1 within the inner cone, 0 beyond the outer one.
     pub fn spot_falloff(cos_inner: f32, cos_outer: f32, cos_theta: f32) -> f32 {
         smoothstep(cos_outer, cos_inner, cos_theta)
     }
@@ -369,7 +378,10 @@ impl Light {
                 cos_outer,
                 ..
             } => {
-                // ∫ smoothstep over the cone ≈ the solid angle to the middle of the falloff.
+                // Exactly ∫ falloff dω = 2π ∫ smoothstep(x) dx over x = cos θ: 1 − cos_inner
+                // for the full inner cone plus half the ramp's width (smoothstep is symmetric
+                // about its midpoint, so it integrates to half), i.e. the solid angle out to
+                // the middle of the falloff.
                 Some(*intensity * (2.0 * PI * (1.0 - 0.5 * (cos_inner + cos_outer))))
             }
             Light::Area(a) => Some(a.power()),

@@ -204,9 +204,16 @@ pub fn uniform_cone_pdf(w: Vec3, cos_theta_max: f32) -> f32 {
     }
 }
 
-/// Inverse of [`sample_uniform_cone`].
+/// Inverse of [`sample_uniform_cone`]. A cone of zero width (`cos θ_max = 1`) sends every
+/// `u₀` to the axis; its inverse then returns `u₀ = 0`, one of the preimages (the division
+/// `(1 − cos θ)/(1 − cos θ_max)` would be 0/0).
 pub fn invert_uniform_cone(w: Vec3, cos_theta_max: f32) -> Vec2 {
-    let u0 = (1.0 - w.z) / (1.0 - cos_theta_max);
+    let width = 1.0 - cos_theta_max;
+    let u0 = if width > 0.0 {
+        (1.0 - w.z) / width
+    } else {
+        0.0
+    };
     Vec2::new(clamp_unit(u0), clamp_unit(spherical_phi(w) / TAU))
 }
 
@@ -465,6 +472,15 @@ mod tests {
         }
         for (i, w) in worst.iter().enumerate() {
             assert!(*w < 1e-5, "warp {i}: worst round-trip error {w}");
+        }
+        // The zero-width cone (cos θ_max = 1) samples the axis for every u; its inverse is a
+        // valid preimage (u₀ = 0, φ kept) instead of NaN.
+        for u in [Vec2::ZERO, Vec2::new(0.7, 0.25)] {
+            let w = sample_uniform_cone(u, 1.0);
+            assert_eq!(w.z, 1.0);
+            let back = invert_uniform_cone(w, 1.0);
+            assert!(back.is_finite() && back.x == 0.0, "{back}");
+            assert_eq!(sample_uniform_cone(back, 1.0), w);
         }
     }
 

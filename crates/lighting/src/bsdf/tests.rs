@@ -71,16 +71,75 @@ fn bsdf_sample_chi2() {
     }
 }
 
+/// The density of each glossy case's `sample`, written here from the closed forms in f64,
+/// independently of `Bsdf::pdf` (which `sample` itself calls):
+/// - Lambert: `|cos θᵢ|/π`;
+/// - normalised Phong: `(1 − p_s)|cos θᵢ|/π + p_s (n+1)/(2π) max(0, r·w)ⁿ`, `p_s` the mean
+///   `k_s` over the mean `k_d + k_s`, `r` the mirror of `wo` about `+z` taken on the upper
+///   side and `w` = `wi` mirrored to the upper side too (both lobes are sampled above and
+///   flipped together when `wo` is below);
+/// - GGX visible normals (Heitz 2018, eq. 17 and the reflection Jacobian `1/(4|wo·wm|)`):
+///   `G₁(wo) D(wm) / (4 cos θₒ)`, with `D`, `Λ` from their definitions.
+fn independent_pdf(bsdf: &Bsdf, wo: Vec3, wi: Vec3) -> f64 {
+    use std::f64::consts::PI;
+    let (wo, wi) = (wo.as_dvec3(), wi.as_dvec3());
+    if wo.z * wi.z <= 0.0 {
+        return 0.0;
+    }
+    let up = |w: glam::DVec3| glam::DVec3::new(w.x, w.y, w.z.abs());
+    let (wo, wi) = (up(wo), up(wi));
+    match *bsdf {
+        Bsdf::Lambertian { .. } => wi.z / PI,
+        Bsdf::Phong {
+            diffuse,
+            specular,
+            exponent,
+        } => {
+            let (d, s) = (diffuse.element_sum() as f64, specular.element_sum() as f64);
+            let ps = s / (d + s);
+            let r = glam::DVec3::new(-wo.x, -wo.y, wo.z);
+            let n = exponent as f64;
+            let lobe = (n + 1.0) / (2.0 * PI) * r.dot(wi).max(0.0).powf(n);
+            (1.0 - ps) * wi.z / PI + ps * lobe
+        }
+        Bsdf::Conductor { distribution, .. } => {
+            let (ax, ay) = (distribution.alpha_x as f64, distribution.alpha_y as f64);
+            let wm = (wo + wi).normalize();
+            let d = {
+                let e = (wm.x / ax).powi(2) + (wm.y / ay).powi(2) + wm.z * wm.z;
+                1.0 / (PI * ax * ay * e * e)
+            };
+            let lambda = {
+                let a2t2 = ((wo.x * ax).powi(2) + (wo.y * ay).powi(2)) / (wo.z * wo.z);
+                ((1.0 + a2t2).sqrt() - 1.0) / 2.0
+            };
+            d / (1.0 + lambda) / (4.0 * wo.z)
+        }
+        _ => unreachable!("delta BSDFs have no density"),
+    }
+}
+
 #[test]
 fn bsdf_sample_pdf_is_pdf_and_weight_consistent() {
-    // The pdf returned with a sample is pdf(wo, wi), and f is eval(wo, wi); both are computed
-    // by the same code from the same wi, so equality is exact.
+    // The pdf returned with a sample equals the closed-form density of that direction written
+    // independently in `independent_pdf` (in f64), and `pdf(wo, wi)`, `eval(wo, wi)` exactly
+    // (MIS evaluates the same direction through them). Tolerance: the f32 evaluation of the
+    // library has relative error ~1e-6 (a few roundings, ×n = 20 through Phong's powf, and
+    // the (1 + e)² of D near its peak); measured worst 2.5e-6 (anisotropic GGX; Phong
+    // 1.3e-6, Lambert 1e-7; seed 120), asserted 5e-5 relative.
     let mut rng = Rng::new(120);
     for (name, bsdf, wo) in glossy_cases() {
         for _ in 0..10_000 {
             if let Some(s) =
                 bsdf.sample(wo, rng.next_f32(), rng.next_vec2(), TransportMode::Radiance)
             {
+                let reference = independent_pdf(&bsdf, wo, s.wi);
+                let err = (s.pdf as f64 / reference - 1.0).abs();
+                assert!(
+                    err < 5e-5,
+                    "{name}: pdf {} vs closed form {reference}",
+                    s.pdf
+                );
                 assert_eq!(s.pdf, bsdf.pdf(wo, s.wi), "{name}");
                 assert_eq!(s.f, bsdf.eval(wo, s.wi), "{name}");
                 assert!(s.weight().is_finite(), "{name}");
@@ -342,6 +401,20 @@ fn bsdfs_reject_bad_input() {
     ));
     assert!(Bsdf::conductor(0.0, 0.3, Vec3::ONE).is_err());
     assert!(Bsdf::conductor(0.3, f32::NAN, Vec3::ONE).is_err());
+    assert!(Ggx::new(0.0, 0.3).is_err() && Ggx::new(0.3, 11.0).is_err());
+    // A distribution written directly with α = 0 (unchecked fields) is used clamped to
+    // MIN_ALPHA: finite values, equal to those of the smallest valid α (was NaN).
+    let raw = Ggx {
+        alpha_x: 0.0,
+        alpha_y: f32::NAN,
+    };
+    let min = ok(Ggx::new(MIN_ALPHA, MIN_ALPHA));
+    for wm in [Vec3::Z, dir(0.01, 30.0), dir(40.0, 70.0)] {
+        assert!(raw.d(wm).is_finite() && raw.lambda(wm).is_finite(), "{wm}");
+        assert_eq!((raw.d(wm), raw.lambda(wm)), (min.d(wm), min.lambda(wm)));
+    }
+    let wm = raw.sample_wm(dir(30.0, 0.0), Vec2::splat(0.3));
+    assert!(wm.is_finite() && wm.z > 0.0, "{wm}");
     assert!(matches!(
         Bsdf::lambertian(Vec3::new(f32::NAN, 0.0, 0.0)),
         Err(LightingError::InvalidColor { .. })
