@@ -528,10 +528,14 @@ fn raster_prim<FS: FragmentShader>(
             offsets[0],
             EdgeWidth::Auto,
             &mut |bx, by, m| {
-                let full = if m == u16::MAX {
-                    shade_full_block(ctx, fs, tile, p, arena, format, bx, by)
-                } else {
+                let full = if m != u16::MAX {
                     None
+                } else if ctx.n == 0 {
+                    shade_full_block::<FS, 0>(ctx, fs, tile, p, arena, format, bx, by)
+                } else if ctx.n <= 4 {
+                    shade_full_block::<FS, 4>(ctx, fs, tile, p, arena, format, bx, by)
+                } else {
+                    shade_full_block::<FS, MAX_VARYINGS>(ctx, fs, tile, p, arena, format, bx, by)
                 };
                 count += full.unwrap_or_else(|| {
                     shade_block_single(ctx, fs, tile, p, arena, format, bx, by, m)
@@ -742,7 +746,7 @@ fn shade_block_single<FS: FragmentShader>(
 /// while they stay below 2^52; otherwise `None` sends the block to the scalar path.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn shade_full_block<FS: FragmentShader>(
+fn shade_full_block<FS: FragmentShader, const NV: usize>(
     ctx: &Ctx<'_>,
     fs: &FS,
     tile: &mut Tile,
@@ -813,9 +817,10 @@ fn shade_full_block<FS: FragmentShader>(
         }
     }
     let derivs = fs.uses_derivatives();
-    let mut vary = [[0.0f32; MAX_VARYINGS]; 16];
-    let mut ddx = [[0.0f32; MAX_VARYINGS]; 4];
-    let mut ddy = [[0.0f32; MAX_VARYINGS]; 4];
+    // NV = 0 when nothing is interpolated, so that no varying storage is even zeroed.
+    let mut vary = [[0.0f32; NV]; 16];
+    let mut ddx = [[0.0f32; NV]; 4];
+    let mut ddy = [[0.0f32; NV]; 4];
     if n > 0 {
         for t in 0..16 {
             if pass[t] || derivs {
