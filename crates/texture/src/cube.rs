@@ -123,6 +123,15 @@ pub struct CubeMap {
 
 impl CubeMap {
     /// A cube map from six faces in GL order (+X, −X, +Y, −Y, +Z, −Z), all `n × n`.
+    ///
+    /// **Row order.** A face's texel row `j` is at `t = (j + ½)/n`, and on a cube face GL's
+    /// `t` runs *down*: on the four side faces row 0 is `ry = +1`, the top as seen from the
+    /// centre (the table in the module notes). That is the order of a face image's rows *in
+    /// the file* (top row first). The [`crate::io`] loaders and [`Texture2D`] itself use the
+    /// opposite convention for 2D textures (row 0 = the bottom of the picture, so they flip
+    /// rows on load): a face loaded from a file with them is upside down here, and its rows
+    /// must be reversed before it is passed to `new`. [`CubeMap::from_fn`] and
+    /// [`CubeMap::from_equirect`] build their faces in the cube convention already.
     pub fn new(faces: [Texture2D; 6]) -> Result<Self, TextureError> {
         let size = faces[0].width();
         for (k, f) in faces.iter().enumerate() {

@@ -11,14 +11,22 @@
 //!
 //! Reference: each pixel is the weighted average of `n × n` (16 × 16 = 256 by default)
 //! sub-pixel samples on a regular grid, each a trilinear lookup with its own sub-sample
-//! derivatives (footprint 1/16 or 1/8 of the pixel's, so the sub-samples are magnified or
-//! barely minified and the reference converges). Two pixel filters ([`PixelFilter`]): the box
-//! (the pixel square) and the truncated Gaussian that EWA approximates. The filters are
-//! compared against both: measured, the GL anisotropic probes (a box-like average along the
-//! major axis) are closest to the box and EWA, whose σ = ½ px Gaussian is wider than the
-//! box's σ = 0.29 px, is closest to the Gaussian; the tests assert each ranking where it holds
-//! and the table reports both. The library computes errors only; timing is the caller's (bench, xtask), since
-//! libraries never read the clock.
+//! derivatives: the pixel's scaled by the sub-sample spacing, 1/16 px for the box and 1/8 px
+//! over the Gaussian's 2-px support, so a sub-sample's λ is its pixel's minus 4 (resp. 3).
+//! That is magnification over most of the image but **not** along the grazing top rows:
+//! measured on the 64×48 test scene, a third of the box sub-samples are minified (λ > 0, rows
+//! 0–16), a fifth have λ > 1 (rows 0–10), and λ reaches 5.4 there with footprints up to 29:1
+//! anisotropic (Gaussian: half minified, λ up to 6.9, 35:1). In those rows the isotropic
+//! trilinear sub-lookups blur across the footprint's minor axis, so the reference is itself
+//! over-blurred there (toward the mean ½) and only converged where its sub-samples are
+//! magnified; the RMSE ranking is measured against it as it is.
+//!
+//! Two pixel filters ([`PixelFilter`]): the box (the pixel square) and the truncated Gaussian
+//! that EWA approximates. The filters are compared against both: measured, the GL anisotropic
+//! probes (a box-like average along the major axis) are closest to the box and EWA, whose
+//! σ = ½ px Gaussian is wider than the box's σ = 0.29 px, is closest to the Gaussian; the
+//! tests assert each ranking where it holds and the table reports both. The library computes
+//! errors only; timing is the caller's (bench, xtask), since libraries never read the clock.
 
 use crate::error::TextureError;
 use crate::procedural::checkerboard_texture;

@@ -623,6 +623,68 @@ mod tests {
     }
 
     #[test]
+    fn texture_checker_intermediate_minification_converges_to_mean() {
+        // Below λ = q the levels are not the mean by construction: a level-k texel averages a
+        // box of about 2^k texels of checks that do not align with it (periods 5.07 and
+        // 4.9 × 3.3 texels here). The checker is ½ + 2·c(x)·c(y) with c a ±½ square wave,
+        // whose integral over any interval is at most a quarter period, so a B × B box (B in
+        // texels) deviates from the mean by at most 2(p_x/4)(p_y/4)/B². At λ = q − 3 the
+        // boxes are B = 64 (512²) and ≈ 33 (300×200): bounds 7.8e-4 and 1.8e-3, below 1/255;
+        // at q − 4 on 300×200 (B ≈ 16.7) the bound is 7.3e-3, beyond 1/255 (measured 7.9e-3,
+        // the odd-size filter's weights are not exactly a box), so λ stops at q − 3. Every
+        // filter blends such texels with convex weights, so each lookup is within 1/255 of
+        // the mean. Measured worst over the three filters: 1.2e-7 at q − 1, 1.9e-4 at q − 2,
+        // 8.6e-4 at q − 3.
+        for (w, h, checks) in [(512usize, 512usize, 101u32), (300, 200, 61)] {
+            let t = Texture2D::from_fn(w, h, |st| {
+                crate::procedural::checkerboard(
+                    st,
+                    checks,
+                    Vec4::ONE,
+                    Vec4::new(0.0, 0.0, 0.0, 1.0),
+                )
+            })
+            .unwrap();
+            let mean = t.mean();
+            let q = t.level_count() as i32 - 1;
+            for back in 1..=3 {
+                let lambda = (q - back) as f32 + 0.37;
+                // Texel-space footprint 2^λ: isotropic for trilinear, 4:1 for the probes (their
+                // λ is log2(P_max/N) = log2(4·2^λ/4)), and a minor axis of 2^λ for EWA.
+                let iso = 2f32.powf(lambda);
+                let cases = [
+                    (Sampler::trilinear(), Vec2::new(iso / w as f32, 0.0)),
+                    (
+                        Sampler::anisotropic(16),
+                        Vec2::new(4.0 * iso / w as f32, 0.0),
+                    ),
+                    (Sampler::ewa(8.0), Vec2::new(2.0 * iso / w as f32, 0.0)),
+                ];
+                for (s, dx) in cases {
+                    let dy = Vec2::new(0.0, iso / h as f32);
+                    for k in 0..200 {
+                        let st = Vec2::new(
+                            (k as f32 * 0.618_034).fract(),
+                            (k as f32 * 0.414_214).fract(),
+                        );
+                        let v = t.sample(&s, st, dx, dy);
+                        let err = (v - mean).abs().max_element();
+                        assert!(
+                            err < 1.0 / 255.0,
+                            "{w}×{h} λ = {lambda} {s:?}: {v} vs {mean}"
+                        );
+                    }
+                }
+                let v = t.sample_lod(&Sampler::trilinear(), Vec2::new(0.3, 0.6), lambda);
+                assert!(
+                    (v - mean).abs().max_element() < 1.0 / 255.0,
+                    "textureLod {v}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn texture_lod_bias_and_clamps_shift_levels() {
         // Distinct levels: a fine checker (level 0) averages to grey from level 4 on, so any
         // λ change below 4 is visible. The bias adds to λ; min/max clamp it (GL eq. 8.6).
