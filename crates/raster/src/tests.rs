@@ -244,6 +244,42 @@ fn single_sample_fast_path_equals_general_path() {
         assert_eq!(sa, sb);
         assert!(a == b, "derivatives {derivs}");
     }
+    // No varyings (the full-block variant without varying storage), depth test and blending:
+    // big overlapping triangles with full 4×4 blocks.
+    let mut r = Rng(31);
+    let verts: Vec<V> = (0..60)
+        .map(|_| {
+            v(
+                Vec4::new(3.0 * r.f() - 1.5, 3.0 * r.f() - 1.5, 2.0 * r.f() - 1.0, 1.0),
+                [0.0; 4],
+            )
+        })
+        .collect();
+    let idx: Vec<u32> = (0..60).collect();
+    let render = |pattern| {
+        let mut t = RenderTarget::with_samples(100, 70, DepthFormat::Unorm16, pattern).unwrap();
+        let st = PipelineState {
+            blend: Some(BlendState::over()),
+            ..PipelineState::default()
+        };
+        let fs = FragmentFn::new(|f| {
+            Some(Vec4::new(
+                f.depth,
+                f.barycentric.x,
+                f.position.x / 100.0,
+                0.5,
+            ))
+        });
+        draw(&mut t, &st, &pass_vs(&[]), &fs, &verts, &idx).unwrap();
+        let mut bits: Vec<u32> = t
+            .resolve()
+            .iter()
+            .flat_map(|c| c.to_array().map(f32::to_bits))
+            .collect();
+        bits.extend(t.depth_image().iter().map(|d| d.to_bits()));
+        bits
+    };
+    assert!(render(SamplePattern::Single) == render(SamplePattern::Grid(1)));
 }
 
 #[test]
