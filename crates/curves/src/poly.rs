@@ -265,6 +265,92 @@ fn lebesgue_function(xs: &[f64], w: &[f64], x: f64) -> f64 {
     num / den.abs()
 }
 
+/// The outcome of [`lebesgue_constant_below`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LebesgueCheck {
+    /// `Λ ≤ bound` is proven; the largest sample seen (a lower bound on Λ) is carried.
+    Below {
+        /// The largest Lebesgue-function sample (≤ Λ).
+        max_sample: f64,
+    },
+    /// A sample exceeds the bound: `Λ ≥ value > bound`, proven.
+    Exceeded {
+        /// The sample value.
+        value: f64,
+    },
+    /// The evaluation budget ran out first (or the weights over/underflowed).
+    Undecided,
+}
+
+/// Proves `Λ ≤ bound` for the nodes `xs` (over `[x₀, xₙ]`), or disproves it, or gives up
+/// after `max_evals` evaluations of the Lebesgue function (see [`LebesgueCheck`]).
+///
+/// Why it is a proof: on each gap between nodes, `L = Σ σⱼℓⱼ` with fixed signs, a
+/// polynomial of degree n with `|L| ≤ Λ` on the whole interval; Bernstein's inequality for
+/// the trigonometric polynomial `θ ↦ q(mid + half·cos θ)` gives `|dq/dθ| ≤ n·Λ`, so
+/// `L(cos θ)` is `nΛ`-Lipschitz in θ. If Λ were attained in a θ-interval of width Δ whose
+/// end samples are at most `m`, then `Λ ≤ m + nΛΔ/2`, i.e. `Λ ≤ m/(1 − nΔ/2)`. Intervals
+/// are bisected until that is `≤ bound` for every one. Samples are inflated by `(1 + 4nε)`
+/// for the rounding of the n-term sums.
+pub fn lebesgue_constant_below(xs: &[f64], bound: f64, max_evals: usize) -> Result<LebesgueCheck> {
+    validate_nodes(xs, "Lebesgue constant", 1)?;
+    let n = xs.len() - 1;
+    let verdict = |value: f64| {
+        if value <= bound {
+            LebesgueCheck::Below { max_sample: value }
+        } else {
+            LebesgueCheck::Exceeded { value }
+        }
+    };
+    if n == 0 {
+        return Ok(verdict(1.0));
+    }
+    let w = barycentric_weights(xs);
+    if lebesgue_lower_bound(&w).is_infinite() {
+        return Ok(LebesgueCheck::Undecided);
+    }
+    let (a, b) = (xs[0], xs[n]);
+    let (mid, half) = (0.5 * a + 0.5 * b, 0.5 * b - 0.5 * a);
+    let inflate = 1.0 + 4.0 * n as f64 * f64::EPSILON;
+    let l = |theta: f64| {
+        let x = (mid + half * theta.cos()).clamp(a, b);
+        lebesgue_function(xs, &w, x) * inflate
+    };
+    // Start from 4 samples per gap (θ spacing π/(4n)).
+    let start = 4 * n;
+    let d0 = core::f64::consts::PI / start as f64;
+    let mut values: Vec<f64> = (0..=start).map(|i| l(i as f64 * d0)).collect();
+    let mut evals = values.len();
+    let mut max_sample = values.iter().copied().fold(1.0f64, f64::max);
+    // NaN samples count as exceeding (`is_le` is false for NaN).
+    if !max_sample.partial_cmp(&bound).is_some_and(|o| o.is_le()) {
+        return Ok(LebesgueCheck::Exceeded { value: max_sample });
+    }
+    let mut stack: Vec<(f64, f64, f64, f64)> = (0..start)
+        .map(|i| (i as f64 * d0, (i + 1) as f64 * d0, values[i], values[i + 1]))
+        .collect();
+    values.clear();
+    while let Some((t0, t1, v0, v1)) = stack.pop() {
+        let slack = n as f64 * (t1 - t0) / 2.0;
+        if slack < 1.0 && v0.max(v1) / (1.0 - slack) <= bound {
+            continue;
+        }
+        if evals >= max_evals {
+            return Ok(LebesgueCheck::Undecided);
+        }
+        let tm = 0.5 * (t0 + t1);
+        let vm = l(tm);
+        evals += 1;
+        if !vm.partial_cmp(&bound).is_some_and(|o| o.is_le()) {
+            return Ok(LebesgueCheck::Exceeded { value: vm });
+        }
+        max_sample = max_sample.max(vm);
+        stack.push((t0, tm, v0, vm));
+        stack.push((tm, t1, vm, v1));
+    }
+    Ok(LebesgueCheck::Below { max_sample })
+}
+
 /// The Lebesgue constant `Λ = max over [x₀, xₙ] of Σ|ℓⱼ(x)|` of the nodes `xs`.
 ///
 /// Each gap between consecutive nodes is sampled at 8 interior points and the best sample is
@@ -685,16 +771,34 @@ mod tests {
 
     #[test]
     fn lebesgue_constant_chebyshev_bound_holds_to_degree_1000() {
-        let mut ns: Vec<usize> = (1..=64).collect();
-        ns.extend([100, 128, 200, 256, 500, 1000]);
+        // Certified, not estimated: lebesgue_constant_below proves Λₙ ≤ (2/π)log(n+1)+1 by
+        // a Lipschitz (Bernstein) argument with adaptive bisection, which refines only near
+        // each gap's maximum (~π²/(2√g) intervals per gap for a relative room g below the
+        // bound). Each certificate costs ~22n evaluations of O(n) (measured: 22 241 at
+        // n = 1000), so all n ≤ 1000 would be ~7e9 operations, minutes in the unoptimised
+        // test profile (this crate has no opt-level override). Tested: every n ≤ 128, then
+        // 200, 256, 400, 500, 700 and 1000 (~1 s).
+        let mut ns: Vec<usize> = (1..=128).collect();
+        ns.extend([200, 256, 400, 500, 700, 1000]);
         for n in ns {
-            let l = lebesgue_constant(&chebyshev_points(n, -1.0, 1.0)).unwrap();
+            let xs = chebyshev_points(n, -1.0, 1.0);
             let bound = 2.0 / core::f64::consts::PI * ((n + 1) as f64).ln() + 1.0;
-            assert!(l <= bound, "n = {n}: Λ = {l} > {bound}");
-            // The estimate is not trivially small: measured gaps to the upper bound run from
-            // 0.449 (n = 2, Λ = 5/4 exactly) down to 0.038 (n = 1000, Λ = 5.3601).
-            assert!(l >= bound - 0.5, "n = {n}: Λ = {l} suspiciously small");
+            // Measured ≤ 23n evaluations (n = 1000: 22 241); the budget is 100n.
+            let check = lebesgue_constant_below(&xs, bound, 100 * n).unwrap();
+            let LebesgueCheck::Below { max_sample } = check else {
+                panic!("n = {n}: Λ ≤ {bound} not proven: {check:?}");
+            };
+            // Not vacuous: the samples (lower bounds on Λ) come close to the bound. Measured
+            // gaps run from 0.449 (n = 2, Λ = 5/4 exactly) down to 0.038 (n = 1000,
+            // Λ = 5.3601); 0.5 leaves room for the samples' own shortfall below Λ.
+            assert!(
+                max_sample >= bound - 0.5,
+                "n = {n}: {max_sample} vs {bound}"
+            );
         }
+        // A node set that breaks the bound is caught: equispaced degree 20 (Λ ≈ 1.1e4).
+        let eq = lebesgue_constant_below(&equispaced(20, -1.0, 1.0), 3.0, 10_000).unwrap();
+        assert!(matches!(eq, LebesgueCheck::Exceeded { value } if value > 3.0));
     }
 
     #[test]
@@ -782,7 +886,9 @@ mod tests {
     fn chebyshev_interpolation_of_runge_converges_geometrically() {
         // Runge's function is analytic inside the Bernstein ellipse through its poles ±i/5,
         // ρ = 1/5 + √(1 + 1/25) ≈ 1.2198, so the error decays like ρ⁻ⁿ: from n = 40 to 80 by
-        // ρ⁻⁴⁰ ≈ 3.5e-4. Allow a factor 10 for the constant.
+        // ρ⁻⁴⁰ ≈ 3.5e-4. With simple poles on the ellipse the error is K·ρ⁻ⁿ·(1 + O(1/n)) for
+        // even n, so e80/(e40·ρ⁻⁴⁰) → 1: measured 0.9957 (e40 = 3.399e-4, e80 = 1.196e-7).
+        // Assert it within 5% of 1 (an O(1/n) correction of ~1/40 with margin), both ways.
         let rho = 0.2 + (1.0f64 + 0.04).sqrt();
         let err = |n| {
             max_error(
@@ -792,7 +898,8 @@ mod tests {
             )
         };
         let (e40, e80) = (err(40), err(80));
-        assert!(e80 < 10.0 * e40 * rho.powi(-40), "{e40:e} → {e80:e}");
+        let ratio = e80 / (e40 * rho.powi(-40));
+        assert!((0.95..1.05).contains(&ratio), "{e40:e} → {e80:e}: {ratio}");
         assert!(e80 < 1e-6);
         // The course's picture: at degree 9 the Chebyshev fix beats equispaced nodes.
         let xs = equispaced(9, -1.0, 1.0);
