@@ -218,7 +218,10 @@ mod tests {
 
     #[test]
     fn spaces_give_visibly_different_red_green_midpoints() {
-        // The point of the strips: the four midpoints differ by well over a JND pairwise.
+        // The point of the strips: the four midpoints differ by more than a just-noticeable
+        // difference pairwise (ΔE*ab ≈ 2.3, Mahy, Van Eycken & Oosterlinck 1994; Sharma,
+        // Digital Color Imaging Handbook §1.7). Measured: the closest pair is Lab vs Oklab,
+        // 5.23; every other pair is ≥ 14.4.
         let white = d65();
         let mids: Vec<_> = Space::ALL
             .iter()
@@ -226,7 +229,7 @@ mod tests {
             .collect();
         for i in 0..4 {
             for j in i + 1..4 {
-                assert!(delta_e_76(mids[i], mids[j]) > 2.0, "{i} {j}: {mids:?}");
+                assert!(delta_e_76(mids[i], mids[j]) > 2.3, "{i} {j}: {mids:?}");
             }
         }
         // Encoded blending is darker than linear blending (the "muddy" midpoint).

@@ -519,7 +519,10 @@ mod tests {
             .tristimulus_every(s, 10)
             .unwrap()
             .max_relative_difference(fine, 0.0);
-        assert!(e5 < 1e-3 && e10 < 1e-2, "{e5} {e10}");
+        // The sums are deterministic (fixed tables), so the bounds are the measurements with a
+        // factor 2 of margin (1.5e-4 → 3e-4, 4.4e-4 → 9e-4), tight enough to catch a wrong
+        // step weight (a 5 nm sum weighted by 4 nm is 20% off).
+        assert!(e5 < 3e-4 && e10 < 9e-4, "{e5} {e10}");
         assert!(e5 < e10, "{e5} {e10}");
     }
 }

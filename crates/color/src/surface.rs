@@ -109,8 +109,12 @@ mod tests {
             error(Illuminant::A.spectrum(), &smooth),
             error(&blue, &spiky),
         );
+        // Measured: smooth reflectance under A 0.0175 (the RGB product is a fair shortcut),
+        // narrow-band light on a spiky reflectance 2.12 (it is not: 121× worse). Both are
+        // deterministic; asserted with a factor 2 of margin each way: smooth < 0.035, narrow
+        // > 1.0, ratio > 50.
         assert!(
-            e_smooth < 0.03 && e_narrow > 0.5 && e_narrow > 5.0 * e_smooth,
+            e_smooth < 0.035 && e_narrow > 1.0 && e_narrow > 50.0 * e_smooth,
             "{e_smooth} {e_narrow}"
         );
     }
