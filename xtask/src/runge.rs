@@ -393,10 +393,57 @@ const GLYPHS: &[(char, [&str; 7])] = &[
             ".....", ".....", "#...#", "#...#", "#...#", ".#.#.", "..#..",
         ],
     ),
+    (
+        'k',
+        [
+            "#....", "#....", "#..#.", "#.#..", "##...", "#.#..", "#..#.",
+        ],
+    ),
+    (
+        'l',
+        [
+            ".##..", "..#..", "..#..", "..#..", "..#..", "..#..", ".###.",
+        ],
+    ),
+    (
+        'n',
+        [
+            ".....", ".....", "#.##.", "##..#", "#...#", "#...#", "#...#",
+        ],
+    ),
+    (
+        'o',
+        [
+            ".....", ".....", ".###.", "#...#", "#...#", "#...#", ".###.",
+        ],
+    ),
+    (
+        't',
+        [
+            ".#...", ".#...", "###..", ".#...", ".#...", ".#..#", "..##.",
+        ],
+    ),
+    (
+        'w',
+        [
+            ".....", ".....", "#...#", "#...#", "#.#.#", "#.#.#", ".#.#.",
+        ],
+    ),
+    (
+        '_',
+        [
+            ".....", ".....", ".....", ".....", ".....", ".....", "#####",
+        ],
+    ),
 ];
 
+/// The 5×7 glyph of `ch` (rows top to bottom, `#` = ink), if the font has it.
+pub fn glyph(ch: char) -> Option<&'static [&'static str; 7]> {
+    GLYPHS.iter().find(|(c, _)| *c == ch).map(|(_, rows)| rows)
+}
+
 /// Width in pixels of `text` at integer `scale` (6 columns per character, the last blank).
-fn text_width(text: &str, scale: usize) -> usize {
+pub fn text_width(text: &str, scale: usize) -> usize {
     (6 * text.chars().count()).saturating_sub(1) * scale
 }
 
@@ -404,7 +451,7 @@ fn text_width(text: &str, scale: usize) -> usize {
 /// a blank cell.
 fn draw_text(canvas: &mut Canvas, text: &str, x: usize, y: usize, scale: usize, colour: [f32; 3]) {
     for (k, ch) in text.chars().enumerate() {
-        let Some((_, rows)) = GLYPHS.iter().find(|(c, _)| *c == ch) else {
+        let Some(rows) = glyph(ch) else {
             continue;
         };
         let cx = x + 6 * scale * k;
