@@ -8,7 +8,7 @@ fn main() {
     let (w, h) = (1920u32, 1080u32);
     let which = std::env::args().nth(1).unwrap_or_default();
     let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
-    let fs = FragmentFn::new(|_| Some(Vec4::new(0.2, 0.5, 0.8, 1.0)));
+    let fs = FragmentFn::new(|_| Some(Vec4::new(0.2, 0.5, 0.8, 0.5)));
     let mut target = RenderTarget::new(w, h, DepthFormat::Unorm24).unwrap();
     let mut tris = Vec::new();
     if which == "small" {

@@ -34,21 +34,15 @@ pub enum DepthFormat {
 
 impl DepthFormat {
     /// Encodes a window depth `d` (clamped to [0, 1]; NaN becomes 0) as a code whose integer
-    /// order is the depth order.
+    /// order is the depth order. Unorm codes are `d·(2^N − 1)` rounded to nearest, ties to
+    /// even (the f64 product is exact: a 24-bit mantissa times a 24-bit integer).
     #[inline]
     pub fn encode(self, d: f32) -> u32 {
-        // NaN becomes 0 (clamp would keep it); adding +0 turns −0 into +0 so the bits sort.
-        let d = if d.is_nan() {
-            0.0
-        } else {
-            d.clamp(0.0, 1.0) + 0.0
-        };
+        let d = clamp01(d);
         match self {
             DepthFormat::F32 => d.to_bits(),
-            // Round to nearest by adding ½ and truncating (exact in f64 for these magnitudes,
-            // and free of the libm `round` call that baseline x86-64 would make).
-            DepthFormat::Unorm24 => (f64::from(d) * f64::from((1u32 << 24) - 1) + 0.5) as u32,
-            DepthFormat::Unorm16 => (f64::from(d) * f64::from((1u32 << 16) - 1) + 0.5) as u32,
+            DepthFormat::Unorm24 => round_to_u32(f64::from(d) * f64::from((1u32 << 24) - 1)),
+            DepthFormat::Unorm16 => round_to_u32(f64::from(d) * f64::from((1u32 << 16) - 1)),
         }
     }
 
@@ -56,27 +50,20 @@ impl DepthFormat {
     /// that it vectorises).
     #[inline]
     pub fn encode_16(self, d: &[f32; 16], out: &mut [u32; 16]) {
-        let clamp = |d: f32| {
-            if d.is_nan() {
-                0.0
-            } else {
-                d.clamp(0.0, 1.0) + 0.0
-            }
-        };
         match self {
             DepthFormat::F32 => {
                 for t in 0..16 {
-                    out[t] = clamp(d[t]).to_bits();
+                    out[t] = clamp01(d[t]).to_bits();
                 }
             }
             DepthFormat::Unorm24 => {
                 for t in 0..16 {
-                    out[t] = (f64::from(clamp(d[t])) * f64::from((1u32 << 24) - 1) + 0.5) as u32;
+                    out[t] = round_to_u32(f64::from(clamp01(d[t])) * f64::from((1u32 << 24) - 1));
                 }
             }
             DepthFormat::Unorm16 => {
                 for t in 0..16 {
-                    out[t] = (f64::from(clamp(d[t])) * f64::from((1u32 << 16) - 1) + 0.5) as u32;
+                    out[t] = round_to_u32(f64::from(clamp01(d[t])) * f64::from((1u32 << 16) - 1));
                 }
             }
         }
@@ -90,6 +77,22 @@ impl DepthFormat {
             DepthFormat::Unorm16 => (f64::from(code) / f64::from((1u32 << 16) - 1)) as f32,
         }
     }
+}
+
+/// Clamps to [0, 1] with NaN mapped to 0 and −0 to +0 (so that the bits sort like the values).
+#[inline]
+#[allow(clippy::manual_clamp)]
+fn clamp01(d: f32) -> f32 {
+    // `max` returns the non-NaN operand (IEEE maxNum), which `clamp` would not; `+ 0.0` turns
+    // −0 into +0.
+    d.max(0.0).min(1.0) + 0.0
+}
+
+/// Rounds `0 ≤ x < 2^31` to the nearest integer, ties to even, without a saturating cast:
+/// adding 2^52 leaves the rounded integer in the low mantissa bits.
+#[inline]
+fn round_to_u32(x: f64) -> u32 {
+    (x + 4_503_599_627_370_496.0).to_bits() as u32
 }
 
 /// One 64×64 tile: samples of pixel `(lx, ly)` at `(ly·64 + lx)·samples + s`.
@@ -288,5 +291,48 @@ impl RenderTarget {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn depth_encode_rounds_to_nearest_and_orders() {
+        // Against exact f64 rounding (ties to even) on a sweep including the tie d = ½.
+        for fmt in [DepthFormat::Unorm24, DepthFormat::Unorm16] {
+            let max = match fmt {
+                DepthFormat::Unorm24 => f64::from((1u32 << 24) - 1),
+                _ => f64::from((1u32 << 16) - 1),
+            };
+            for k in 0..=10_000u32 {
+                let d = k as f32 / 10_000.0;
+                let x = f64::from(d) * max;
+                assert_eq!(f64::from(fmt.encode(d)), x.round_ties_even(), "{fmt:?} {d}");
+            }
+            assert_eq!(fmt.encode(0.5), (0.5 * max).round_ties_even() as u32);
+            assert_eq!(fmt.encode(f32::NAN), 0);
+            assert_eq!(fmt.encode(-3.0), 0);
+            assert_eq!(fmt.encode(7.0), max as u32);
+        }
+        assert_eq!(DepthFormat::F32.encode(-0.0), 0);
+        assert_eq!(DepthFormat::F32.encode(f32::NAN), 0);
+        // The integer order of codes is the depth order, for every format.
+        for fmt in [DepthFormat::F32, DepthFormat::Unorm24, DepthFormat::Unorm16] {
+            let mut prev = 0;
+            for k in 0..=1000 {
+                let c = fmt.encode(k as f32 / 1000.0);
+                assert!(c >= prev);
+                prev = c;
+            }
+            let mut a = [0.0f32; 16];
+            for (t, x) in a.iter_mut().enumerate() {
+                *x = t as f32 / 15.0 - 0.1;
+            }
+            let mut out = [0u32; 16];
+            fmt.encode_16(&a, &mut out);
+            assert_eq!(out, a.map(|x| fmt.encode(x)));
+        }
     }
 }
