@@ -90,9 +90,8 @@ fn show_matrix(label: &str, t: &Transform) {
         let row = m.row(r);
         // Entries below the printed precision print as 0 without a sign (a rounding residue
         // of −1e-16 would otherwise show as "-0.00000").
-        let r = infographe_math::glam::DVec4::from_array(
-            row.to_array().map(|x| if x.abs() < 5e-6 { 0.0 } else { x }),
-        );
+        let r =
+            glam::DVec4::from_array(row.to_array().map(|x| if x.abs() < 5e-6 { 0.0 } else { x }));
         println!("    [{:>9.5} {:>9.5} {:>9.5} {:>9.5}]", r.x, r.y, r.z, r.w);
     }
 }
@@ -128,7 +127,11 @@ fn worked_examples() -> Result<()> {
     );
 
     println!();
-    let about = Transform::rot_about(glam_dvec3(1.0, 2.0, 0.0), 90.0, glam_dvec3(0.0, 0.0, 1.0))?;
+    let about = Transform::rot_about(
+        glam::DVec3::new(1.0, 2.0, 0.0),
+        90.0,
+        glam::DVec3::new(0.0, 0.0, 1.0),
+    )?;
     println!("rotation by 90° about p = (1,2): {about}");
     show_matrix(" ", &about);
     println!(
@@ -154,7 +157,7 @@ fn worked_examples() -> Result<()> {
 
 /// The coordinate-system, homogeneous and invariants slides.
 fn frames_and_invariants() -> Result<()> {
-    use infographe_math::glam::{DMat3, DVec2};
+    use glam::{DMat3, DVec2};
     use infographe_math::{frame, homogeneous, invariants};
 
     println!(
@@ -212,8 +215,4 @@ fn frames_and_invariants() -> Result<()> {
     }
     print!("{table}");
     Ok(())
-}
-
-fn glam_dvec3(x: f64, y: f64, z: f64) -> infographe_math::glam::DVec3 {
-    infographe_math::glam::DVec3::new(x, y, z)
 }

@@ -6,6 +6,7 @@
 //! - `cargo xtask gradients [--out DIR]`: colour interpolation strips, one PNG per space.
 //! - `cargo xtask runge [--out DIR]`: the Runge-phenomenon plot (PNG).
 //! - `cargo xtask texture-study [--out DIR]`: the texture filters' time-vs-error study.
+//! - `cargo xtask raytrace-pictures [--out DIR]`: Cornell box (direct, ray cast), Whitted, thin lens.
 //! - `cargo xtask ci`: what CI runs (fmt check, clippy with warnings denied, the tests).
 
 // The xtask is a command-line tool: printing is its output (the libraries never print).
@@ -13,6 +14,7 @@
 
 mod gradients;
 mod identities;
+mod raytrace_pictures;
 mod runge;
 mod texture_study;
 
@@ -52,6 +54,12 @@ enum Command {
         #[arg(long, default_value = "out/texture-study")]
         out: std::path::PathBuf,
     },
+    /// Ray-traced pictures: the Cornell box (direct lighting, ray cast), Whitted, thin lens.
+    RaytracePictures {
+        /// Output folder (created if missing).
+        #[arg(long, default_value = "out/raytrace")]
+        out: std::path::PathBuf,
+    },
     /// Run what CI runs: `cargo fmt --check`, clippy with warnings denied, the tests.
     Ci,
 }
@@ -62,6 +70,7 @@ fn main() -> Result<()> {
         Command::Gradients { out } => gradients::run(&out),
         Command::Runge { out } => runge::run(&out),
         Command::TextureStudy { out } => texture_study::run(&out),
+        Command::RaytracePictures { out } => raytrace_pictures::run(&out),
         Command::Ci => ci(),
     }
 }
