@@ -292,6 +292,9 @@ fn offset_in_pixel(o: [i64; 2]) -> bool {
 
 /// The pixel mask of a 4×4 block restricted to `rect`.
 fn rect_mask(rect: &PixelRect, bx: i32, by: i32) -> u16 {
+    if bx >= rect.x0 && bx + 3 <= rect.x1 && by >= rect.y0 && by + 3 <= rect.y1 {
+        return u16::MAX;
+    }
     let mut m = 0u16;
     for j in 0..4 {
         let y = by + j;
