@@ -9,10 +9,13 @@
 //! - Tangents are `Vec4`: `xyz` the unit tangent along `+s`, orthogonal to the vertex normal,
 //!   `w = ±1` the handedness, with the **MikkTSpace / glTF convention**: the bitangent is
 //!   `w · cross(normal, tangent.xyz)` and points along `+t`. [`TriangleMesh::compute_tangents`]
-//!   follows MikkTSpace's per-corner construction (Lengyel's UV-Jacobian tangent, weighted by
-//!   the corner angle, Gram–Schmidt against the normal); it does not split vertices where the
-//!   tangent frame is discontinuous (mirrored UV seams already have distinct vertices in
-//!   practice), so on such vertices it may differ from the reference `mikktspace.c`.
+//!   follows MikkTSpace's per-corner construction (`EvalTspace`: Lengyel's UV-Jacobian
+//!   tangent and bitangent of each face, projected onto the vertex's tangent plane and
+//!   normalised, weighted by the corner angle between the projected edges, summed and
+//!   normalised); it matches `mikktspace.c` to 1.8e-7 on a curved test mesh. It does not
+//!   split vertices where the tangent frame is discontinuous (mixed UV orientations around one
+//!   vertex; mirrored UV seams already have distinct vertices in practice), so on such
+//!   vertices it differs from `mikktspace.c`, which splits them.
 //! - Shading with a normal map (see [`crate::bump`]): `n' = normalize(x·T + y·B + z·N)` with
 //!   the interpolated, unnormalized `N`, `T` and `B = w·cross(N, T)` (MikkTSpace's pixel-shader
 //!   rule).
@@ -368,17 +371,26 @@ impl TriangleMesh {
             let r = 1.0 / det;
             let ts = (e1 * d2.y - e2 * d1.y) * r;
             let tt = (e2 * d1.x - e1 * d2.x) * r;
+            // MikkTSpace `EvalTspace`, per corner: the face's tangent and bitangent directions
+            // and the corner's two edges are first projected onto the vertex's tangent plane
+            // (normalised after projection), the corner angle is measured between the
+            // projected edges, and the projected directions are summed with that weight.
+            let (ts, tt) = (ts.normalize_or_zero(), tt.normalize_or_zero());
             for k in 0..3 {
-                let (a, b) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
-                let angle = infographe_math::geometry::angle_between(a.normalize(), b.normalize());
                 let i = t[k] as usize;
-                tan[i] += ts.normalize_or_zero() * angle;
-                bit[i] += tt.normalize_or_zero() * angle;
+                let nn = self.normals[i].normalize();
+                let proj = |v: Vec3| (v - nn * nn.dot(v)).normalize_or_zero();
+                let (a, b) = (proj(p[(k + 1) % 3] - p[k]), proj(p[(k + 2) % 3] - p[k]));
+                let angle = a.dot(b).clamp(-1.0, 1.0).acos();
+                tan[i] += proj(ts) * angle;
+                bit[i] += proj(tt) * angle;
             }
         }
         self.tangents = (0..n)
             .map(|i| {
                 let nn = self.normals[i].normalize();
+                // Already in the tangent plane up to rounding; projected again so that the
+                // result is orthogonal to the normal to f32 precision.
                 let t = tan[i] - nn * nn.dot(tan[i]);
                 match t.try_normalize() {
                     Some(t) => {
@@ -678,6 +690,57 @@ mod tests {
             let b = t.w * nn.cross(t.truncate());
             assert!((b - Vec3::Y).length() < 1e-5);
         }
+    }
+
+    /// The curved mesh and MikkTSpace's per-corner tangents of `reference/mikktspace_bumpy.txt`
+    /// (made by `reference/mikktspace_reference.py` with the original C library).
+    fn mikktspace_reference() -> (TriangleMesh, Vec<Vec4>) {
+        let text = include_str!("../reference/mikktspace_bumpy.txt");
+        let (mut p, mut n, mut uv, mut idx, mut tan) = (vec![], vec![], vec![], vec![], vec![]);
+        for line in text.lines().filter(|l| !l.starts_with('#')) {
+            let mut it = line.split_whitespace();
+            let kind = it.next();
+            let v: Vec<f32> = it.map(|x| x.parse().unwrap()).collect();
+            match kind {
+                Some("v") => {
+                    p.push(Vec3::new(v[0], v[1], v[2]));
+                    n.push(Vec3::new(v[3], v[4], v[5]));
+                    uv.push(Vec2::new(v[6], v[7]));
+                }
+                Some("f") => idx.push([v[0] as u32, v[1] as u32, v[2] as u32]),
+                Some("t") => tan.push(Vec4::new(v[0], v[1], v[2], v[3])),
+                _ => panic!("bad reference line {line}"),
+            }
+        }
+        (
+            TriangleMesh::from_parts(p, n, uv, vec![], idx).unwrap(),
+            tan,
+        )
+    }
+
+    #[test]
+    fn mesh_tangents_match_mikktspace_reference() {
+        // A bumpy height field (slopes up to 45°) with analytic normals and a non-affine UV
+        // map: each face's UV tangent leaves the vertex's tangent plane, so the per-corner
+        // projection onto it (before normalising and angle-weighting, and for the corner's
+        // edges that give the angle) matters. Reference: MikkTSpace's own output, one tangent
+        // per face corner (all corners of a vertex agree: no vertex is split here). Both are
+        // f32 sums of ≤ 6 unit vectors; measured worst difference 1.8e-7 (the previous
+        // version, which projected only the final sum, was off by 1.2e-3), asserted 2e-6.
+        let (mut m, reference) = mikktspace_reference();
+        m.compute_tangents().unwrap();
+        let mut worst = 0.0f32;
+        for (f, tri) in m.indices().iter().enumerate() {
+            for (k, &i) in tri.iter().enumerate() {
+                let (got, want) = (m.tangents()[i as usize], reference[3 * f + k]);
+                assert_eq!(got.w, want.w, "vertex {i}: handedness");
+                worst = worst.max((got.truncate() - want.truncate()).length());
+            }
+        }
+        assert!(
+            worst < 2e-6,
+            "worst tangent difference from MikkTSpace {worst}"
+        );
     }
 
     #[test]
