@@ -457,7 +457,9 @@ pub enum Emitter {
         radius: f32,
     },
     /// A sphere, emitting outward: a point on or inside it receives nothing (`sample_li` is
-    /// `None`, `pdf_li` is 0 there).
+    /// `None`, `pdf_li` is 0 there), and so does a point from which it subtends a solid angle
+    /// too small for its density to be an f32 (below ~1e-38 sr, e.g. radius 1e-20 at
+    /// distance 1: at most `L·Ω` of irradiance is lost).
     Sphere {
         /// Centre.
         center: Vec3,

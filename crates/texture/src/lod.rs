@@ -29,6 +29,11 @@ pub const MAX_LOD_BIAS: f32 = 16.0;
 pub const MAX_ANISOTROPY: u32 = 64;
 
 /// LOD parameters of a sampler: bias and clamps (GL `TEXTURE_LOD_BIAS`, `MIN_LOD`, `MAX_LOD`).
+///
+/// Every f32 is accepted: ±∞ clamps are no clamps (or clamp to the first/last level), a NaN
+/// clamp is ignored, the bias is limited to ±[`MAX_LOD_BIAS`]; the level selection of every
+/// filter then clamps λ to `[0, q]` itself (`q` the last level), so no value here can index
+/// past the pyramid.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LodParams {
     /// Added to `log2 ρ` (clamped to ±[`MAX_LOD_BIAS`]).
