@@ -18,8 +18,10 @@
 //! 0–16), a fifth have λ > 1 (rows 0–10), and λ reaches 5.4 there with footprints up to 29:1
 //! anisotropic (Gaussian: half minified, λ up to 6.9, 35:1). In those rows the isotropic
 //! trilinear sub-lookups blur across the footprint's minor axis, so the reference is itself
-//! over-blurred there (toward the mean ½) and only converged where its sub-samples are
-//! magnified; the RMSE ranking is measured against it as it is.
+//! over-blurred there (toward the mean ½). Against a dense box reference (level-0 bilinear
+//! lookups at most ½ texel apart, ≈ 2070 per pixel) its RMSE is 0.0034 at 64×48, ten times
+//! below the smallest gap between two filters' RMSEs, so the ranking stands; a test asserts
+//! it (`study_reference_close_to_dense_reference`).
 //!
 //! Two pixel filters ([`PixelFilter`]): the box (the pixel square) and the truncated Gaussian
 //! that EWA approximates. The filters are compared against both: measured, the GL anisotropic
@@ -298,5 +300,41 @@ mod tests {
         for k in 0..4 {
             assert!(g[4].1 < g[k].1, "Gaussian footprint: {g:?}");
         }
+    }
+
+    #[test]
+    fn study_reference_close_to_dense_reference() {
+        // The 256-sample reference's sub-samples are minified on the top rows (module notes),
+        // so it is checked against a dense box reference: per pixel, a grid of level-0
+        // bilinear lookups at most ½ texel apart along each footprint axis (16…2048 per side,
+        // ≈ 2070 per pixel on average), which converges to the box integral of the bilinear
+        // texture. Measured RMSE between the two 0.0034, 10× below the smallest gap between
+        // two filters' RMSEs (0.015, anisotropic vs EWA), so the ranking cannot come from the
+        // reference's own error; asserted 0.0075 (half that gap).
+        let sc = GrazingPlane::new(64, 48);
+        let tex = study_texture().unwrap();
+        let bil = Sampler::bilinear();
+        let mut dense = Vec::with_capacity(sc.width * sc.height);
+        for y in 0..sc.height {
+            for x in 0..sc.width {
+                let (cx, cy) = (x as f64 + 0.5, y as f64 + 0.5);
+                let (_, dx, dy) = sc.st_and_derivatives(cx, cy).unwrap();
+                let (px, py) = crate::lod::footprint_lengths(dx, dy, 512, 512);
+                let nx = ((px * 2.0).ceil() as usize).clamp(16, 2048);
+                let ny = ((py * 2.0).ceil() as usize).clamp(16, 2048);
+                let mut acc = Vec4::ZERO;
+                for b in 0..ny {
+                    for a in 0..nx {
+                        let ox = (a as f64 + 0.5) / nx as f64 - 0.5;
+                        let oy = (b as f64 + 0.5) / ny as f64 - 0.5;
+                        let (st, _, _) = sc.st_and_derivatives(cx + ox, cy + oy).unwrap();
+                        acc += tex.sample_level(&bil, st, 0, crate::sampler::Filter::Linear);
+                    }
+                }
+                dense.push(acc / (nx * ny) as f32);
+            }
+        }
+        let e = rmse(&reference(&sc, &tex, 16, PixelFilter::Box), &dense);
+        assert!(e < 0.0075, "256-sample vs dense box reference: RMSE {e}");
     }
 }
