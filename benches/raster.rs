@@ -11,6 +11,20 @@
 //! Throughput is reported per triangle (`small_tris`) or per pixel (the others). Mesa
 //! llvmpipe on this machine (issue 7), 2 threads (1 thread): 2.0 M tri/s (1.37), 0.92 Gpx/s
 //! (0.54), 0.62 Gpx/s (0.36), 125 Mpx/s (61).
+//!
+//! Side by side (`crates/raster/reference/side_by_side.sh`: llvmpipe 22.3.6 through OSMesa,
+//! RGBA8 + 24-bit depth, then this bench; 2-core VM shared with other jobs, load ≈ 2.6),
+//! 1 thread / 2 threads:
+//!
+//! | workload | llvmpipe | infographe-raster | ratio |
+//! | --- | --- | --- | --- |
+//! | small_tris (M tri/s) | 1.41 / 2.38 | 1.13 / 1.56 | 0.80 / 0.65 |
+//! | fill_depth (Gpx/s) | 0.37 / 0.55 | 0.26 / 0.39 | 0.70 / 0.71 |
+//! | fill_over (Gpx/s) | 0.87 / 1.60 | 0.17 / 0.27 | 0.19 / 0.17 |
+//! | textured_trilinear (Mpx/s) | 69 / 161 | 7.8 / 11.5 | 0.11 / 0.07 |
+//!
+//! (Our colour buffer is linear f32 RGBA, 16 bytes per pixel against llvmpipe's 4; the
+//! textured case spends ~70% of its time in `infographe_texture`'s sampler.)
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Vec2, Vec4};
