@@ -9,8 +9,25 @@
 //! varyings are interpolated perspective-correctly (or not, or flat); the z-buffer test
 //! ([`DepthFormat`], [`CompareFunc`]), the [`FragmentShader`] and [`BlendState`] finish the
 //! fragment. Anti-aliasing uses the [`SamplePattern`] of the [`RenderTarget`]: per-pixel
-//! shading (MSAA) or per-sample shading (super-sampling). [`line`] draws lines (DDA,
+//! shading (MSAA) or per-sample shading (super-sampling). [`line`](mod@line) draws lines (DDA,
 //! Bresenham, wide and antialiased), [`polygon`] fills arbitrary polygons.
+//!
+//! # Conventions
+//! - Clip space is OpenGL's (`−w ≤ x, y, z ≤ w`) by default; [`ClipDepth::ZeroToOne`] with
+//!   [`DepthState::reversed`] and `perspective_reversed_z` gives reversed-Z.
+//! - The framebuffer's row 0 is the top row ([`FillConvention::TopLeftYDown`], D3D/Vulkan) or
+//!   the bottom row ([`FillConvention::GlBottomUp`], OpenGL read-back order); pixel centres are
+//!   at `k + ½`, vertices are snapped to 1/256 pixel, and the top-left rule decides ties.
+//! - Colours are linear f32 RGBA, unclamped; encode to sRGB bytes only when writing files.
+//! - Results are bit-identical for any number of rayon threads.
+//!
+//! # Architecture invariants
+//! - Coverage is decided by exact integer arithmetic only: no float enters the inside test.
+//! - Every fast path (i32 edge functions, hierarchical blocks, the single-sample and full-block
+//!   shading paths, the over-blend formula) has a test proving it bit-identical to its
+//!   general path.
+//! - This crate does no I/O and never prints; bad input gives a [`RasterError`] or a counted,
+//!   dropped triangle, never a panic.
 //!
 //! ```
 //! use infographe_raster::*;
