@@ -432,7 +432,7 @@ mod tests {
             }
         }
         let bvh = Bvh::build(&boxes, BuildQuality::Medium);
-        let mut rng = crate::testing::SplitMix(1);
+        let mut rng = crate::testing::SplitMix::new(1);
         for _ in 0..500 {
             let o = rng.vector(20.0) + Vec3::splat(7.0);
             let d = rng.unit_vector();

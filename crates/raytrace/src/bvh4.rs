@@ -313,7 +313,7 @@ mod tests {
         let bin = Bvh::build(&boxes, BuildQuality::Medium);
         let wide = BvhWide::<L>::from_binary(&bin);
         assert!(wide.fits_stack());
-        let mut rng = crate::testing::SplitMix(L as u64);
+        let mut rng = crate::testing::SplitMix::new(L as u64);
         for _ in 0..400 {
             let o = rng.vector(20.0) + Vec3::splat(8.0);
             let d = rng.unit_vector();

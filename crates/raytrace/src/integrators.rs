@@ -412,7 +412,7 @@ mod tests {
         let (n, v) = shading_frame(&hit, &ray);
         // L = (kd/π)·E with E from Lambert's polygon formula.
         let exact = 0.5 / std::f64::consts::PI * lambert_polygon(hit.point.p, n, &poly, 2.0);
-        let mut rng = SplitMix(99);
+        let mut rng = SplitMix::new(99);
         let mut rmse = Vec::new();
         let ns = [4u32, 16, 64, 256];
         for &ns_k in &ns {
@@ -536,7 +536,7 @@ mod tests {
             pixel: (0, 0),
             sample: 0,
         };
-        let mut rng = SplitMix(1);
+        let mut rng = SplitMix::new(1);
         for _ in 0..200 {
             let o = Vec3::new(0.0, 0.0, 5.0);
             let d = Vec3::new(rng.f32() - 0.5, rng.f32() - 0.5, -5.0);

@@ -348,7 +348,7 @@ mod tests {
         let g = MeshGeometry::new(mesh).unwrap();
         assert!(kd.node_count() > 100);
         let (lo, hi) = g.bounds().unwrap();
-        let mut rng = SplitMix(6);
+        let mut rng = SplitMix::new(6);
         for k in 0..4000 {
             let o = 0.5 * (lo + hi) + (hi - lo) * rng.vector(1.0);
             let d = match k % 3 {
@@ -378,7 +378,7 @@ mod tests {
         let (p, t) = uv_sphere(Vec3::new(1e5, 0.0, 0.0), 1.0, 16, 24);
         let tris: Vec<[Vec3; 3]> = t.iter().map(|i| i.map(|k| p[k as usize])).collect();
         let kd = KdTree::build(&tris);
-        let mut rng = SplitMix(3);
+        let mut rng = SplitMix::new(3);
         for i in 0..5000 {
             let o = Vec3::new(1e5, 0.0, 0.0) + 0.4 * rng.vector(1.0);
             let d = if i % 2 == 0 {

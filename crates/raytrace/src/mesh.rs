@@ -417,7 +417,7 @@ mod tests {
             *q += offset;
         }
         let g = MeshGeometry::new(TriangleMesh::new(p.clone(), t.clone())).unwrap();
-        let mut rng = SplitMix(seed);
+        let mut rng = SplitMix::new(seed);
         let (mut bvh_miss, mut brute_miss) = (0, 0);
         for i in 0..n_rays {
             // Interior origin: within half the radius of the centre (the centre itself is
@@ -459,7 +459,7 @@ mod tests {
     fn mesh_bvh_equals_brute_force_on_random_soup() {
         // 2000 random triangles in a cube, many overlapping; 5000 rays: identical t bits and
         // triangle (ties broken by the smaller index in both).
-        let mut rng = SplitMix(9);
+        let mut rng = SplitMix::new(9);
         let mut p = Vec::new();
         let mut t = Vec::new();
         for k in 0..2000u32 {
@@ -503,7 +503,7 @@ mod tests {
         let g = MeshGeometry::new(crate::testing::bunny()).unwrap();
         assert_eq!((g.triangle_count(), g.skipped_degenerate), (3674, 0));
         let (lo, hi) = g.bounds().unwrap();
-        let mut rng = SplitMix(4);
+        let mut rng = SplitMix::new(4);
         for k in 0..4000 {
             let o = 0.5 * (lo + hi) + (hi - lo) * rng.vector(1.0);
             let d = if k % 2 == 0 {
@@ -529,7 +529,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!(g.triangle_count(), 16 * (2 * 8 * 6 - 2 * 8));
-        let mut rng = SplitMix(8);
+        let mut rng = SplitMix::new(8);
         for _ in 0..5000 {
             let o = Vec3::new(1e3, 0.0, 0.0) + 0.3 * rng.vector(1.0);
             assert!(

@@ -377,7 +377,7 @@ mod tests {
         // pbrt TEST(Triangle, Reintersect): triangles with coordinates 10^U(−8,8), a hit point
         // from a ray aimed at a random interior point, 1000 spawned rays in uniform random
         // directions: none may hit the triangle again. 400 triangles here (400k rays).
-        let mut rng = SplitMix(2024);
+        let mut rng = SplitMix::new(2024);
         let mut tested = 0;
         for _ in 0..400 {
             let p: [Vec3; 3] = std::array::from_fn(|_| {
@@ -438,7 +438,7 @@ mod tests {
     fn instance_reintersect_zero_self_hits_under_scales() {
         // Each analytic shape and a triangle, instanced with random Tr·Rot·Scale (scales
         // 10^±4 per axis): 200 hit points × 200 spawned rays per geometry kind.
-        let mut rng = SplitMix(77);
+        let mut rng = SplitMix::new(77);
         let geoms = [
             Geometry::Shape(Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0).unwrap())),
             Geometry::Shape(Shape::Planar(
@@ -530,7 +530,7 @@ mod tests {
 
     #[test]
     fn scene_tlas_equals_brute_force() {
-        let mut rng = SplitMix(31);
+        let mut rng = SplitMix::new(31);
         let mut scene = Scene::new();
         let sphere = scene.add_geometry(Geometry::Shape(Shape::Sphere(
             Sphere::new(Vec3::ZERO, 1.0).unwrap(),

@@ -460,7 +460,7 @@ mod tests {
         // 0.9 r seen from the origin (a clear hit). The unprojected point o + t·d then lies
         // within a few ulp(|o − c|) of the sphere: the stable form only pays for the rounding
         // of o + t·d, which is ~ulp(|o|). Measured max: 2.8 ulps over this sweep; bound 8.
-        let mut rng = SplitMix(7);
+        let mut rng = SplitMix::new(7);
         let c = Vec3::new(0.3, -0.2, 0.1);
         let r = 1.0f32;
         let s = Sphere::new(c, r).unwrap();
@@ -508,7 +508,7 @@ mod tests {
         // Rays whose exact line distance to the centre exceeds r by more than the error of the
         // computed distance (a few ulp(|o − c|), the rounding of oi − (b/2a)·d) must miss;
         // those inside r by as much must hit.
-        let mut rng = SplitMix(11);
+        let mut rng = SplitMix::new(11);
         let c = Vec3::new(-0.4, 0.7, 0.2);
         let s = Sphere::new(c, 1.0).unwrap();
         let (mut false_hits, mut false_misses, mut checked) = (0, 0, 0);
@@ -537,7 +537,7 @@ mod tests {
 
     #[test]
     fn sphere_reprojected_point_within_error_bound() {
-        let mut rng = SplitMix(3);
+        let mut rng = SplitMix::new(3);
         for _ in 0..2000 {
             let c = rng.vector(1e3);
             let r = rng.log_uniform(1e-2, 1e2);
@@ -608,7 +608,7 @@ mod tests {
     fn shapes_spawned_rays_do_not_rehit() {
         // Every analytic shape, random scales 10^±4: 200 hit points, 50 spawned rays each on
         // both sides of the surface; 0 self-hits at the origin (t within the box's size of 0).
-        let mut rng = SplitMix(5);
+        let mut rng = SplitMix::new(5);
         let mut self_hits = 0;
         let mut spawned = 0;
         for _ in 0..200 {

@@ -1,28 +1,31 @@
 //! Test helpers: a seeded generator (splitmix64) and closed test meshes.
 
 use glam::Vec3;
+use infographe_math::random::SplitMix64;
 
-/// splitmix64: tiny, seeded, good enough for test inputs (no `rand` dependency).
-pub struct SplitMix(pub u64);
+/// The project's seeded generator (`infographe_math::random::SplitMix64`) with the draws these
+/// tests use (same stream: f32/f64 are its `next_f32`/`next_f64`).
+pub struct SplitMix(SplitMix64);
 
 impl SplitMix {
+    /// A generator with the given seed.
+    pub fn new(seed: u64) -> Self {
+        SplitMix(SplitMix64::new(seed))
+    }
+
     /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
+        self.0.next_u64()
     }
 
     /// Uniform in [0, 1).
     pub fn f32(&mut self) -> f32 {
-        (self.next_u64() >> 40) as f32 * (1.0 / (1u64 << 24) as f32)
+        self.0.next_f32()
     }
 
     /// Uniform in [0, 1) in f64.
     pub fn f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+        self.0.next_f64()
     }
 
     /// Uniform on the unit sphere (normalised Gaussian-free: rejection in the cube).
