@@ -9,5 +9,6 @@ pub use infographe_color as color;
 pub use infographe_curves as curves;
 pub use infographe_lighting as lighting;
 pub use infographe_math as math;
+pub use infographe_raster as raster;
 pub use infographe_raytrace as raytrace;
 pub use infographe_texture as texture;

@@ -6,6 +6,7 @@
 //! - `cargo xtask gradients [--out DIR]`: colour interpolation strips, one PNG per space.
 //! - `cargo xtask runge [--out DIR]`: the Runge-phenomenon plot (PNG).
 //! - `cargo xtask texture-study [--out DIR]`: the texture filters' time-vs-error study.
+//! - `cargo xtask raster-pictures [--out DIR]`: z-fighting per depth format, fill rule, AA, lines, polygons.
 //! - `cargo xtask raytrace-pictures [--out DIR]`: Cornell box (direct, ray cast), Whitted, thin lens.
 //! - `cargo xtask ci`: what CI runs (fmt check, clippy with warnings denied, the tests).
 
@@ -14,6 +15,7 @@
 
 mod gradients;
 mod identities;
+mod raster_pictures;
 mod raytrace_pictures;
 mod runge;
 mod texture_study;
@@ -54,6 +56,12 @@ enum Command {
         #[arg(long, default_value = "out/texture-study")]
         out: std::path::PathBuf,
     },
+    /// Rasterizer pictures: z-fighting per depth format, fill-rule coverage, AA patterns, lines, polygons.
+    RasterPictures {
+        /// Output folder (created if missing).
+        #[arg(long, default_value = "out/raster")]
+        out: std::path::PathBuf,
+    },
     /// Ray-traced pictures: the Cornell box (direct lighting, ray cast), Whitted, thin lens.
     RaytracePictures {
         /// Output folder (created if missing).
@@ -70,6 +78,7 @@ fn main() -> Result<()> {
         Command::Gradients { out } => gradients::run(&out),
         Command::Runge { out } => runge::run(&out),
         Command::TextureStudy { out } => texture_study::run(&out),
+        Command::RasterPictures { out } => raster_pictures::run(&out),
         Command::RaytracePictures { out } => raytrace_pictures::run(&out),
         Command::Ci => ci(),
     }
