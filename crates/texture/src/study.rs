@@ -291,14 +291,30 @@ mod tests {
             b[4].1 < b[2].1,
             "EWA should beat trilinear on the box footprint: {b:?}"
         );
-        // FIXME(ranking): the full chain ends with EWA < anisotropic, which holds
-        // against no single reference here: EWA's σ = ½ px Gaussian is wider than the box
-        // (σ = 0.29 px), so the GL probes win on the box footprint, and trilinear's extra
-        // blur wins over the probes on the Gaussian one. Asserted: EWA is the best filter
-        // on the footprint it integrates.
+        // At this small size the full chain does not hold against either footprint: EWA's
+        // σ = ½ px Gaussian is wider than the box (σ = 0.29 px), so the GL probes win on the
+        // box footprint, and at 64×48 trilinear's extra blur still beats the probes on the
+        // Gaussian one. Asserted here: EWA is the best filter on the footprint it integrates.
         let g = errors(&sc, &tex, PixelFilter::Gaussian);
         for k in 0..4 {
             assert!(g[4].1 < g[k].1, "Gaussian footprint: {g:?}");
+        }
+    }
+
+    #[test]
+    fn study_full_ranking_holds_against_the_gaussian_footprint() {
+        // The chain nearest > bilinear > trilinear > anisotropic > EWA, at the xtask's
+        // 320×240. Measured (the README table): Gaussian footprint 0.2105, 0.1719, 0.0541,
+        // 0.0445, 0.0109 — the tightest step is trilinear → anisotropic (18%). Measured sizes:
+        // the chain holds from 128×96 on (6% at 160×120) and fails at 64×48 and 96×72 (see the
+        // test above). Against the box footprint it fails at every size at the last step
+        // (anisotropic 0.0188 < EWA 0.0305): which of the two is "best" depends on the pixel
+        // filter of the reference, and the Gaussian is the smooth one (pbrt's default).
+        let sc = GrazingPlane::new(320, 240);
+        let tex = study_texture().unwrap();
+        let g = errors(&sc, &tex, PixelFilter::Gaussian);
+        for k in 1..5 {
+            assert!(g[k].1 < g[k - 1].1, "Gaussian footprint at 320×240: {g:?}");
         }
     }
 
