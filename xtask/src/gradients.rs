@@ -111,8 +111,7 @@ fn comparison(a: Rgb, b: Rgb) -> Result<PixelBuffer> {
 fn save(buffer: PixelBuffer, path: &Path) -> Result<()> {
     let img = image::RgbImage::from_raw(buffer.width, buffer.height, buffer.data)
         .context("pixel buffer size does not match its dimensions")?;
-    img.save(path)
-        .with_context(|| format!("writing {}", path.display()))
+    crate::output::save_png(img, path)
 }
 
 /// Writes `gradient_<space>.png` for every space (the four colour pairs stacked, one band

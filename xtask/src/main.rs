@@ -15,6 +15,7 @@
 
 mod gradients;
 mod identities;
+mod output;
 mod raster_pictures;
 mod raytrace_pictures;
 mod runge;

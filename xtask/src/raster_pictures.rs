@@ -43,8 +43,7 @@ fn save(path: &Path, w: u32, h: u32, px: &[Vec4]) -> Result<()> {
             image::Rgb([srgb8(p.x), srgb8(p.y), srgb8(p.z)]),
         );
     }
-    img.save(path)
-        .with_context(|| format!("writing {}", path.display()))
+    crate::output::save_png(img, path)
 }
 
 type V = (Vec4, [f32; 4]);

@@ -40,8 +40,7 @@ fn save(film: &Film, path: &Path) -> Result<()> {
         let (x, y) = (k as u32 % film.width, k as u32 / film.width);
         img.put_pixel(x, y, image::Rgb([encode(p.x), encode(p.y), encode(p.z)]));
     }
-    img.save(path)
-        .with_context(|| format!("writing {}", path.display()))
+    crate::output::save_png(img, path)
 }
 
 fn whitted_world() -> Result<World> {

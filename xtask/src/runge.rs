@@ -38,9 +38,7 @@ pub fn run(out_dir: &Path) -> Result<()> {
     let path = out_dir.join("runge.png");
     let img = image::RgbImage::from_raw(WIDTH as u32, HEIGHT as u32, canvas.to_srgb8())
         .context("pixel buffer size")?;
-    img.save(&path)
-        .with_context(|| format!("writing {}", path.display()))?;
-    Ok(())
+    crate::output::save_png(img, &path)
 }
 
 fn equispaced_series(n: usize, colour: [f32; 3]) -> Result<Series> {

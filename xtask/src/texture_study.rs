@@ -104,8 +104,13 @@ fn save(dir: &Path, name: &str, rgb: &[u8]) -> Result<()> {
 
 fn save_rgb(dir: &Path, name: &str, rgb: &[u8], w: usize, h: usize) -> Result<()> {
     let path = dir.join(name);
-    image::save_buffer(&path, rgb, w as u32, h as u32, image::ColorType::Rgb8)
-        .with_context(|| format!("writing {}", path.display()))
+    let img = image::RgbImage::from_raw(w as u32, h as u32, rgb.to_vec()).with_context(|| {
+        format!(
+            "{}: pixel buffer size does not match {w}×{h}",
+            path.display()
+        )
+    })?;
+    crate::output::save_png(img, &path)
 }
 
 const PLOT_W: usize = 640;
