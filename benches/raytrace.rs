@@ -16,64 +16,22 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::Vec3;
 use infographe_raytrace::bvh::BuildQuality;
-use infographe_raytrace::camera::{Camera, Projection};
 use infographe_raytrace::cornell::cornell_box;
 use infographe_raytrace::integrators::Integrator;
 use infographe_raytrace::kdtree::KdTree;
-use infographe_raytrace::mesh::{MeshGeometry, TriangleMesh};
+use infographe_raytrace::mesh::MeshGeometry;
 use infographe_raytrace::ray::Ray;
 use rayon::prelude::*;
 use std::hint::black_box;
 
-/// Positions and triangles of the embedded bunny OBJ (a bench-local reader: OBJ loading
-/// proper belongs to the scene crate).
-fn bunny() -> TriangleMesh {
-    let (mut p, mut f) = (Vec::new(), Vec::new());
-    for line in include_str!("../crates/raytrace/data/bunny.obj").lines() {
-        let mut it = line.split_whitespace();
-        match it.next() {
-            Some("v") => {
-                let v: Vec<f32> = it.take(3).map(|x| x.parse().unwrap_or(0.0)).collect();
-                p.push(Vec3::new(v[0], v[1], v[2]));
-            }
-            Some("f") => {
-                let idx: Vec<u32> = it
-                    .filter_map(|x| x.split('/').next()?.parse::<u32>().ok())
-                    .map(|i| i - 1)
-                    .collect();
-                for k in 1..idx.len().saturating_sub(1) {
-                    f.push([idx[0], idx[k], idx[k + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    TriangleMesh::new(p, f)
-}
+#[path = "../crates/raytrace/workload.rs"]
+mod workload;
+use workload::{bunny, camera_rays};
 
+/// A uniform f32 in [0, 1) keyed by `k` (the project's keyed hash: the rays do not depend on
+/// the order they are generated in).
 fn unit(k: u64) -> f32 {
-    let mut z = k
-        .wrapping_mul(0x9e37_79b9_7f4a_7c15)
-        .wrapping_add(0x632b_e59b_d9b4_e019);
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32
-}
-
-fn camera_rays(lo: Vec3, hi: Vec3, n: u32) -> Vec<Ray> {
-    let c = 0.5 * (lo + hi);
-    let r = 0.5 * (hi - lo).length();
-    let eye = c + Vec3::new(0.3, 0.2, 1.0).normalize() * (2.6 * r);
-    let cam = Camera::new(
-        Projection::Perspective { fov_y_deg: 45.0 },
-        eye,
-        c,
-        Vec3::Y,
-        (n, n),
-        (0.01, 100.0),
-    )
-    .expect("camera");
-    (0..n * n).map(|k| cam.pixel_ray(k % n, k / n)).collect()
+    infographe::math::random::hash_key_f32(&[k])
 }
 
 fn random_rays(lo: Vec3, hi: Vec3, n: usize) -> Vec<Ray> {

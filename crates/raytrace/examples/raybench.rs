@@ -17,70 +17,24 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use glam::Vec3;
+use infographe_math::random::SplitMix64;
 use infographe_raytrace::bvh::BuildQuality;
-use infographe_raytrace::camera::{Camera, Projection};
 use infographe_raytrace::kdtree::KdTree;
 use infographe_raytrace::mesh::{MeshGeometry, TriangleMesh};
 use infographe_raytrace::ray::Ray;
 
-fn parse_obj(text: &str) -> TriangleMesh {
-    let (mut p, mut f) = (Vec::new(), Vec::new());
-    for line in text.lines() {
-        let mut it = line.split_whitespace();
-        match it.next() {
-            Some("v") => {
-                let v: Vec<f32> = it.take(3).map(|x| x.parse().unwrap_or(0.0)).collect();
-                p.push(Vec3::new(v[0], v[1], v[2]));
-            }
-            Some("f") => {
-                let idx: Vec<u32> = it
-                    .filter_map(|x| x.split('/').next()?.parse::<u32>().ok())
-                    .map(|i| i - 1)
-                    .collect();
-                for k in 1..idx.len().saturating_sub(1) {
-                    f.push([idx[0], idx[k], idx[k + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    TriangleMesh::new(p, f)
-}
-
-struct SplitMix(u64);
-impl SplitMix {
-    fn f32(&mut self) -> f32 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32
-    }
-}
-
-fn camera_rays(lo: Vec3, hi: Vec3, n: u32) -> Vec<Ray> {
-    let c = 0.5 * (lo + hi);
-    let r = 0.5 * (hi - lo).length();
-    let eye = c + Vec3::new(0.3, 0.2, 1.0).normalize() * (2.6 * r);
-    let cam = Camera::new(
-        Projection::Perspective { fov_y_deg: 45.0 },
-        eye,
-        c,
-        Vec3::Y,
-        (n, n),
-        (0.01, 100.0),
-    )
-    .expect("camera");
-    (0..n * n).map(|k| cam.pixel_ray(k % n, k / n)).collect()
-}
+#[path = "../workload.rs"]
+mod workload;
+use workload::camera_rays;
 
 fn random_rays(lo: Vec3, hi: Vec3, n: usize) -> Vec<Ray> {
-    let mut rng = SplitMix(12345);
+    // The project's generator: the same stream as the table in reference/README.md.
+    let mut rng = SplitMix64::new(12345);
     (0..n)
         .map(|_| {
-            let o = lo + (hi - lo) * Vec3::new(rng.f32(), rng.f32(), rng.f32());
+            let o = lo + (hi - lo) * Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
             let d = loop {
-                let v = Vec3::new(rng.f32(), rng.f32(), rng.f32()) * 2.0 - Vec3::ONE;
+                let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - Vec3::ONE;
                 if v.length_squared() > 1e-4 && v.length_squared() <= 1.0 {
                     break v.normalize();
                 }
@@ -118,7 +72,7 @@ fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     let dir = PathBuf::from("target/raybench");
     std::fs::create_dir_all(&dir).expect("mkdir");
-    let bunny = parse_obj(include_str!("../data/bunny.obj"));
+    let bunny = workload::bunny();
     let mut big = bunny.clone();
     for _ in 0..4 {
         big = big.subdivide_midpoint();
@@ -211,7 +165,7 @@ fn main() {
         }
     }
     // BVH vs the SAH kd-tree (the course's BSP tree for rays) on the bunny, same rays.
-    let bunny = parse_obj(include_str!("../data/bunny.obj"));
+    let bunny = workload::bunny();
     let tris: Vec<[Vec3; 3]> = (0..bunny.indices.len())
         .map(|t| bunny.triangle(t))
         .collect();

@@ -42,6 +42,10 @@ pub mod triangle;
 mod raster_compare;
 #[cfg(test)]
 mod testing;
+// The shared workload file (`workload.rs`) names this crate by its public path, as the bench
+// and the example do.
+#[cfg(test)]
+extern crate self as infographe_raytrace;
 
 pub use error::RaytraceError;
 pub use ray::{PointErr, Ray, SurfaceHit};

@@ -3,6 +3,10 @@
 use glam::Vec3;
 use infographe_math::random::SplitMix64;
 
+#[path = "../workload.rs"]
+mod workload;
+pub use workload::bunny;
+
 /// The project's seeded generator (`infographe_math::random::SplitMix64`) with the draws these
 /// tests use (same stream: f32/f64 are its `next_f32`/`next_f64`).
 pub struct SplitMix(SplitMix64);
@@ -86,36 +90,4 @@ pub fn uv_sphere(c: Vec3, r: f32, stacks: u32, slices: u32) -> (Vec<Vec3>, Vec<[
         }
     }
     (positions, tris)
-}
-
-/// The positions and triangles of a Wavefront OBJ text (`v x y z` and `f a b c` lines with
-/// 1-based indices, `a/b/c` forms reduced to the position index): enough for the embedded
-/// bunny. Test-only; OBJ loading proper belongs to the scene crate.
-pub fn parse_obj(text: &str) -> (Vec<Vec3>, Vec<[u32; 3]>) {
-    let (mut p, mut f) = (Vec::new(), Vec::new());
-    for line in text.lines() {
-        let mut it = line.split_whitespace();
-        match it.next() {
-            Some("v") => {
-                let v: Vec<f32> = it.take(3).map(|x| x.parse().unwrap()).collect();
-                p.push(Vec3::new(v[0], v[1], v[2]));
-            }
-            Some("f") => {
-                let idx: Vec<u32> = it
-                    .map(|x| x.split('/').next().unwrap().parse::<u32>().unwrap() - 1)
-                    .collect();
-                for k in 1..idx.len() - 1 {
-                    f.push([idx[0], idx[k], idx[k + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    (p, f)
-}
-
-/// The Stanford bunny (3674 triangles), embedded.
-pub fn bunny() -> crate::mesh::TriangleMesh {
-    let (p, f) = parse_obj(include_str!("../data/bunny.obj"));
-    crate::mesh::TriangleMesh::new(p, f)
 }
