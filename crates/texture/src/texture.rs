@@ -211,19 +211,7 @@ impl Texture2D {
         height: usize,
         f: impl Fn(Vec2) -> Vec4,
     ) -> Result<Self, TextureError> {
-        check_size(&Origin::Memory, width, height)?;
-        let mut texels = Vec::new();
-        reserve(&mut texels, width, height)?;
-        for j in 0..height {
-            for i in 0..width {
-                let st = Vec2::new(
-                    (i as f32 + 0.5) / width as f32,
-                    (j as f32 + 0.5) / height as f32,
-                );
-                texels.push(f(st));
-            }
-        }
-        Self::from_rgba(width, height, texels)
+        Self::from_rgba(width, height, sample_texel_centres(width, height, f)?)
     }
 
     /// A one-channel texture from a function of the texel centre `(s, t)`.
@@ -232,19 +220,7 @@ impl Texture2D {
         height: usize,
         f: impl Fn(Vec2) -> f32,
     ) -> Result<Self, TextureError> {
-        check_size(&Origin::Memory, width, height)?;
-        let mut texels = Vec::new();
-        reserve(&mut texels, width, height)?;
-        for j in 0..height {
-            for i in 0..width {
-                let st = Vec2::new(
-                    (i as f32 + 0.5) / width as f32,
-                    (j as f32 + 0.5) / height as f32,
-                );
-                texels.push(f(st));
-            }
-        }
-        Self::from_r(width, height, texels)
+        Self::from_r(width, height, sample_texel_centres(width, height, f)?)
     }
 
     /// Where the texels came from.
@@ -385,6 +361,28 @@ impl Texture2D {
 
 /// Reserves `w·h` texels, reporting an allocation the system refuses as
 /// [`TextureError::TooLarge`] instead of aborting.
+/// `f` at every texel centre `((i + ½)/w, (j + ½)/h)`, row by row, with the size checked and
+/// the memory reserved fallibly first.
+fn sample_texel_centres<T>(
+    width: usize,
+    height: usize,
+    f: impl Fn(Vec2) -> T,
+) -> Result<Vec<T>, TextureError> {
+    check_size(&Origin::Memory, width, height)?;
+    let mut texels = Vec::new();
+    reserve(&mut texels, width, height)?;
+    for j in 0..height {
+        for i in 0..width {
+            let st = Vec2::new(
+                (i as f32 + 0.5) / width as f32,
+                (j as f32 + 0.5) / height as f32,
+            );
+            texels.push(f(st));
+        }
+    }
+    Ok(texels)
+}
+
 fn reserve<T>(v: &mut Vec<T>, width: usize, height: usize) -> Result<(), TextureError> {
     v.try_reserve_exact(width * height)
         .map_err(|_| TextureError::TooLarge {
