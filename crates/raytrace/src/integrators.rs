@@ -607,12 +607,8 @@ mod tests {
                 .is_err()
         );
     }
-    #[test]
-    fn shadow_mask_matches_the_analytic_shadow_of_a_sphere() {
-        // A sphere of radius 0.5 at height 1 over a floor, a point light straight above at
-        // height 4: a floor point is shadowed iff its segment to the light passes within 0.5
-        // of the centre, decided exactly in f64 per pixel. Pixels whose segment passes within
-        // 1e-3 of the sphere's silhouette are skipped (f32 geometry cannot decide those).
+    /// The floor y = 0 (instance 0) and a ball of radius 0.5 centred at height 1 (instance 1).
+    fn ball_over_floor() -> Scene {
         let mut scene = Scene::new();
         let floor = scene.add_geometry(Geometry::Shape(Shape::Planar(
             Planar::plane(Vec3::ZERO, Vec3::Y).unwrap(),
@@ -623,6 +619,16 @@ mod tests {
         scene.add_instance(floor, None, 0).unwrap();
         scene.add_instance(ball, None, 0).unwrap();
         scene.commit();
+        scene
+    }
+
+    #[test]
+    fn shadow_mask_matches_the_analytic_shadow_of_a_sphere() {
+        // A sphere of radius 0.5 at height 1 over a floor, a point light straight above at
+        // height 4: a floor point is shadowed iff its segment to the light passes within 0.5
+        // of the centre, decided exactly in f64 per pixel. Pixels whose segment passes within
+        // 1e-3 of the sphere's silhouette are skipped (f32 geometry cannot decide those).
+        let scene = ball_over_floor();
         let light = Vec3::new(0.0, 4.0, 0.0);
         let world = World {
             scene,
@@ -674,16 +680,7 @@ mod tests {
         // A ball over a floor; a directional light straight down and a spot light above
         // aimed down: the floor point under the ball is dark for both, a point aside is lit
         // by both (the spot's cone covers it), a point outside the cone only by the sun.
-        let mut scene = Scene::new();
-        let floor = scene.add_geometry(Geometry::Shape(Shape::Planar(
-            Planar::plane(Vec3::ZERO, Vec3::Y).unwrap(),
-        )));
-        let ball = scene.add_geometry(Geometry::Shape(Shape::Sphere(
-            Sphere::new(Vec3::new(0.0, 1.0, 0.0), 0.5).unwrap(),
-        )));
-        scene.add_instance(floor, None, 0).unwrap();
-        scene.add_instance(ball, None, 0).unwrap();
-        scene.commit();
+        let scene = ball_over_floor();
         let sun = Light::directional(Vec3::NEG_Y, Vec3::splat(1.0)).unwrap();
         let spot = Light::spot(
             Vec3::new(0.0, 4.0, 0.0),
