@@ -460,6 +460,17 @@ fn emit(
     });
 }
 
+/// Stores a fragment's colour: blended into the sample when the draw blends (skipped for an
+/// opaque source when the draw allows it, which is exact), written as is otherwise. Every
+/// shading path goes through here, so they cannot disagree on the blend rule.
+#[inline]
+fn write_color(ctx: &Ctx<'_>, dst: &mut [f32; 4], src: Vec4) {
+    *dst = match &ctx.state.blend {
+        Some(b) if !(ctx.opaque_skip && src.w == 1.0) => blend_one(ctx, b, src, *dst),
+        _ => src.to_array(),
+    };
+}
+
 /// Blends a source colour into a stored sample, with the over operator's formula when the
 /// draw's state is over.
 #[inline]
@@ -596,7 +607,6 @@ fn shade_block_single<FS: FragmentShader>(
     let (dz1, dz2) = (p.z[1] - p.z[0], p.z[2] - p.z[0]);
     let depth = ctx.state.depth;
     let derivs = fs.uses_derivatives();
-    let blend = ctx.state.blend;
     let zero = [0.0f32; MAX_VARYINGS];
     let mut quad = [[0.0f32; MAX_VARYINGS]; 4];
     let mut ddx = [0.0f32; MAX_VARYINGS];
@@ -649,13 +659,7 @@ fn shade_block_single<FS: FragmentShader>(
                         tile.depth[idx] = code;
                     }
                 }
-                let dst = &mut tile.color[idx];
-                *dst = match &blend {
-                    Some(bs) if !(ctx.opaque_skip && out.color.w == 1.0) => {
-                        blend_one(ctx, bs, out.color, *dst)
-                    }
-                    _ => out.color.to_array(),
-                };
+                write_color(ctx, &mut tile.color[idx], out.color);
             }
         }
         return count;
@@ -726,13 +730,7 @@ fn shade_block_single<FS: FragmentShader>(
                             tile.depth[idx] = code;
                         }
                     }
-                    let dst = &mut tile.color[idx];
-                    *dst = match &blend {
-                        Some(bs) if !(ctx.opaque_skip && out.color.w == 1.0) => {
-                            blend_one(ctx, bs, out.color, *dst)
-                        }
-                        _ => out.color.to_array(),
-                    };
+                    write_color(ctx, &mut tile.color[idx], out.color);
                 }
             }
         }
@@ -844,7 +842,6 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         }
     }
     let write = ctx.state.depth.is_some_and(|d| d.write);
-    let blend = ctx.state.blend;
     let mut count = 0u64;
     for t in 0..16 {
         if !pass[t] {
@@ -875,13 +872,7 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
             if write {
                 tile.depth[idx] = code[t];
             }
-            let dst = &mut tile.color[idx];
-            *dst = match &blend {
-                Some(bs) if !(ctx.opaque_skip && out.color.w == 1.0) => {
-                    blend_one(ctx, bs, out.color, *dst)
-                }
-                _ => out.color.to_array(),
-            };
+            write_color(ctx, &mut tile.color[idx], out.color);
         }
     }
     Some(count)
@@ -1135,13 +1126,7 @@ fn shade_block<FS: FragmentShader>(
                             tile.depth[local + k] = code;
                         }
                     }
-                    let dst = &mut tile.color[local + k];
-                    *dst = match &ctx.state.blend {
-                        Some(b) if !(ctx.opaque_skip && out.color.w == 1.0) => {
-                            blend_one(ctx, b, out.color, *dst)
-                        }
-                        _ => out.color.to_array(),
-                    };
+                    write_color(ctx, &mut tile.color[local + k], out.color);
                 }
             }
         }
