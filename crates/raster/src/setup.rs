@@ -44,10 +44,13 @@ pub enum FillConvention {
     #[default]
     TopLeftYDown,
     /// OpenGL: window y points up and row 0 is the *bottom* row (as `glReadPixels` returns
-    /// it); the top-left rule is applied in those y-up window coordinates, so in row
-    /// coordinates the included horizontal edges are the ones with the interior at smaller
-    /// rows. NDC `y = +1` maps to the last row. Images can be compared with an OpenGL
-    /// implementation's read-back row for row.
+    /// it); NDC `y = +1` maps to the last row. The GL specification leaves ties to the
+    /// implementation; this is Mesa's choice (gallium's `bottom_edge_rule`, set whenever the
+    /// storage is flipped so that the result in window coordinates never depends on it): the
+    /// rule is applied in row order, so the edges that own their samples are the left ones and
+    /// the horizontal ones with the interior at *larger* rows — the bottom edges in y-up
+    /// window coordinates. Images equal an OpenGL implementation's read-back row for row;
+    /// `tests/llvmpipe_coverage.rs` checks it against Mesa llvmpipe's, ties included.
     GlBottomUp,
 }
 
@@ -146,9 +149,12 @@ impl TriangleSetup {
             // Compute edge function coefficients: the gradient (a, b) points into the triangle.
             let a = p[1] - q[1];
             let b = q[0] - p[0];
+            // Both conventions apply the top-left rule in row coordinates; they differ only in
+            // where NDC +y lands (the first or the last row), which the caller decides.
             let owns = match fill {
-                FillConvention::TopLeftYDown => a > 0 || (a == 0 && b > 0),
-                FillConvention::GlBottomUp => a > 0 || (a == 0 && b < 0),
+                FillConvention::TopLeftYDown | FillConvention::GlBottomUp => {
+                    a > 0 || (a == 0 && b > 0)
+                }
             };
             *e = Edge {
                 a: a as i32,
@@ -755,13 +761,9 @@ mod tests {
         let cnt = count(&tris, rect, FillConvention::TopLeftYDown);
         let want: Vec<u32> = (0..16).map(|k| u32::from(k % 4 < 2 && k / 4 < 2)).collect();
         assert_eq!(cnt, want);
-        // GL bottom-up: the included horizontal edge is the one whose interior lies at smaller
-        // rows (the top edge in y-up window coordinates), so the square's centre row at
-        // y = 2.5 is included and the one at 0.5 is not: rows 1 and 2.
+        // GL bottom-up (Mesa's rule): the same rows, since the rule is applied in row order;
+        // in y-up window coordinates these are the bottom and left edges.
         let cnt = count(&tris, rect, FillConvention::GlBottomUp);
-        let want: Vec<u32> = (0..16)
-            .map(|k| u32::from(k % 4 < 2 && (1..3).contains(&(k / 4))))
-            .collect();
         assert_eq!(cnt, want);
     }
 

@@ -882,7 +882,8 @@ fn gl_bottom_up_mirrors_y_down_and_course_viewport_matches_gl() {
     });
     // Row r of the y-down image is row H−1−r of the bottom-up one, and the course's matrix
     // selects the same pixels as OpenGL's. Coverage must agree exactly (the window
-    // coordinates here round alike); colours may differ by a few ulp because mirroring flips
+    // coordinates here round alike, and no sample centre lies exactly on a horizontal edge,
+    // where the mirrored conventions would resolve the tie oppositely); colours may differ by a few ulp because mirroring flips
     // the winding, which reorders the vertices the interpolation is relative to.
     for y in 0..48 {
         for x in 0..64 {
