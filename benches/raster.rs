@@ -100,14 +100,28 @@ fn pools() -> Vec<(usize, rayon::ThreadPool)> {
         .collect()
 }
 
+/// The colour formats measured: RGBA8 (llvmpipe's, the name without suffix) and linear f32.
+const FORMATS: [(ColorFormat, &str); 2] = [
+    (ColorFormat::Rgba8Unorm, ""),
+    (ColorFormat::Rgba32F, "_rgba32f"),
+];
+
 fn bench(c: &mut Criterion) {
+    for (format, suffix) in FORMATS {
+        bench_format(c, format, suffix);
+    }
+}
+
+fn bench_format(c: &mut Criterion, format: ColorFormat, suffix: &str) {
     let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
     let fs = FragmentFn::new(|_| Some(Vec4::new(0.2, 0.5, 0.8, 1.0)));
-    let mut target = RenderTarget::new(W, H, DepthFormat::Unorm24).unwrap();
+    let mut target =
+        RenderTarget::with_format(W, H, DepthFormat::Unorm24, SamplePattern::Single, format)
+            .unwrap();
 
     let small = small_triangles();
     let small_idx: Vec<u32> = (0..small.len() as u32).collect();
-    let mut g = c.benchmark_group("small_tris");
+    let mut g = c.benchmark_group(format!("small_tris{suffix}"));
     g.sample_size(10);
     g.throughput(Throughput::Elements(1_000_000));
     for (n, pool) in pools() {
@@ -148,7 +162,7 @@ fn bench(c: &mut Criterion) {
             }),
             ..PipelineState::default()
         };
-        let mut g = c.benchmark_group(name);
+        let mut g = c.benchmark_group(format!("{name}{suffix}"));
         g.sample_size(10);
         g.throughput(Throughput::Elements(pixels));
         for (n, pool) in pools() {
@@ -201,7 +215,7 @@ fn bench(c: &mut Criterion) {
             Vec2::new(f.ddy[0], f.ddy[1]),
         ))
     });
-    let mut g = c.benchmark_group("textured_trilinear");
+    let mut g = c.benchmark_group(format!("textured_trilinear{suffix}"));
     g.sample_size(10);
     g.throughput(Throughput::Elements(u64::from(W * H)));
     for (n, pool) in pools() {

@@ -9,5 +9,5 @@ for n in 1 2; do
   LP_NUM_THREADS=$n PYOPENGL_PLATFORM=osmesa python3 llvmpipe_bench.py
 done
 echo "== infographe-raster"
-cd ../../.. && cargo bench -p infographe-raster --bench raster -- --warm-up-time 2 --measurement-time 6 2>&1 |
-  grep -E "^[a-z_]+/|thrpt:"
+cd ../../.. && cargo bench --bench raster -- --warm-up-time 2 --measurement-time 6 2>&1 |
+  grep -E "^[a-z0-9_]+/|thrpt:"

@@ -18,7 +18,8 @@
 //! - The framebuffer's row 0 is the top row ([`FillConvention::TopLeftYDown`], D3D/Vulkan) or
 //!   the bottom row ([`FillConvention::GlBottomUp`], OpenGL read-back order); pixel centres are
 //!   at `k + ½`, vertices are snapped to 1/256 pixel, and the top-left rule decides ties.
-//! - Colours are linear f32 RGBA, unclamped; encode to sRGB bytes only when writing files.
+//! - Colours are linear f32 RGBA, unclamped, in shaders and blending; the target stores them
+//!   as f32 (the default) or quantised to 8-bit unorm/sRGB ([`ColorFormat`]).
 //! - Results are bit-identical for any number of rayon threads.
 //!
 //! # Architecture invariants
@@ -50,6 +51,7 @@
 
 pub mod blend;
 pub mod clip;
+pub mod color;
 pub mod error;
 pub mod line;
 pub mod pipeline;
@@ -64,6 +66,7 @@ pub mod target;
 mod tests;
 
 pub use blend::{BlendEquation, BlendFactor, BlendState};
+pub use color::ColorFormat;
 pub use error::RasterError;
 pub use infographe_math::camera::ClipDepth;
 pub use pipeline::{DrawStats, draw};

@@ -14,7 +14,9 @@ use glam::{Vec2, Vec3, Vec4};
 use infographe_math::camera::ClipDepth;
 use rayon::prelude::*;
 
+use crate::blend::Soa16;
 use crate::clip::{ClipPlanes, ClipVertex, MAX_POLY, clip_triangle, frustum_outcode};
+use crate::color::{self, ColorFormat};
 use crate::error::RasterError;
 use crate::setup::{
     EdgeWidth, FillConvention, PixelRect, SUBPIXEL_HALF, SUBPIXEL_ONE, TriangleSetup,
@@ -86,6 +88,8 @@ struct Ctx<'a> {
     opaque_skip: bool,
     /// Whether the blend state is the over operator (its fast formula, decided once).
     over: bool,
+    /// The target's colour format.
+    color: ColorFormat,
 }
 
 /// Draws an indexed triangle list.
@@ -178,6 +182,7 @@ pub fn draw<VS: VertexShader, FS: FragmentShader>(
         dmax: vp.max_depth,
         opaque_skip: state.blend.is_some_and(|b| b.opaque_passes_source()),
         over: state.blend.is_some_and(|b| b.is_over()),
+        color: target.color_format(),
     };
 
     // Vertex stage: each vertex once, results by index.
@@ -461,14 +466,136 @@ fn emit(
 }
 
 /// Stores a fragment's colour: blended into the sample when the draw blends (skipped for an
-/// opaque source when the draw allows it, which is exact), written as is otherwise. Every
-/// shading path goes through here, so they cannot disagree on the blend rule.
+/// opaque source when the draw allows it, which is exact), written as is otherwise, and
+/// quantised by an 8-bit target. Every scalar shading path goes through here, and
+/// [`store_16`] performs the same operations lane by lane, so the paths cannot disagree on
+/// the blend rule.
 #[inline]
-fn write_color(ctx: &Ctx<'_>, dst: &mut [f32; 4], src: Vec4) {
-    *dst = match &ctx.state.blend {
-        Some(b) if !(ctx.opaque_skip && src.w == 1.0) => blend_one(ctx, b, src, *dst),
-        _ => src.to_array(),
+fn write_color(ctx: &Ctx<'_>, tile: &mut Tile, idx: usize, src: Vec4) {
+    let blend = match &ctx.state.blend {
+        Some(b) if !(ctx.opaque_skip && src.w == 1.0) => Some(b),
+        _ => None,
     };
+    match ctx.color {
+        ColorFormat::Rgba32F => {
+            let dst = &mut tile.color[idx];
+            *dst = match blend {
+                Some(b) => blend_one(ctx, b, src, *dst),
+                None => src.to_array(),
+            };
+        }
+        f => {
+            let dst = &mut tile.color8[idx];
+            let v = match blend {
+                Some(b) => Vec4::from_array(blend_one(ctx, b, src, f.decode8(*dst).to_array())),
+                None => src,
+            };
+            *dst = f.encode8(v);
+        }
+    }
+}
+
+/// The colours of a 4×4 block at `base` (index of its top-left pixel in the tile) stored for
+/// the lanes set in `keep`: [`write_color`] for 16 pixels in structure-of-arrays form, with
+/// the format and blend-state `match`es outside the pixel loops.
+#[inline]
+fn store_16(ctx: &Ctx<'_>, tile: &mut Tile, base: usize, src: &Soa16, keep: &[bool; 16]) {
+    let row = |j: usize| base + j * TILE as usize;
+    let mut out = *src;
+    if let Some(b) = &ctx.state.blend {
+        let mut d = [[0.0f32; 16]; 4];
+        load_16(ctx.color, tile, base, &mut d);
+        if ctx.over {
+            crate::blend::blend_over16(src, &mut d);
+        } else {
+            b.blend16(src, &mut d);
+        }
+        if ctx.opaque_skip {
+            for ch in 0..4 {
+                for t in 0..16 {
+                    out[ch][t] = if src[3][t] == 1.0 {
+                        src[ch][t]
+                    } else {
+                        d[ch][t]
+                    };
+                }
+            }
+        } else {
+            out = d;
+        }
+    }
+    match ctx.color {
+        ColorFormat::Rgba32F => {
+            for j in 0..4 {
+                let r = row(j);
+                for (i, px) in tile.color[r..r + 4].iter_mut().enumerate() {
+                    let t = 4 * j + i;
+                    if keep[t] {
+                        *px = [out[0][t], out[1][t], out[2][t], out[3][t]];
+                    }
+                }
+            }
+        }
+        f => {
+            let mut bytes = [[0u8; 16]; 4];
+            if f == ColorFormat::Rgba8Srgb {
+                for ch in 0..3 {
+                    color::srgb8_encode_16(&out[ch], &mut bytes[ch]);
+                }
+            } else {
+                for ch in 0..3 {
+                    color::unorm8_encode_16(&out[ch], &mut bytes[ch]);
+                }
+            }
+            color::unorm8_encode_16(&out[3], &mut bytes[3]);
+            for j in 0..4 {
+                let r = row(j);
+                for (i, px) in tile.color8[r..r + 4].iter_mut().enumerate() {
+                    let t = 4 * j + i;
+                    let new = [bytes[0][t], bytes[1][t], bytes[2][t], bytes[3][t]];
+                    *px = if keep[t] { new } else { *px };
+                }
+            }
+        }
+    }
+}
+
+/// Loads the linear colours of a 4×4 block (see [`store_16`]).
+#[inline]
+fn load_16(format: ColorFormat, tile: &Tile, base: usize, d: &mut Soa16) {
+    match format {
+        ColorFormat::Rgba32F => {
+            for j in 0..4 {
+                let r = base + j * TILE as usize;
+                for (i, px) in tile.color[r..r + 4].iter().enumerate() {
+                    for ch in 0..4 {
+                        d[ch][4 * j + i] = px[ch];
+                    }
+                }
+            }
+        }
+        f => {
+            let mut bytes = [[0u8; 16]; 4];
+            for j in 0..4 {
+                let r = base + j * TILE as usize;
+                for (i, px) in tile.color8[r..r + 4].iter().enumerate() {
+                    for ch in 0..4 {
+                        bytes[ch][4 * j + i] = px[ch];
+                    }
+                }
+            }
+            if f == ColorFormat::Rgba8Srgb {
+                for ch in 0..3 {
+                    color::srgb8_decode_16(&bytes[ch], &mut d[ch]);
+                }
+            } else {
+                for ch in 0..3 {
+                    color::unorm8_decode_16(&bytes[ch], &mut d[ch]);
+                }
+            }
+            color::unorm8_decode_16(&bytes[3], &mut d[3]);
+        }
+    }
 }
 
 /// Blends a source colour into a stored sample, with the over operator's formula when the
@@ -659,7 +786,7 @@ fn shade_block_single<FS: FragmentShader>(
                         tile.depth[idx] = code;
                     }
                 }
-                write_color(ctx, &mut tile.color[idx], out.color);
+                write_color(ctx, tile, idx, out.color);
             }
         }
         return count;
@@ -730,7 +857,7 @@ fn shade_block_single<FS: FragmentShader>(
                             tile.depth[idx] = code;
                         }
                     }
-                    write_color(ctx, &mut tile.color[idx], out.color);
+                    write_color(ctx, tile, idx, out.color);
                 }
             }
         }
@@ -843,6 +970,9 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     }
     let write = ctx.state.depth.is_some_and(|d| d.write);
     let mut count = 0u64;
+    // The shaded colours (structure of arrays) and which lanes were shaded and kept.
+    let mut src = [[0.0f32; 16]; 4];
+    let mut keep = [false; 16];
     for t in 0..16 {
         if !pass[t] {
             continue;
@@ -868,13 +998,26 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         };
         count += 1;
         if let Some(out) = fs.shade(&frag) {
-            let idx = base + j as usize * TILE as usize + i as usize;
-            if write {
-                tile.depth[idx] = code[t];
+            keep[t] = true;
+            let c = out.color.to_array();
+            for ch in 0..4 {
+                src[ch][t] = c[ch];
             }
-            write_color(ctx, &mut tile.color[idx], out.color);
         }
     }
+    if !keep.contains(&true) {
+        return Some(count);
+    }
+    if write {
+        for j in 0..4 {
+            let r = base + j * TILE as usize;
+            for (i, d) in tile.depth[r..r + 4].iter_mut().enumerate() {
+                let t = 4 * j + i;
+                *d = if keep[t] { code[t] } else { *d };
+            }
+        }
+    }
+    store_16(ctx, tile, base, &src, &keep);
     Some(count)
 }
 
@@ -1126,7 +1269,7 @@ fn shade_block<FS: FragmentShader>(
                             tile.depth[local + k] = code;
                         }
                     }
-                    write_color(ctx, &mut tile.color[local + k], out.color);
+                    write_color(ctx, tile, local + k, out.color);
                 }
             }
         }
@@ -1173,6 +1316,7 @@ mod tests {
             dmax: 1.0,
             opaque_skip: false,
             over: false,
+            color: ColorFormat::Rgba32F,
         };
         let mut seed = 99u64;
         let mut rnd = || {

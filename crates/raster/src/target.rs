@@ -1,13 +1,17 @@
-//! The render target: a colour buffer (linear f32 RGBA) and a depth buffer, with one or more
-//! samples per pixel, stored in 64×64 tiles so that tiles can be rendered in parallel.
+//! The render target: a colour buffer (linear f32 RGBA by default, or 8-bit unorm/sRGB, see
+//! [`ColorFormat`]) and a depth buffer, with one or more samples per pixel, stored in 64×64
+//! tiles so that tiles can be rendered in parallel.
 //!
-//! Colour stays linear and unclamped (a float target); encoding to sRGB bytes is the caller's
-//! business (DESIGN.md: sRGB only at file boundaries). Depth is stored as `u32` codes whose
+//! The default colour stays linear and unclamped (a float target); encoding to sRGB bytes is
+//! the caller's business (DESIGN.md: sRGB only at file boundaries). The 8-bit formats are the
+//! GPU attachments of the same names (4 bytes per sample instead of 16); reads return linear
+//! values whatever the format. Depth is stored as `u32` codes whose
 //! integer order is the depth order for every [`DepthFormat`]: unorm codes directly, and the
 //! bit patterns of non-negative f32 (which sort like the floats).
 
 use glam::Vec4;
 
+use crate::color::ColorFormat;
 use crate::error::RasterError;
 use crate::sample::SamplePattern;
 
@@ -102,8 +106,10 @@ pub struct Tile {
     pub x0: u32,
     /// Row of the tile's first pixel.
     pub y0: u32,
-    /// Linear RGBA per sample.
+    /// Linear RGBA per sample ([`ColorFormat::Rgba32F`]; empty otherwise).
     pub color: Vec<[f32; 4]>,
+    /// Encoded RGBA bytes per sample (the 8-bit formats; empty otherwise).
+    pub color8: Vec<[u8; 4]>,
     /// Depth codes per sample.
     pub depth: Vec<u32>,
 }
@@ -117,6 +123,7 @@ pub struct RenderTarget {
     pattern: SamplePattern,
     offsets: Vec<[i64; 2]>,
     depth_format: DepthFormat,
+    color_format: ColorFormat,
     tiles_x: u32,
     tiles_y: u32,
     pub(crate) tiles: Vec<Tile>,
@@ -145,6 +152,20 @@ impl RenderTarget {
         depth_format: DepthFormat,
         pattern: SamplePattern,
     ) -> Result<Self, RasterError> {
+        Self::with_format(width, height, depth_format, pattern, ColorFormat::Rgba32F)
+    }
+
+    /// A target with the sample positions of `pattern` and colours stored in `color_format`.
+    ///
+    /// # Errors
+    /// As [`RenderTarget::with_samples`].
+    pub fn with_format(
+        width: u32,
+        height: u32,
+        depth_format: DepthFormat,
+        pattern: SamplePattern,
+        color_format: ColorFormat,
+    ) -> Result<Self, RasterError> {
         let offsets = pattern.offsets()?;
         if width > MAX_DIMENSION
             || height > MAX_DIMENSION
@@ -161,7 +182,16 @@ impl RenderTarget {
                 tiles.push(Tile {
                     x0: tx * TILE,
                     y0: ty * TILE,
-                    color: vec![[0.0; 4]; per_tile],
+                    color: if color_format.is_8bit() {
+                        Vec::new()
+                    } else {
+                        vec![[0.0; 4]; per_tile]
+                    },
+                    color8: if color_format.is_8bit() {
+                        vec![[0; 4]; per_tile]
+                    } else {
+                        Vec::new()
+                    },
                     depth: vec![depth_format.encode(1.0); per_tile],
                 });
             }
@@ -172,6 +202,7 @@ impl RenderTarget {
             pattern,
             offsets,
             depth_format,
+            color_format,
             tiles_x,
             tiles_y,
             tiles,
@@ -209,15 +240,22 @@ impl RenderTarget {
         self.depth_format
     }
 
+    /// The colour format.
+    pub fn color_format(&self) -> ColorFormat {
+        self.color_format
+    }
+
     /// Number of tiles across and down.
     pub fn tile_counts(&self) -> (u32, u32) {
         (self.tiles_x, self.tiles_y)
     }
 
-    /// Sets every sample's colour.
+    /// Sets every sample's colour (quantised by the 8-bit formats).
     pub fn clear_color(&mut self, c: Vec4) {
+        let b = self.color_format.encode8(c);
         for t in &mut self.tiles {
             t.color.fill(c.to_array());
+            t.color8.fill(b);
         }
     }
 
@@ -242,7 +280,28 @@ impl RenderTarget {
             return None;
         }
         let (t, i) = self.locate(x, y, s);
-        Some(Vec4::from_array(self.tiles[t].color[i]))
+        Some(self.stored(t, i))
+    }
+
+    /// The stored bytes of one sample of an 8-bit target; `None` outside the target or for
+    /// [`ColorFormat::Rgba32F`].
+    pub fn sample_rgba8(&self, x: u32, y: u32, s: usize) -> Option<[u8; 4]> {
+        if x >= self.width || y >= self.height || s >= self.offsets.len() {
+            return None;
+        }
+        let (t, i) = self.locate(x, y, s);
+        self.tiles[t].color8.get(i).copied()
+    }
+
+    /// The linear colour stored at index `i` of tile `t`.
+    #[inline]
+    fn stored(&self, t: usize, i: usize) -> Vec4 {
+        let tile = &self.tiles[t];
+        if self.color_format.is_8bit() {
+            self.color_format.decode8(tile.color8[i])
+        } else {
+            Vec4::from_array(tile.color[i])
+        }
     }
 
     /// The window depth of one sample; `None` outside the target.
@@ -263,8 +322,8 @@ impl RenderTarget {
         let n = self.offsets.len();
         let (t, i) = self.locate(x, y, 0);
         let mut sum = Vec4::ZERO;
-        for c in &self.tiles[t].color[i..i + n] {
-            sum += Vec4::from_array(*c);
+        for k in i..i + n {
+            sum += self.stored(t, k);
         }
         Some(sum / n as f32)
     }
@@ -280,6 +339,15 @@ impl RenderTarget {
             }
         }
         out
+    }
+
+    /// The resolved image encoded in the target's 8-bit format (unorm8 for
+    /// [`ColorFormat::Rgba32F`]), row-major as [`RenderTarget::resolve`]. With one sample per
+    /// pixel an 8-bit target returns its stored bytes unchanged (decoding then encoding a code
+    /// gives it back).
+    pub fn resolve_rgba8(&self) -> Vec<[u8; 4]> {
+        let f = self.color_format;
+        self.resolve().into_iter().map(|c| f.encode8(c)).collect()
     }
 
     /// The depth of sample 0 of every pixel, row-major.

@@ -283,6 +283,171 @@ fn single_sample_fast_path_equals_general_path() {
 }
 
 #[test]
+fn full_block_store_equals_general_path_each_format_and_blend() {
+    // The 16-wide colour store (SoA blend, quantisation, masked writes) against the scalar
+    // `write_color` of the general path (`Grid(1)`), for every colour format and a spread of
+    // blend states: unblended, over (its own formula), additive, and general states with
+    // subtract, min/max, constant and saturate factors. Colours leave [0, 1] and some are
+    // opaque (the opaque skip), some fragments discard; big triangles give full blocks.
+    let mut r = Rng(41);
+    let verts: Vec<V> = (0..90)
+        .map(|_| {
+            v(
+                Vec4::new(3.0 * r.f() - 1.5, 3.0 * r.f() - 1.5, 2.0 * r.f() - 1.0, 1.0),
+                [1.4 * r.f() - 0.2, r.f(), 1.2 * r.f(), r.f()],
+            )
+        })
+        .collect();
+    let idx: Vec<u32> = (0..90).collect();
+    let general = |color_equation, alpha_equation, src_color, dst_color, src_alpha, dst_alpha| {
+        Some(BlendState {
+            color_equation,
+            alpha_equation,
+            src_color,
+            dst_color,
+            src_alpha,
+            dst_alpha,
+            constant: Vec4::new(0.25, 0.5, 0.75, 0.4),
+        })
+    };
+    use BlendEquation as E;
+    use BlendFactor as F;
+    let blends = [
+        None,
+        Some(BlendState::over()),
+        Some(BlendState::additive()),
+        general(
+            E::ReverseSubtract,
+            E::Max,
+            F::DstColor,
+            F::OneMinusConstantColor,
+            F::One,
+            F::One,
+        ),
+        general(
+            E::Subtract,
+            E::Min,
+            F::SrcAlphaSaturate,
+            F::OneMinusDstAlpha,
+            F::SrcColor,
+            F::Zero,
+        ),
+        general(
+            E::Min,
+            E::Add,
+            F::One,
+            F::One,
+            F::ConstantAlpha,
+            F::OneMinusSrcAlpha,
+        ),
+    ];
+    for format in [
+        ColorFormat::Rgba32F,
+        ColorFormat::Rgba8Unorm,
+        ColorFormat::Rgba8Srgb,
+    ] {
+        for blend in blends {
+            let render = |pattern| {
+                let mut t =
+                    RenderTarget::with_format(100, 70, DepthFormat::Unorm24, pattern, format)
+                        .unwrap();
+                t.clear_color(Vec4::new(0.3, 0.6, 0.1, 0.5));
+                let st = PipelineState {
+                    blend,
+                    depth: Some(DepthState {
+                        func: CompareFunc::LessEqual,
+                        write: true,
+                    }),
+                    ..PipelineState::default()
+                };
+                let fs = FragmentFn::new(|f| {
+                    let a = f.varyings[3];
+                    if a < 0.05 {
+                        return None;
+                    }
+                    let a = if a > 0.7 { 1.0 } else { a };
+                    Some(Vec4::new(f.varyings[0], f.varyings[1], f.varyings[2], a))
+                });
+                let vs = pass_vs(&[Interpolation::Flat; 4]);
+                let stats = draw(&mut t, &st, &vs, &fs, &verts, &idx).unwrap();
+                let mut bits: Vec<u32> = t
+                    .resolve()
+                    .iter()
+                    .flat_map(|c| c.to_array().map(f32::to_bits))
+                    .collect();
+                bits.extend(t.depth_image().iter().map(|d| d.to_bits()));
+                bits.extend(t.resolve_rgba8().iter().map(|b| u32::from_le_bytes(*b)));
+                (bits, stats)
+            };
+            let (a, sa) = render(SamplePattern::Single);
+            let (b, sb) = render(SamplePattern::Grid(1));
+            assert_eq!(sa, sb);
+            assert!(a == b, "{format:?} {blend:?}");
+            // Measured 11 559 fragments on the 7000 pixels: the big triangles overlap, and
+            // most of their 4×4 blocks are fully covered (the fast path).
+            assert!(sa.fragments > 10_000);
+        }
+    }
+}
+
+#[test]
+fn rgba8_targets_store_exact_quantisation() {
+    // One unblended full-screen draw of a per-pixel colour: every stored byte equals the
+    // format's quantisation of the shaded value (the references are the f64 definitions), and
+    // the linear read-back decodes those bytes.
+    let colour = |x: u32, y: u32| {
+        Vec4::new(
+            x as f32 / 37.0 - 0.1,
+            y as f32 / 23.0,
+            (x * y) as f32 / 400.0,
+            0.5 + x as f32 / 80.0,
+        )
+    };
+    let quad = [
+        Vec4::new(-1.0, -1.0, 0.0, 1.0),
+        Vec4::new(1.0, -1.0, 0.0, 1.0),
+        Vec4::new(1.0, 1.0, 0.0, 1.0),
+        Vec4::new(-1.0, 1.0, 0.0, 1.0),
+    ];
+    let unorm = |c: f32| (f64::from(c.clamp(0.0, 1.0)) * 255.0).round_ties_even() as u8;
+    for format in [ColorFormat::Rgba8Unorm, ColorFormat::Rgba8Srgb] {
+        let mut t =
+            RenderTarget::with_format(40, 24, DepthFormat::F32, SamplePattern::Single, format)
+                .unwrap();
+        let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
+        let fs = FragmentFn::new(|f| Some(colour(f.x, f.y)));
+        draw(
+            &mut t,
+            &PipelineState::default(),
+            &vs,
+            &fs,
+            &quad,
+            &[0, 1, 2, 0, 2, 3],
+        )
+        .unwrap();
+        let img = t.resolve();
+        for y in 0..24 {
+            for x in 0..40 {
+                let c = colour(x, y);
+                let want = match format {
+                    ColorFormat::Rgba8Srgb => [
+                        color::srgb8_encode_reference(c.x),
+                        color::srgb8_encode_reference(c.y),
+                        color::srgb8_encode_reference(c.z),
+                        unorm(c.w),
+                    ],
+                    _ => [unorm(c.x), unorm(c.y), unorm(c.z), unorm(c.w)],
+                };
+                let got = t.sample_rgba8(x, y, 0).unwrap();
+                assert_eq!(got, want, "{format:?} ({x}, {y})");
+                assert_eq!(img[(y * 40 + x) as usize], format.decode8(got));
+            }
+        }
+        assert_eq!(t.resolve_rgba8()[0], t.sample_rgba8(0, 0, 0).unwrap());
+    }
+}
+
+#[test]
 fn determinism_one_and_two_threads_bit_identical() {
     for pattern in [SamplePattern::Single, SamplePattern::Standard(4)] {
         let (a, sa) = render_busy(1, pattern);

@@ -134,7 +134,10 @@ fn llvmpipe_reference_distinguishes_fill_conventions() {
             }
         }
     }
-    assert!(differing > 0, "no tie in the reference distinguishes the rules");
+    assert!(
+        differing > 0,
+        "no tie in the reference distinguishes the rules"
+    );
     // Ties are edges through pixel centres: a small share of the covered pixels.
     assert!(
         differing * 20 < covered,

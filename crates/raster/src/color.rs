@@ -1,0 +1,319 @@
+//! Colour formats of the render target: linear f32 RGBA, or 8 bits per channel, unorm or
+//! sRGB-encoded (what a GPU's `RGBA8_UNORM` / `RGBA8_SRGB` attachments and Mesa's llvmpipe
+//! store).
+//!
+//! Shading and blending always run in linear f32; an 8-bit target quantises on store and
+//! decodes on load (OpenGL 4.6 §17.3.6 for sRGB: the destination is linearised before
+//! blending and the result encoded after). The quantisations are exact roundings of the
+//! real-number definitions:
+//! - unorm8: `round(255·clamp(c, 0, 1))`, ties to even, NaN → 0 (the f64 product is exact: a
+//!   24-bit mantissa times an 8-bit integer);
+//! - sRGB8 colour channels: `round(255·oetf(clamp(c, 0, 1)))` with the IEC 61966-2-1 OETF
+//!   evaluated in f64; alpha is unorm8. A table indexed by the top bits of the f32 decides
+//!   the code with one threshold comparison; a test checks every table bucket and every
+//!   threshold against the f64 formula.
+//! - decoding: unorm8 `b / 255` (one correctly rounded f32 division); sRGB8 the f64 EOTF
+//!   rounded to f32.
+
+use std::sync::OnceLock;
+
+use glam::Vec4;
+
+/// How the colour of each sample is stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ColorFormat {
+    /// Linear f32 RGBA, unclamped (16 bytes per sample).
+    #[default]
+    Rgba32F,
+    /// 8-bit unsigned normalised RGBA, linear (4 bytes per sample; OpenGL `GL_RGBA8`).
+    Rgba8Unorm,
+    /// 8-bit sRGB-encoded RGB with linear 8-bit alpha (4 bytes; OpenGL `GL_SRGB8_ALPHA8`).
+    Rgba8Srgb,
+}
+
+impl ColorFormat {
+    /// Bytes of colour storage per sample.
+    pub fn bytes_per_sample(self) -> usize {
+        match self {
+            ColorFormat::Rgba32F => 16,
+            ColorFormat::Rgba8Unorm | ColorFormat::Rgba8Srgb => 4,
+        }
+    }
+
+    /// Whether samples are stored in 8 bits per channel.
+    pub fn is_8bit(self) -> bool {
+        self != ColorFormat::Rgba32F
+    }
+
+    /// The stored bytes of a linear colour in an 8-bit format (for [`ColorFormat::Rgba32F`],
+    /// the unorm8 quantisation).
+    #[inline]
+    pub fn encode8(self, c: Vec4) -> [u8; 4] {
+        let a = unorm8_encode(c.w);
+        match self {
+            ColorFormat::Rgba8Srgb => [srgb8_encode(c.x), srgb8_encode(c.y), srgb8_encode(c.z), a],
+            _ => [
+                unorm8_encode(c.x),
+                unorm8_encode(c.y),
+                unorm8_encode(c.z),
+                a,
+            ],
+        }
+    }
+
+    /// The linear colour of stored bytes (the inverse of [`ColorFormat::encode8`] on codes;
+    /// for [`ColorFormat::Rgba32F`], unorm8 decoding).
+    #[inline]
+    pub fn decode8(self, b: [u8; 4]) -> Vec4 {
+        let a = unorm8_decode(b[3]);
+        match self {
+            ColorFormat::Rgba8Srgb => Vec4::new(
+                srgb8_decode(b[0]),
+                srgb8_decode(b[1]),
+                srgb8_decode(b[2]),
+                a,
+            ),
+            _ => Vec4::new(
+                unorm8_decode(b[0]),
+                unorm8_decode(b[1]),
+                unorm8_decode(b[2]),
+                a,
+            ),
+        }
+    }
+}
+
+/// Clamps to [0, 1] with NaN mapped to 0.
+#[inline]
+#[allow(clippy::manual_clamp)]
+fn clamp01(x: f32) -> f32 {
+    // `max` returns the non-NaN operand (IEEE maxNum), which `clamp` would not.
+    x.max(0.0).min(1.0)
+}
+
+/// `round(255·clamp(x, 0, 1))`, ties to even, NaN → 0, exactly.
+#[inline]
+pub fn unorm8_encode(x: f32) -> u8 {
+    // The f64 product is exact; adding 2^52 leaves the rounded integer (ties to even) in the
+    // low mantissa bits.
+    (f64::from(clamp01(x)) * 255.0 + 4_503_599_627_370_496.0).to_bits() as u8
+}
+
+/// `b / 255` in f32.
+#[inline]
+pub fn unorm8_decode(b: u8) -> f32 {
+    f32::from(b) / 255.0
+}
+
+/// The sRGB OETF (linear → encoded) in f64.
+fn oetf(c: f64) -> f64 {
+    if c <= 0.003_130_8 {
+        12.92 * c
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// The sRGB EOTF (encoded → linear) in f64.
+fn eotf(v: f64) -> f64 {
+    if v <= 0.040_45 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// The definition of the sRGB8 code of `x`: `round(255·oetf(clamp(x)))` in f64, half away
+/// from zero (no value of the f64 OETF of an f32 lands exactly on a half; the tests would see
+/// a disagreement with the table otherwise).
+pub fn srgb8_encode_reference(x: f32) -> u8 {
+    (255.0 * oetf(f64::from(clamp01(x)))).round() as u8
+}
+
+/// Bucket shift: buckets are the f32 values sharing their bits above bit 15.
+const BUCKET_SHIFT: u32 = 15;
+/// Number of buckets covering [0, 1] (1.0 is `0x3F80_0000`).
+const BUCKETS: usize = (0x3F80_0000 >> BUCKET_SHIFT) + 1;
+
+/// The sRGB8 tables: the code of each bucket's smallest value, the smallest f32 of each code,
+/// and the decoded value of each code.
+struct SrgbTables {
+    bucket: Vec<u8>,
+    /// `threshold[k]` = the smallest non-negative f32 whose code is ≥ k (k = 1..=255);
+    /// `threshold[0] = 0` and `threshold[256] = ∞`.
+    threshold: [f32; 257],
+    decode: [f32; 256],
+}
+
+fn tables() -> &'static SrgbTables {
+    static T: OnceLock<SrgbTables> = OnceLock::new();
+    T.get_or_init(|| {
+        let mut threshold = [0.0f32; 257];
+        threshold[256] = f32::INFINITY;
+        for (k, t) in threshold.iter_mut().enumerate().take(256).skip(1) {
+            // Binary search over the bits of [0, 1] (the bits of non-negative floats sort like
+            // their values) for the first value whose code reaches k.
+            let (mut lo, mut hi) = (0u32, 0x3F80_0000u32);
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if usize::from(srgb8_encode_reference(f32::from_bits(mid))) >= k {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            *t = f32::from_bits(lo);
+        }
+        let bucket = (0..BUCKETS)
+            .map(|b| srgb8_encode_reference(f32::from_bits((b as u32) << BUCKET_SHIFT)))
+            .collect();
+        let mut decode = [0.0f32; 256];
+        for (k, d) in decode.iter_mut().enumerate() {
+            *d = eotf(k as f64 / 255.0) as f32;
+        }
+        SrgbTables {
+            bucket,
+            threshold,
+            decode,
+        }
+    })
+}
+
+/// The sRGB8 code of a linear value: [`srgb8_encode_reference`] through the tables.
+#[inline]
+pub fn srgb8_encode(x: f32) -> u8 {
+    let t = tables();
+    let x = clamp01(x) + 0.0;
+    let base = t.bucket[(x.to_bits() >> BUCKET_SHIFT) as usize];
+    base + u8::from(x >= t.threshold[usize::from(base) + 1])
+}
+
+/// The linear value of an sRGB8 code.
+#[inline]
+pub fn srgb8_decode(b: u8) -> f32 {
+    tables().decode[usize::from(b)]
+}
+
+/// 16 values of one channel, structure of arrays.
+pub(crate) type Lane16 = [f32; 16];
+
+/// Encodes 16 unorm8 values (the same operations as [`unorm8_encode`], in a loop that
+/// vectorises).
+#[inline]
+pub(crate) fn unorm8_encode_16(x: &Lane16, out: &mut [u8; 16]) {
+    for t in 0..16 {
+        out[t] = (f64::from(clamp01(x[t])) * 255.0 + 4_503_599_627_370_496.0).to_bits() as u8;
+    }
+}
+
+/// Decodes 16 unorm8 values.
+#[inline]
+pub(crate) fn unorm8_decode_16(b: &[u8; 16], out: &mut Lane16) {
+    for t in 0..16 {
+        out[t] = f32::from(b[t]) / 255.0;
+    }
+}
+
+/// Encodes 16 sRGB8 values.
+#[inline]
+pub(crate) fn srgb8_encode_16(x: &Lane16, out: &mut [u8; 16]) {
+    for t in 0..16 {
+        out[t] = srgb8_encode(x[t]);
+    }
+}
+
+/// Decodes 16 sRGB8 values.
+#[inline]
+pub(crate) fn srgb8_decode_16(b: &[u8; 16], out: &mut Lane16) {
+    let d = &tables().decode;
+    for t in 0..16 {
+        out[t] = d[usize::from(b[t])];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The exact real-number unorm8 code, from f64 rounding (ties to even).
+    fn unorm8_reference(x: f32) -> u8 {
+        let x = if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) };
+        (f64::from(x) * 255.0).round_ties_even() as u8
+    }
+
+    #[test]
+    fn unorm8_encode_is_exact_rounding() {
+        // Every code's neighbourhood: the f32 values nearest to k ± ½ over 255 (where rounding
+        // flips), a sweep, and the special values.
+        let mut xs = vec![f32::NAN, -1.0, -0.0, 0.0, 1.0, 2.0, f32::INFINITY];
+        for k in 0..=255u32 {
+            let mid = (f64::from(k) + 0.5) / 255.0;
+            let m = mid as f32;
+            for d in -3i32..=3 {
+                xs.push(f32::from_bits((m.to_bits() as i32 + d) as u32));
+            }
+        }
+        xs.extend((0..=100_000).map(|k| k as f32 / 100_000.0));
+        for x in xs {
+            assert_eq!(unorm8_encode(x), unorm8_reference(x), "{x:e}");
+        }
+        let mut a = [0.0f32; 16];
+        for (t, v) in a.iter_mut().enumerate() {
+            *v = (t as f32 - 1.5) / 13.0;
+        }
+        let mut out = [0u8; 16];
+        unorm8_encode_16(&a, &mut out);
+        assert_eq!(out, a.map(unorm8_encode));
+        // Decoding then encoding returns every code.
+        for b in 0..=255u8 {
+            assert_eq!(unorm8_encode(unorm8_decode(b)), b);
+        }
+    }
+
+    #[test]
+    fn srgb8_table_equals_f64_definition() {
+        // The table decides with one comparison only if no bucket spans two code boundaries:
+        // check every bucket's first and last value against the definition (32k buckets).
+        let t = tables();
+        for b in 0..BUCKETS as u32 {
+            let first = f32::from_bits(b << BUCKET_SHIFT);
+            let last = f32::from_bits(((b + 1) << BUCKET_SHIFT) - 1).min(1.0);
+            let (cf, cl) = (srgb8_encode_reference(first), srgb8_encode_reference(last));
+            assert!(cl - cf <= 1, "bucket {b}");
+            assert_eq!(srgb8_encode(first), cf);
+            assert_eq!(srgb8_encode(last), cl);
+        }
+        // Each threshold and its neighbours (the only places where the code changes).
+        for k in 1..=255 {
+            let th = t.threshold[k];
+            for d in -2i32..=2 {
+                let x = f32::from_bits((th.to_bits() as i32 + d).max(0) as u32);
+                assert_eq!(srgb8_encode(x), srgb8_encode_reference(x), "{x:e}");
+            }
+            assert_eq!(usize::from(srgb8_encode_reference(th)), k);
+        }
+        for x in [f32::NAN, -1.0, -0.0, 2.0, f32::INFINITY] {
+            assert_eq!(srgb8_encode(x), srgb8_encode_reference(x));
+        }
+        // Codes survive decode → encode, and the known points of the curve.
+        for b in 0..=255u8 {
+            assert_eq!(srgb8_encode(srgb8_decode(b)), b);
+        }
+        assert_eq!(srgb8_encode(1.0), 255);
+        // oetf(0.5) = 0.7354, 255·0.7354 = 187.5 → 188 (value 187.54).
+        assert_eq!(srgb8_encode(0.5), 188);
+        let a: Lane16 = std::array::from_fn(|t| t as f32 / 15.0);
+        let mut out = [0u8; 16];
+        srgb8_encode_16(&a, &mut out);
+        assert_eq!(out, a.map(srgb8_encode));
+    }
+
+    #[test]
+    fn color_format_round_trips_codes() {
+        for f in [ColorFormat::Rgba8Unorm, ColorFormat::Rgba8Srgb] {
+            for b in [[0, 1, 2, 3], [128, 200, 255, 17], [255, 255, 255, 255]] {
+                assert_eq!(f.encode8(f.decode8(b)), b, "{f:?}");
+            }
+        }
+    }
+}
