@@ -2,6 +2,8 @@
 //! study's footprints, the one-block mip-chain build of a 4096² RGBA image, and the time of
 //! one study frame per filter (the time column of `cargo xtask texture-study`'s
 //! time-vs-error table; the errors are computed there and asserted in the crate's tests).
+//! `texture_screen_lookup` is the raster bench's textured quad without the rasterizer: the
+//! fast path against the general one (and the 2×2-quad lookup) in the same run.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use infographe_texture::mipmap::MipChain;
@@ -33,6 +35,80 @@ fn lookups(c: &mut Criterion) {
     g.finish();
 }
 
+/// The raster bench's textured full-screen quad, without the rasterizer: a 1024² mipmapped
+/// checkerboard (16 MiB level 0), `s ∈ [0, 2]` across 1920 pixels and `t ∈ [0, 1]` down 1080,
+/// so λ ≈ 0.09 (levels 0 and 1), scanned row by row over a 1920×64 band (coherent, like the
+/// rasterizer's tiles). Each filter runs through [`Texture2D::sample`] (the fast path), through
+/// [`Texture2D::sample_general`] (the general path, the baseline) and, for trilinear, through
+/// [`Texture2D::sample_quad`] on 2×2 quads, all in the same run.
+fn screen_lookups(c: &mut Criterion) {
+    use glam::{Vec2, Vec4};
+    use infographe_texture::{Sampler, Texture2D};
+    let tex = infographe_texture::procedural::checkerboard_texture(
+        1024,
+        32,
+        Vec4::new(0.9, 0.9, 0.9, 1.0),
+        Vec4::new(0.1, 0.2, 0.3, 1.0),
+    )
+    .expect("checkerboard");
+    tex.build_mipmaps();
+    let (w, h, rows) = (1920u32, 1080u32, 64u32);
+    let dx = Vec2::new(2.0 / w as f32, 0.0);
+    let dy = Vec2::new(0.0, 1.0 / h as f32);
+    let st = |x: u32, y: u32| {
+        Vec2::new(
+            (x as f32 + 0.5) / w as f32 * 2.0,
+            (y as f32 + 0.5) / h as f32,
+        )
+    };
+    let points: Vec<Vec2> = (0..rows)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| st(x, y))
+        .collect();
+    let quads: Vec<[Vec2; 4]> = (0..rows / 2)
+        .flat_map(|qy| (0..w / 2).map(move |qx| (2 * qx, 2 * qy)))
+        .map(|(x, y)| [st(x, y), st(x + 1, y), st(x, y + 1), st(x + 1, y + 1)])
+        .collect();
+    let mut g = c.benchmark_group("texture_screen_lookup");
+    g.throughput(Throughput::Elements(points.len() as u64));
+    let filters = [
+        ("nearest", Sampler::nearest()),
+        ("bilinear", Sampler::bilinear()),
+        ("trilinear", Sampler::trilinear()),
+    ];
+    type Lookup = fn(&Texture2D, &Sampler, Vec2, Vec2, Vec2) -> Vec4;
+    let paths: [(&str, Lookup); 2] = [
+        ("fast", |t, s, p, dx, dy| t.sample(s, p, dx, dy)),
+        ("general", |t, s, p, dx, dy| t.sample_general(s, p, dx, dy)),
+    ];
+    for (name, sampler) in filters {
+        for (path, f) in paths {
+            g.bench_function(BenchmarkId::new(name, path), |b| {
+                b.iter(|| {
+                    let mut acc = Vec4::ZERO;
+                    for &p in &points {
+                        acc += f(&tex, &sampler, black_box(p), dx, dy);
+                    }
+                    acc
+                })
+            });
+        }
+    }
+    let tri = Sampler::trilinear();
+    g.bench_function(BenchmarkId::new("trilinear", "quad"), |b| {
+        b.iter(|| {
+            let mut acc = Vec4::ZERO;
+            for &q in &quads {
+                for v in tex.sample_quad(&tri, black_box(q), dx, dy) {
+                    acc += v;
+                }
+            }
+            acc
+        })
+    });
+    g.finish();
+}
+
 fn mip_build(c: &mut Criterion) {
     let n = 4096;
     let base: Vec<glam::Vec4> = (0..n * n)
@@ -61,5 +137,5 @@ fn study_frames(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, lookups, mip_build, study_frames);
+criterion_group!(benches, lookups, screen_lookups, mip_build, study_frames);
 criterion_main!(benches);

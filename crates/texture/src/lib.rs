@@ -25,6 +25,7 @@
 pub mod bump;
 pub mod cube;
 pub mod error;
+pub mod fast;
 pub mod io;
 pub mod lod;
 pub mod mesh;

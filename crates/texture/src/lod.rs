@@ -97,9 +97,61 @@ pub fn apply_lod_params(lambda_base: f32, p: &LodParams) -> f32 {
 }
 
 /// λ for an isotropic lookup: `clamp(log2 ρ + bias)`.
+///
+/// Computed as `½·log2(ρ²)` in f64 with [`half_log2`] (ρ² = the larger squared footprint
+/// length, exact up to f64 rounding), so neither a square root nor a libm `log2f` call is
+/// needed: the result is the f32 rounding of a value within 1.1e-9 of the exact `log2 ρ` of
+/// the given derivatives (powers of two give exact integers), i.e. λ is f32-exact up to a
+/// 1.1e-9 shift of the rounding boundaries, far inside GL's allowance (§8.14: λ may be
+/// approximated) and the 1/256 of the issue.
 #[inline]
 pub fn lambda(dst_dx: Vec2, dst_dy: Vec2, width: usize, height: usize, p: &LodParams) -> f32 {
-    apply_lod_params(lambda_base(scale_factor(dst_dx, dst_dy, width, height)), p)
+    // Sides up to 2^24 are exact in f32 (textures refuse larger ones).
+    lambda_sized(dst_dx, dst_dy, width as f32, height as f32, p)
+}
+
+/// [`lambda`] with the base size already as f32 (the fast path keeps it precomputed).
+#[inline(always)]
+pub(crate) fn lambda_sized(dst_dx: Vec2, dst_dy: Vec2, wf: f32, hf: f32, p: &LodParams) -> f32 {
+    let (w, h) = (wf as f64, hf as f64);
+    let (ux, vx) = (dst_dx.x as f64 * w, dst_dx.y as f64 * h);
+    let (uy, vy) = (dst_dy.x as f64 * w, dst_dy.y as f64 * h);
+    // `f64::max` drops a NaN operand as `footprint_lengths(..).max(..)` did.
+    let rho2 = (ux * ux + vx * vx).max(uy * uy + vy * vy);
+    apply_lod_params(half_log2(rho2) as f32, p)
+}
+
+/// `½·log2 x` for f64 `x`, within 1.1e-9 absolute of the exact value for every positive
+/// finite `x` (exact for powers of four); `x = 0` gives −∞, `+∞` gives `+∞`, NaN and negative
+/// `x` give NaN (those take the libm path).
+///
+/// `x = m·2^e` with `m ∈ [√½, √2)`; `log2 m = (2/ln 2)·atanh z`, `z = (m − 1)/(m + 1)`,
+/// `|z| ≤ 3 − 2√2 < 0.1716`, summed as `z + z³/3 + … + z⁹/9`. The dropped tail is at most
+/// `(2/ln 2)·|z|¹¹/(11·(1 − z²)) < 1.05e-9`, halved below 5.3e-10; the f64 evaluation adds
+/// ~1e-15. Branch-free apart from the special-value test, no division other than `z`'s.
+#[inline]
+pub fn half_log2(x: f64) -> f64 {
+    // Normal positive finite values only (f32 squares never reach f64 subnormals).
+    if !(f64::MIN_POSITIVE..f64::INFINITY).contains(&x) {
+        return 0.5 * x.log2();
+    }
+    let bits = x.to_bits();
+    // Shift the split point of the mantissa to √2: mantissas at or above √2 count as m/2 in
+    // the next binade, so `m ∈ [√½, √2)` and |z| stays small.
+    const SQRT2_MANT: u64 = 0x0006_a09e_667f_3bcd;
+    let mant = bits & ((1u64 << 52) - 1);
+    let up = (mant >= SQRT2_MANT) as u64;
+    let e = ((bits >> 52) as i64 - 1023 + up as i64) as f64;
+    let m = f64::from_bits(mant | ((1023 - up) << 52));
+    let z = (m - 1.0) / (m + 1.0);
+    let z2 = z * z;
+    // (2/ln 2)/k for k = 1, 3, 5, 7, 9, pre-halved.
+    const C1: f64 = std::f64::consts::LOG2_E;
+    const C3: f64 = std::f64::consts::LOG2_E / 3.0;
+    const C5: f64 = std::f64::consts::LOG2_E / 5.0;
+    const C7: f64 = std::f64::consts::LOG2_E / 7.0;
+    const C9: f64 = std::f64::consts::LOG2_E / 9.0;
+    0.5 * e + z * (C1 + z2 * (C3 + z2 * (C5 + z2 * (C7 + z2 * C9))))
 }
 
 /// The anisotropic probe count and λ: `N = min(⌈P_max/P_min⌉, max_aniso)` (at least 1) and
@@ -138,8 +190,10 @@ pub fn linear_levels(lambda: f32, q: u32) -> (u32, u32, f32) {
     if l >= q as f32 {
         return (q, q, 0.0);
     }
-    let d1 = l.floor();
-    (d1 as u32, d1 as u32 + 1, l - d1)
+    // `0 ≤ l < q ≤ 24`: truncation is the floor, without the libm `floorf` call that
+    // baseline x86-64 (no SSE4.1) makes of `f32::floor`.
+    let d1 = l as u32;
+    (d1, d1 + 1, l - d1 as f32)
 }
 
 /// The nearest level for `*_MIPMAP_NEAREST`: base level for λ ≤ ½, `⌈λ + ½⌉ − 1` up to
@@ -149,7 +203,11 @@ pub fn nearest_level(lambda: f32, q: u32) -> u32 {
     if lambda <= 0.5 {
         0
     } else if lambda <= q as f32 + 0.5 {
-        ((lambda + 0.5).ceil() - 1.0) as u32
+        // `⌈x⌉ − 1` for `x = λ + ½ ∈ (1, q + 1]`, by truncation (no libm `ceilf`): `⌊x⌋`
+        // when x is not an integer, `x − 1` when it is.
+        let x = lambda + 0.5;
+        let t = x as u32;
+        if t as f32 == x { t - 1 } else { t }
     } else {
         q
     }
@@ -190,6 +248,33 @@ mod tests {
         }
         assert!(worst < 1.0 / 256.0, "worst λ error {worst}");
         assert!(worst < 1e-5, "λ should be f32-exact, worst {worst}");
+    }
+
+    #[test]
+    fn half_log2_within_derived_bound() {
+        // Bound from the doc: series tail < 5.3e-10, plus the f64 evaluation (a few ulps of
+        // |½·log2 x| ≤ 512, ≲ 1e-12); libm's f64 `log2` (< 1 ulp) is the reference.
+        use infographe_math::random::SplitMix64;
+        let mut rng = SplitMix64::new(11);
+        let mut worst = 0.0f64;
+        for _ in 0..100_000 {
+            let x = 2f64.powf(rng.uniform(-600.0, 600.0));
+            worst = worst.max((half_log2(x) - 0.5 * x.log2()).abs());
+        }
+        // Mantissas right at the √2 split and powers of four (exact) too.
+        for e in -300..300 {
+            let p = 2f64.powi(e);
+            assert_eq!(half_log2(p * p), e as f64);
+            let r2 = std::f64::consts::SQRT_2;
+            for m in [r2, r2.next_up(), r2.next_down()] {
+                worst = worst.max((half_log2(p * m) - 0.5 * (p * m).log2()).abs());
+            }
+        }
+        assert!(worst < 5.3e-10 + 1e-12, "worst {worst:e}");
+        assert_eq!(half_log2(0.0), f64::NEG_INFINITY);
+        assert_eq!(half_log2(f64::INFINITY), f64::INFINITY);
+        assert!(half_log2(f64::NAN).is_nan() && half_log2(-1.0).is_nan());
+        assert_eq!(half_log2(f64::MIN_POSITIVE / 4.0), -512.0);
     }
 
     #[test]

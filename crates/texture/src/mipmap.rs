@@ -42,12 +42,43 @@ pub fn last_level(w: usize, h: usize) -> u32 {
     usize::BITS - 1 - w.max(h).max(1).leading_zeros()
 }
 
+/// One level's size and place in its block, in the forms the fast lookups use (sizes as f32
+/// for the texel-space scaling and as i32 for the wrap, so no per-lookup conversion).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct LevelInfo {
+    /// Width as f32 (exact: sides are at most 2^24).
+    pub wf: f32,
+    /// Height as f32.
+    pub hf: f32,
+    /// Width as i32.
+    pub w: i32,
+    /// Height as i32.
+    pub h: i32,
+    /// Offset of the level's first texel in its block.
+    pub offset: usize,
+}
+
+impl LevelInfo {
+    /// The info of a `w×h` level at `offset` (`w, h ≤ 2^24`).
+    pub(crate) fn new(w: usize, h: usize, offset: usize) -> Self {
+        Self {
+            wf: w as f32,
+            hf: h as f32,
+            w: w as i32,
+            h: h as i32,
+            offset,
+        }
+    }
+}
+
 /// A whole mip pyramid in one block.
 #[derive(Clone, Debug)]
 pub struct MipChain<T> {
     data: Vec<T>,
     /// `(width, height, offset)` of each level in `data`.
     levels: Vec<(usize, usize, usize)>,
+    /// The same, for the fast lookups.
+    info: Vec<LevelInfo>,
 }
 
 /// The box-filter taps of output texel `i` when a row of `n` texels shrinks to `max(1, n/2)`.
@@ -128,7 +159,17 @@ impl<T: Texel> MipChain<T> {
                 &mut tmp,
             );
         }
-        Self { data, levels }
+        let info = levels
+            .iter()
+            .map(|&(w, h, o)| LevelInfo::new(w, h, o))
+            .collect();
+        Self { data, levels, info }
+    }
+
+    /// The block and every level's [`LevelInfo`] (at least one level).
+    #[inline]
+    pub(crate) fn parts(&self) -> (&[T], &[LevelInfo]) {
+        (&self.data, &self.info)
     }
 
     /// Number of levels (`q + 1`).

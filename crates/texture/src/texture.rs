@@ -10,7 +10,8 @@
 //! costs one base image of memory and buys uniform addressing of all levels in one block.
 
 use crate::error::{Origin, TextureError};
-use crate::mipmap::{Level, MipChain, last_level};
+use crate::fast;
+use crate::mipmap::{Level, LevelInfo, MipChain, last_level};
 use crate::sampler::{self, Levels, Sampler};
 use crate::texel::Texel;
 use glam::{Vec2, Vec4};
@@ -32,13 +33,32 @@ pub(crate) struct Image<T> {
     width: usize,
     height: usize,
     texels: Vec<T>,
+    /// The base level's sizes for the fast lookups (offset 0 in `texels`).
+    base: LevelInfo,
     mips: OnceLock<MipChain<T>>,
 }
 
 impl<T: Texel> Image<T> {
-    fn chain(&self) -> &MipChain<T> {
+    /// An image of checked size (`w·h == texels.len()`, sides ≤ [`MAX_SIDE`]).
+    fn new(width: usize, height: usize, texels: Vec<T>) -> Self {
+        Self {
+            width,
+            height,
+            texels,
+            base: LevelInfo::new(width, height, 0),
+            mips: OnceLock::new(),
+        }
+    }
+
+    pub(crate) fn chain(&self) -> &MipChain<T> {
         self.mips
             .get_or_init(|| MipChain::build(&self.texels, self.width, self.height))
+    }
+
+    /// The base texels and their [`LevelInfo`] (never builds the pyramid).
+    #[inline]
+    pub(crate) fn base(&self) -> (&[T], LevelInfo) {
+        (&self.texels, self.base)
     }
 }
 
@@ -48,6 +68,7 @@ impl<T: Clone> Clone for Image<T> {
             width: self.width,
             height: self.height,
             texels: self.texels.clone(),
+            base: self.base,
             mips: self.mips.clone(),
         }
     }
@@ -145,12 +166,7 @@ impl Texture2D {
         }
         Ok(Self {
             origin,
-            storage: Storage::Rgba(Image {
-                width,
-                height,
-                texels,
-                mips: OnceLock::new(),
-            }),
+            storage: Storage::Rgba(Image::new(width, height, texels)),
         })
     }
 
@@ -174,12 +190,7 @@ impl Texture2D {
         }
         Ok(Self {
             origin,
-            storage: Storage::R(Image {
-                width,
-                height,
-                texels,
-                mips: OnceLock::new(),
-            }),
+            storage: Storage::R(Image::new(width, height, texels)),
         })
     }
 
@@ -298,9 +309,49 @@ impl Texture2D {
         }
     }
 
+    /// The RGBA image, if the texture stores RGBA (for the fast path's tests).
+    #[cfg(test)]
+    pub(crate) fn rgba_image(&self) -> Option<&Image<Vec4>> {
+        match &self.storage {
+            Storage::Rgba(img) => Some(img),
+            Storage::R(_) => None,
+        }
+    }
+
     /// GLSL `textureGrad`: a filtered lookup at `st` with the derivatives of `st` along window
     /// x and y (λ, level choice, anisotropy and EWA per the sampler).
+    ///
+    /// RGBA textures with a nearest, bilinear or trilinear sampler (no anisotropy) and repeat
+    /// on power-of-two sizes or clamp-to-edge take a monomorphised fast path
+    /// ([`crate::fast`]) that is bit-identical to [`Texture2D::sample_general`].
+    #[inline]
     pub fn sample(&self, s: &Sampler, st: Vec2, dst_dx: Vec2, dst_dy: Vec2) -> Vec4 {
+        if let Storage::Rgba(img) = &self.storage
+            && let Some(v) = fast::sample(img, s, st, dst_dx, dst_dy)
+        {
+            return v;
+        }
+        self.sample_general(s, st, dst_dx, dst_dy)
+    }
+
+    /// [`Texture2D::sample`] for the four pixels of a 2×2 quad that share the derivatives
+    /// `dst_dx`, `dst_dy` (coarse derivatives, as llvmpipe computes them): the result equals
+    /// four [`Texture2D::sample`] calls bit for bit, but λ and the level choice are computed
+    /// once. Order of `st` is the caller's; the results come back in the same order.
+    #[inline]
+    pub fn sample_quad(&self, s: &Sampler, st: [Vec2; 4], dst_dx: Vec2, dst_dy: Vec2) -> [Vec4; 4] {
+        if let Storage::Rgba(img) = &self.storage
+            && let Some(v) = fast::sample_quad(img, s, st, dst_dx, dst_dy)
+        {
+            return v;
+        }
+        st.map(|p| self.sample_general(s, p, dst_dx, dst_dy))
+    }
+
+    /// The general lookup every sampler state goes through when the fast path does not apply:
+    /// the reference [`Texture2D::sample`]'s fast path is tested against (and the baseline of
+    /// the benches).
+    pub fn sample_general(&self, s: &Sampler, st: Vec2, dst_dx: Vec2, dst_dy: Vec2) -> Vec4 {
         match &self.storage {
             Storage::Rgba(img) => sampler::sample_grad(img, s, st, dst_dx, dst_dy),
             Storage::R(img) => sampler::sample_grad(img, s, st, dst_dx, dst_dy).to_vec4(),

@@ -35,6 +35,9 @@ pub fn wrap_index(mode: WrapMode, i: i32, size: i32) -> Option<i32> {
     match mode {
         // In-range indices (the common case) skip the integer division.
         WrapMode::Repeat if (0..size).contains(&i) => Some(i),
+        // Power-of-two sizes: two's complement makes `i & (size − 1)` the Euclidean remainder
+        // for every i, without the ~25-cycle integer division.
+        WrapMode::Repeat if size & (size - 1) == 0 => Some(i & (size - 1)),
         WrapMode::Repeat => Some(i.rem_euclid(size)),
         WrapMode::MirroredRepeat => {
             // 2·size cannot overflow: sizes are at most 2^24.

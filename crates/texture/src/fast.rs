@@ -1,0 +1,396 @@
+//! The fast path of the common isotropic lookups on RGBA f32 textures: nearest, bilinear and
+//! trilinear (`GL_LINEAR_MIPMAP_LINEAR`) with repeat on power-of-two sizes or clamp-to-edge on
+//! any size, no anisotropy.
+//!
+//! It computes exactly what the general path ([`crate::sampler`]) computes, operation for
+//! operation in the same order, so the results are **bit-identical** (a test compares the two
+//! on random, negative, huge, infinite and NaN coordinates and derivatives). What it saves:
+//!
+//! - the wrap mode is a type parameter (monomorphised), resolved once per call instead of a
+//!   `match` per texel; repeat on a power-of-two size is a mask, the Euclidean remainder
+//!   without the integer division;
+//! - the four texels of a bilinear footprint share two row offsets;
+//! - nearest and bilinear without mipmaps skip λ entirely (with the same filter on both sides
+//!   of the switch-over point, λ cannot change the result);
+//! - [`sample_quad`] computes λ and the level choice once for a 2×2 pixel quad that shares its
+//!   derivatives (as llvmpipe does), then does four lookups.
+
+use crate::lod;
+use crate::mipmap::LevelInfo;
+use crate::sampler::{Anisotropy, Filter, Levels, MipFilter, Sampler, nan_to_zero};
+use crate::texture::Image;
+use crate::wrap::{WrapMode, floor_index};
+use glam::{Vec2, Vec4};
+
+/// A wrap mode known at compile time.
+trait Wrap {
+    /// GL's wrap of texel index `i` on a level of `size` texels (never the border).
+    fn wrap(i: i32, size: i32) -> i32;
+}
+
+/// `GL_REPEAT` on a power-of-two size: `i mod size` is `i & (size − 1)` in two's complement.
+struct RepeatPow2;
+impl Wrap for RepeatPow2 {
+    #[inline(always)]
+    fn wrap(i: i32, size: i32) -> i32 {
+        i & (size - 1)
+    }
+}
+
+/// `GL_CLAMP_TO_EDGE`.
+struct ClampEdge;
+impl Wrap for ClampEdge {
+    #[inline(always)]
+    fn wrap(i: i32, size: i32) -> i32 {
+        i.clamp(0, size - 1)
+    }
+}
+
+/// Which fast lookup a sampler asks for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Nearest,
+    Bilinear,
+    Trilinear,
+}
+
+/// The fast kind of `s` on a `w×h` image, or `None` when the general path must run.
+#[inline]
+fn kind(s: &Sampler) -> Option<Kind> {
+    if s.anisotropy != Anisotropy::Off {
+        return None;
+    }
+    match (s.mag, s.min, s.mip) {
+        (Filter::Nearest, Filter::Nearest, MipFilter::None) => Some(Kind::Nearest),
+        (Filter::Linear, Filter::Linear, MipFilter::None) => Some(Kind::Bilinear),
+        (Filter::Linear, Filter::Linear, MipFilter::Linear) => Some(Kind::Trilinear),
+        _ => None,
+    }
+}
+
+/// Whether `mode` on a side of `n` texels has a fast wrap: `Some(true)` for repeat on a power of
+/// two (every level is then a power of two too), `Some(false)` for clamp-to-edge.
+#[inline]
+fn fast_wrap(mode: WrapMode, n: usize) -> Option<bool> {
+    match mode {
+        WrapMode::Repeat if n.is_power_of_two() => Some(true),
+        WrapMode::ClampToEdge => Some(false),
+        _ => None,
+    }
+}
+
+/// Nearest texel of a level (the general path's `filter_level` with `Filter::Nearest`).
+#[inline(always)]
+fn nearest<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, st: Vec2) -> Vec4 {
+    let u = st.x * l.wf;
+    let v = st.y * l.hf;
+    let i = S::wrap(floor_index(u), l.w) as usize;
+    let j = T::wrap(floor_index(v), l.h) as usize;
+    data[l.offset + j * l.w as usize + i]
+}
+
+/// Bilinear reconstruction of a level (the general path's `filter_level` with
+/// `Filter::Linear`, the same operations in the same order).
+#[inline(always)]
+fn bilinear<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, st: Vec2) -> Vec4 {
+    let u = st.x * l.wf;
+    let v = st.y * l.hf;
+    let (uu, vv) = (u - 0.5, v - 0.5);
+    let (i0, j0) = (floor_index(uu), floor_index(vv));
+    let a = (uu - i0 as f32).clamp(0.0, 1.0);
+    let b = (vv - j0 as f32).clamp(0.0, 1.0);
+    let x0 = S::wrap(i0, l.w) as usize;
+    let x1 = S::wrap(i0 + 1, l.w) as usize;
+    let r0 = l.offset + T::wrap(j0, l.h) as usize * l.w as usize;
+    let r1 = l.offset + T::wrap(j0 + 1, l.h) as usize * l.w as usize;
+    let (t00, t10, t01, t11) = (data[r0 + x0], data[r0 + x1], data[r1 + x0], data[r1 + x1]);
+    (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b
+}
+
+/// What a trilinear lookup at λ reads (the general `filter_lambda` with mag = min = Linear,
+/// mip = Linear): the block, the two levels and the weight of the second (0: the first only).
+/// λ ≤ 0 (the switch-over point c is 0 for a linear magnification filter) is the base level,
+/// which never builds the pyramid.
+#[inline(always)]
+fn trilinear_levels(img: &Image<Vec4>, lambda: f32) -> (&[Vec4], LevelInfo, LevelInfo, f32) {
+    if lambda <= 0.0 {
+        let (data, l) = img.base();
+        return (data, l, l, 0.0);
+    }
+    let (data, info) = img.chain().parts();
+    let (d1, d2, f) = lod::linear_levels(lambda, (info.len() - 1) as u32);
+    let (l1, l2) = (info[d1 as usize], info[d2 as usize]);
+    (data, l1, l2, if d2 == d1 { 0.0 } else { f })
+}
+
+/// One trilinear lookup on chosen levels (`f = 0`: the first level only).
+#[inline(always)]
+fn trilinear_on<S: Wrap, T: Wrap>(
+    data: &[Vec4],
+    l1: LevelInfo,
+    l2: LevelInfo,
+    f: f32,
+    st: Vec2,
+) -> Vec4 {
+    let a = bilinear::<S, T>(data, l1, st);
+    if f == 0.0 {
+        a
+    } else {
+        a * (1.0 - f) + bilinear::<S, T>(data, l2, st) * f
+    }
+}
+
+/// The fast lookup, monomorphised on the two wrap modes.
+#[inline(always)]
+fn sample_wrapped<S: Wrap, T: Wrap>(
+    img: &Image<Vec4>,
+    s: &Sampler,
+    k: Kind,
+    st: Vec2,
+    dx: Vec2,
+    dy: Vec2,
+) -> Vec4 {
+    let st = nan_to_zero(st);
+    match k {
+        Kind::Nearest => {
+            let (data, l) = img.base();
+            nearest::<S, T>(data, l, st)
+        }
+        Kind::Bilinear => {
+            let (data, l) = img.base();
+            bilinear::<S, T>(data, l, st)
+        }
+        Kind::Trilinear => {
+            let b = img.base().1;
+            let lambda = lod::lambda_sized(dx, dy, b.wf, b.hf, &s.lod);
+            let (data, l1, l2, f) = trilinear_levels(img, lambda);
+            trilinear_on::<S, T>(data, l1, l2, f, st)
+        }
+    }
+}
+
+/// Four lookups sharing derivatives, λ and levels resolved once.
+#[inline(always)]
+fn quad_wrapped<S: Wrap, T: Wrap>(
+    img: &Image<Vec4>,
+    s: &Sampler,
+    k: Kind,
+    st: [Vec2; 4],
+    dx: Vec2,
+    dy: Vec2,
+) -> [Vec4; 4] {
+    let st = st.map(nan_to_zero);
+    match k {
+        Kind::Nearest => {
+            let (data, l) = img.base();
+            st.map(|p| nearest::<S, T>(data, l, p))
+        }
+        Kind::Bilinear => {
+            let (data, l) = img.base();
+            st.map(|p| bilinear::<S, T>(data, l, p))
+        }
+        Kind::Trilinear => {
+            let b = img.base().1;
+            let lambda = lod::lambda_sized(dx, dy, b.wf, b.hf, &s.lod);
+            let (data, l1, l2, f) = trilinear_levels(img, lambda);
+            st.map(|p| trilinear_on::<S, T>(data, l1, l2, f, p))
+        }
+    }
+}
+
+/// The fast lookup when `s` and the image allow one (see the module doc), else `None`.
+#[inline]
+pub(crate) fn sample(img: &Image<Vec4>, s: &Sampler, st: Vec2, dx: Vec2, dy: Vec2) -> Option<Vec4> {
+    let k = kind(s)?;
+    let (w, h) = img.base_size();
+    Some(match (fast_wrap(s.wrap_s, w)?, fast_wrap(s.wrap_t, h)?) {
+        (true, true) => sample_wrapped::<RepeatPow2, RepeatPow2>(img, s, k, st, dx, dy),
+        (true, false) => sample_wrapped::<RepeatPow2, ClampEdge>(img, s, k, st, dx, dy),
+        (false, true) => sample_wrapped::<ClampEdge, RepeatPow2>(img, s, k, st, dx, dy),
+        (false, false) => sample_wrapped::<ClampEdge, ClampEdge>(img, s, k, st, dx, dy),
+    })
+}
+
+/// [`sample`] for a 2×2 quad sharing `dx`, `dy`, else `None`.
+#[inline]
+pub(crate) fn sample_quad(
+    img: &Image<Vec4>,
+    s: &Sampler,
+    st: [Vec2; 4],
+    dx: Vec2,
+    dy: Vec2,
+) -> Option<[Vec4; 4]> {
+    let k = kind(s)?;
+    let (w, h) = img.base_size();
+    Some(match (fast_wrap(s.wrap_s, w)?, fast_wrap(s.wrap_t, h)?) {
+        (true, true) => quad_wrapped::<RepeatPow2, RepeatPow2>(img, s, k, st, dx, dy),
+        (true, false) => quad_wrapped::<RepeatPow2, ClampEdge>(img, s, k, st, dx, dy),
+        (false, true) => quad_wrapped::<ClampEdge, RepeatPow2>(img, s, k, st, dx, dy),
+        (false, false) => quad_wrapped::<ClampEdge, ClampEdge>(img, s, k, st, dx, dy),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Texture2D;
+    use crate::lod::LodParams;
+    use infographe_math::random::SplitMix64;
+
+    fn random_texture(w: usize, h: usize, seed: u64) -> Texture2D {
+        let mut rng = SplitMix64::new(seed);
+        let texels = (0..w * h)
+            .map(|_| {
+                Vec4::new(
+                    rng.next_f32(),
+                    rng.next_f32(),
+                    rng.next_f32(),
+                    rng.next_f32(),
+                )
+            })
+            .collect();
+        Texture2D::from_rgba(w, h, texels).unwrap()
+    }
+
+    /// A coordinate from a mix of ordinary, edge, huge and non-finite values.
+    fn coord(rng: &mut SplitMix64) -> f32 {
+        match rng.next_u64() % 10 {
+            0..=4 => rng.uniform_f32(-3.0, 3.0),
+            5 => rng.uniform_f32(-1.0, 1.0) * 1e7,
+            6 => [0.0, -0.0, 1.0, 0.5, 1.0 - f32::EPSILON][(rng.next_u64() % 5) as usize],
+            7 => [1e30, -1e30, f32::MAX, f32::MIN_POSITIVE][(rng.next_u64() % 4) as usize],
+            8 => [f32::INFINITY, f32::NEG_INFINITY, f32::NAN][(rng.next_u64() % 3) as usize],
+            _ => (rng.next_u64() % 64) as f32 / 64.0,
+        }
+    }
+
+    /// A derivative: magnitudes 2^-30 … 2^10 (every λ from deep magnification to past the last
+    /// level), exact powers of two (integer λ), zeros and non-finite values.
+    fn derivative(rng: &mut SplitMix64) -> Vec2 {
+        let mut d = || match rng.next_u64() % 8 {
+            0..=4 => (rng.signed() * 2f64.powf(rng.uniform(-30.0, 10.0))) as f32,
+            5 => 2f32.powi((rng.next_u64() % 20) as i32 - 14),
+            6 => 0.0,
+            _ => [f32::INFINITY, f32::NAN, 1e30][(rng.next_u64() % 3) as usize],
+        };
+        Vec2::new(d(), d())
+    }
+
+    fn bits(v: Vec4) -> [u32; 4] {
+        v.to_array().map(f32::to_bits)
+    }
+
+    fn samplers() -> Vec<Sampler> {
+        let lods = [
+            LodParams::default(),
+            LodParams {
+                bias: 1.5,
+                min_lod: 0.25,
+                max_lod: 3.5,
+            },
+            LodParams {
+                bias: -2.0,
+                min_lod: f32::NEG_INFINITY,
+                max_lod: f32::NAN,
+            },
+        ];
+        let wraps = [WrapMode::Repeat, WrapMode::ClampToEdge];
+        let mut out = Vec::new();
+        for base in [
+            Sampler::nearest(),
+            Sampler::bilinear(),
+            Sampler::trilinear(),
+        ] {
+            for &ws in &wraps {
+                for &wt in &wraps {
+                    for &lod in &lods {
+                        out.push(Sampler {
+                            wrap_s: ws,
+                            wrap_t: wt,
+                            lod,
+                            ..base
+                        });
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn fast_path_bit_identical_to_general() {
+        // Power-of-two (repeat and clamp take the fast path), non-power-of-two (only clamp
+        // does), 1×1 and a one-row texture.
+        for (w, h, seed) in [(64, 16, 1), (37, 20, 2), (1, 1, 3), (128, 1, 4)] {
+            let tex = random_texture(w, h, seed);
+            let img = tex.rgba_image().unwrap();
+            let mut rng = SplitMix64::new(seed);
+            let mut fast_hits = 0;
+            for s in samplers() {
+                for _ in 0..400 {
+                    let st = Vec2::new(coord(&mut rng), coord(&mut rng));
+                    let (dx, dy) = (derivative(&mut rng), derivative(&mut rng));
+                    let general = tex.sample_general(&s, st, dx, dy);
+                    match sample(img, &s, st, dx, dy) {
+                        Some(v) => {
+                            fast_hits += 1;
+                            assert_eq!(bits(v), bits(general), "{w}×{h} {s:?} {st} {dx} {dy}");
+                        }
+                        None => {
+                            // Only repeat on a non-power-of-two side may decline.
+                            let np2 = (s.wrap_s == WrapMode::Repeat && !w.is_power_of_two())
+                                || (s.wrap_t == WrapMode::Repeat && !h.is_power_of_two());
+                            assert!(np2, "{w}×{h} {s:?} declined");
+                        }
+                    }
+                    assert_eq!(bits(tex.sample(&s, st, dx, dy)), bits(general));
+                }
+            }
+            assert!(fast_hits > 0);
+        }
+    }
+
+    #[test]
+    fn fast_quad_equals_four_lookups() {
+        let tex = random_texture(64, 32, 7);
+        let mut rng = SplitMix64::new(8);
+        let mut samplers = samplers();
+        // The general path behind the quad API too (mirrored repeat and anisotropy).
+        samplers.push(Sampler::trilinear().with_wrap(WrapMode::MirroredRepeat));
+        samplers.push(Sampler::anisotropic(4));
+        for s in samplers {
+            for _ in 0..200 {
+                let st = [(); 4].map(|_| Vec2::new(coord(&mut rng), coord(&mut rng)));
+                let (dx, dy) = (derivative(&mut rng), derivative(&mut rng));
+                let quad = tex.sample_quad(&s, st, dx, dy);
+                for k in 0..4 {
+                    let one = tex.sample_general(&s, st[k], dx, dy);
+                    assert_eq!(bits(quad[k]), bits(one), "{s:?} {st:?} {dx} {dy}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn fast_declines_what_it_does_not_cover() {
+        let tex = random_texture(64, 64, 9);
+        let img = tex.rgba_image().unwrap();
+        let z = Vec2::ZERO;
+        for s in [
+            Sampler::anisotropic(8),
+            Sampler::ewa(8.0),
+            Sampler::trilinear().with_wrap(WrapMode::MirroredRepeat),
+            Sampler::trilinear().with_wrap(WrapMode::ClampToBorder),
+            Sampler {
+                mip: MipFilter::Nearest,
+                ..Sampler::trilinear()
+            },
+            Sampler {
+                min: Filter::Nearest,
+                ..Sampler::trilinear()
+            },
+        ] {
+            assert!(sample(img, &s, z, z, z).is_none(), "{s:?}");
+        }
+    }
+}
