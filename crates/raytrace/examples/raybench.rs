@@ -6,7 +6,7 @@
 //! directions uniform on the sphere), closest hit and occlusion, single-threaded, writes the
 //! mesh and rays to `target/raybench/`, runs `reference/embree_bench.py` on them (needs
 //! `pip install embreex`), and prints both throughputs, their ratio and the share of rays on
-//! which both report the same triangle.
+//! which both report the same triangle. `--no-embree` skips the peer (for profiling ours).
 
 // A measurement tool: its output is the table.
 #![allow(clippy::print_stdout)]
@@ -57,19 +57,43 @@ fn write_u32s(path: &Path, header: &[u32], floats: &[f32], ints: &[u32]) {
     }
 }
 
+/// This thread's CPU time in seconds (`/proc/thread-self/schedstat`, Linux), or `None`
+/// elsewhere. The machine is shared, so wall time counts other processes' slices; both sides
+/// (here and `embree_bench.py`, `time.thread_time`) time their thread's CPU instead.
+fn thread_cpu_s() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 fn best_of<T>(k: usize, mut f: impl FnMut() -> T) -> (f64, T) {
     let mut best = f64::INFINITY;
     let mut out = None;
     for _ in 0..k {
-        let t = Instant::now();
+        let (c, t) = (thread_cpu_s(), Instant::now());
         out = Some(f());
-        best = best.min(t.elapsed().as_secs_f64());
+        let wall = t.elapsed().as_secs_f64();
+        let cpu = match (c, thread_cpu_s()) {
+            (Some(a), Some(b)) => b - a,
+            _ => wall,
+        };
+        best = best.min(cpu);
     }
     (best, out.expect("k > 0"))
 }
 
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
+    // `--no-embree`: ours only (for profiling: `perf record` then sees no Python).
+    let no_embree = std::env::args().any(|a| a == "--no-embree");
+    // `--fast` / `--slow`: obvhs build quality (default medium).
+    let quality = if std::env::args().any(|a| a == "--slow") {
+        BuildQuality::Slow
+    } else if std::env::args().any(|a| a == "--fast") {
+        BuildQuality::Fast
+    } else {
+        BuildQuality::Medium
+    };
     let dir = PathBuf::from("target/raybench");
     std::fs::create_dir_all(&dir).expect("mkdir");
     let bunny = workload::bunny();
@@ -89,7 +113,7 @@ fn main() {
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for (name, mesh) in meshes {
         let t = Instant::now();
-        let g = MeshGeometry::with_quality(mesh.clone(), BuildQuality::Medium).expect("mesh");
+        let g = MeshGeometry::with_quality(mesh.clone(), quality).expect("mesh");
         let build_ms = t.elapsed().as_secs_f64() * 1e3;
         let floats: Vec<f32> = mesh.positions.iter().flat_map(|p| p.to_array()).collect();
         let ints: Vec<u32> = mesh.indices.iter().flatten().copied().collect();
@@ -128,11 +152,15 @@ fn main() {
             let (to, _) = best_of(3, || {
                 rays.iter().filter(|r| g.occluded(r, f32::INFINITY)).count()
             });
-            let out = std::process::Command::new("python3")
-                .arg("crates/raytrace/reference/embree_bench.py")
-                .arg(&dir)
-                .arg(&set)
-                .output();
+            let out = if no_embree {
+                Err(std::io::Error::other("--no-embree"))
+            } else {
+                std::process::Command::new("python3")
+                    .arg("crates/raytrace/reference/embree_bench.py")
+                    .arg(&dir)
+                    .arg(&set)
+                    .output()
+            };
             let (ec, eo, eb, agree) = match out {
                 Ok(o) if o.status.success() => {
                     let s = String::from_utf8_lossy(&o.stdout);

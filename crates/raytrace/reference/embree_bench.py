@@ -31,12 +31,13 @@ def load_rays(path):
 
 
 def best_of(k, f):
+    # This thread's CPU time, not wall time: the machine is shared (raybench does the same).
     best = float("inf")
     out = None
     for _ in range(k):
-        t0 = time.perf_counter()
+        t0 = time.thread_time()
         out = f()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, time.thread_time() - t0)
     return best, out
 
 

@@ -26,6 +26,7 @@
 
 pub mod bvh;
 pub mod bvh4;
+pub mod bvh8;
 pub mod camera;
 pub mod cornell;
 pub mod error;

@@ -15,12 +15,7 @@ use glam::{Vec2, Vec3};
 use infographe_math::geometry::cross;
 
 use crate::bvh::{BuildQuality, Bvh, SlabRay, closer};
-use crate::bvh4::{Bvh4, Ray4};
-
-/// The wide tree used for rays with finite `1/d`. 8 wide measured the same instructions per
-/// ray as 4 wide on the bunny and its 940k subdivision (callgrind: 108M vs 110M for 2×16k
-/// rays) with 25% more L1 misses (256-byte nodes), so 4 wide it is.
-type Wide = Bvh4;
+use crate::bvh8::{Isa, Ray8, TriangleBvh8};
 use crate::error::RaytraceError;
 use crate::ray::{Ray, SurfaceHit};
 use crate::triangle::{TriangleHit, TriangleRay, intersect_triangle_arrays, triangle_hit_point};
@@ -141,8 +136,11 @@ pub struct MeshGeometry {
     pub mesh: TriangleMesh,
     /// The BVH over the non-degenerate triangles.
     pub bvh: Bvh,
-    /// The same tree collapsed 4-wide (the fast path for rays with finite `1/d`).
-    bvh4: Wide,
+    /// The same tree collapsed 8-wide with triangle batches (the fast path for rays with
+    /// finite `1/d`); boxed to keep `MeshGeometry` small inside enums.
+    bvh8: Box<TriangleBvh8>,
+    /// The instruction set [`TriangleBvh8`] runs with (detected at construction).
+    isa: Isa,
     /// Triangle vertices in BVH slot order: `packed[slot] = (p0, p1, p2)`.
     packed: Vec<[[f32; 3]; 3]>,
     /// Original triangle index of each slot.
@@ -189,26 +187,32 @@ impl MeshGeometry {
         let bvh = Bvh::build(&bounds, quality);
         // Re-map leaf slots straight to triangles, then gather the vertices in slot order.
         let slot_triangle: Vec<u32> = bvh.primitives.iter().map(|&k| kept[k as usize]).collect();
-        let packed = slot_triangle
+        let packed: Vec<[[f32; 3]; 3]> = slot_triangle
             .iter()
             .map(|&t| mesh.triangle(t as usize).map(|p| p.to_array()))
             .collect();
         let mut bvh = bvh;
         bvh.primitives = (0..slot_triangle.len() as u32).collect();
-        let bvh4 = Wide::from_binary(&bvh);
+        let tris: Vec<(u32, [[f32; 3]; 3])> = slot_triangle
+            .iter()
+            .copied()
+            .zip(packed.iter().copied())
+            .collect();
+        let bvh8 = Box::new(TriangleBvh8::build(&bvh, &tris));
         Ok(Self {
             mesh,
             bvh,
-            bvh4,
+            bvh8,
+            isa: Isa::detect(),
             packed,
             slot_triangle,
             skipped_degenerate: skipped,
         })
     }
 
-    /// Depths of the binary and 4-wide trees (statistics).
+    /// Depths of the binary and 8-wide trees (statistics).
     pub fn depths(&self) -> (usize, usize) {
-        (self.bvh.depth, self.bvh4.depth())
+        (self.bvh.depth, self.bvh8.depth())
     }
 
     /// The number of triangles in the BVH.
@@ -219,10 +223,30 @@ impl MeshGeometry {
     /// Closest hit on `(0, t_max]` through the BVH (ties: smaller triangle index).
     #[inline]
     pub fn intersect_fast(&self, ray: &Ray, t_max: f32) -> Option<MeshHit> {
+        self.intersect_fast_isa(ray, t_max, self.isa)
+    }
+
+    /// [`Self::intersect_fast`] with the 8-wide traversal compiled for `isa` (falls back to
+    /// [`Isa::Portable`] when the CPU lacks it): both give the same bits, which tests check.
+    #[inline]
+    pub fn intersect_fast_isa(&self, ray: &Ray, t_max: f32, isa: Isa) -> Option<MeshHit> {
         if !ray.is_valid() {
             return None;
         }
         let tr = TriangleRay::new(ray);
+        if let Some(r8) = Ray8::new(ray.origin, ray.direction)
+            && self.bvh8.fits_stack()
+        {
+            return self.bvh8.closest(isa, &tr, &r8, t_max).map(|c| MeshHit {
+                hit: TriangleHit {
+                    t: c.t,
+                    b0: c.b[0],
+                    b1: c.b[1],
+                    b2: c.b[2],
+                },
+                triangle: c.prim,
+            });
+        }
         let mut best: Option<MeshHit> = None;
         let (mut best_t, mut best_tri) = (f32::INFINITY, u32::MAX);
         let leaf = |slot: u32, t_max: &mut f32| {
@@ -238,12 +262,8 @@ impl MeshGeometry {
                 }
             }
         };
-        match Ray4::new(ray.origin, ray.direction) {
-            Some(r4) if self.bvh4.fits_stack() => self.bvh4.traverse_closest(&r4, t_max, leaf),
-            _ => self
-                .bvh
-                .traverse_closest(&SlabRay::new(ray.origin, ray.direction), t_max, leaf),
-        }
+        self.bvh
+            .traverse_closest(&SlabRay::new(ray.origin, ray.direction), t_max, leaf);
         best
     }
 
@@ -274,19 +294,26 @@ impl MeshGeometry {
     /// `true` when something blocks the ray on `(0, t_max]` (any hit, early exit).
     #[inline]
     pub fn occluded(&self, ray: &Ray, t_max: f32) -> bool {
+        self.occluded_isa(ray, t_max, self.isa)
+    }
+
+    /// [`Self::occluded`] with the traversal compiled for `isa`, as [`Self::intersect_fast_isa`].
+    #[inline]
+    pub fn occluded_isa(&self, ray: &Ray, t_max: f32, isa: Isa) -> bool {
         if !ray.is_valid() {
             return false;
         }
         let tr = TriangleRay::new(ray);
+        if let Some(r8) = Ray8::new(ray.origin, ray.direction)
+            && self.bvh8.fits_stack()
+        {
+            return self.bvh8.occluded(isa, &tr, &r8, t_max);
+        }
         let leaf = |slot: u32| {
             intersect_triangle_arrays(&tr, &self.packed[slot as usize], t_max).is_some()
         };
-        match Ray4::new(ray.origin, ray.direction) {
-            Some(r4) if self.bvh4.fits_stack() => self.bvh4.traverse_any(&r4, t_max, leaf),
-            _ => self
-                .bvh
-                .traverse_any(&SlabRay::new(ray.origin, ray.direction), t_max, leaf),
-        }
+        self.bvh
+            .traverse_any(&SlabRay::new(ray.origin, ray.direction), t_max, leaf)
     }
 
     /// The full surface record of a mesh hit: point with error bound, geometric and shading
@@ -349,6 +376,10 @@ impl MeshGeometry {
 mod tests {
     use super::*;
     use crate::testing::{SplitMix, uv_sphere};
+
+    /// Both compiled versions of the 8-wide traversal (the AVX2 one falls back to the portable
+    /// one on a CPU without AVX2, where the two entries then test the same code).
+    const ISAS: [Isa; 2] = [Isa::Portable, Isa::Avx2Fma];
 
     #[test]
     fn uv_sphere_is_wound_outward() {
@@ -434,8 +465,15 @@ mod tests {
                 }
             };
             let ray = Ray::new(o, d);
-            bvh_miss += usize::from(g.intersect_fast(&ray, f32::INFINITY).is_none());
-            brute_miss += usize::from(g.intersect_brute_force(&ray, f32::INFINITY).is_none());
+            let brute = g.intersect_brute_force(&ray, f32::INFINITY);
+            // Both compiled traversals, and both must agree with brute force hit for hit.
+            for isa in ISAS {
+                let fast = g.intersect_fast_isa(&ray, f32::INFINITY, isa);
+                assert_eq!(fast, brute, "{isa:?}, offset {offset}");
+                assert_eq!(g.occluded_isa(&ray, f32::INFINITY, isa), brute.is_some());
+                bvh_miss += usize::from(fast.is_none());
+            }
+            brute_miss += usize::from(brute.is_none());
         }
         (bvh_miss, brute_miss)
     }
@@ -487,17 +525,18 @@ mod tests {
             } else {
                 f32::INFINITY
             };
-            let a = g.intersect_fast(&ray, t_max);
             let b = g.intersect_brute_force(&ray, t_max);
-            assert_eq!(a, b);
-            assert_eq!(g.occluded(&ray, t_max), b.is_some());
-            hits += usize::from(a.is_some());
+            for isa in ISAS {
+                assert_eq!(g.intersect_fast_isa(&ray, t_max, isa), b, "{isa:?}");
+                assert_eq!(g.occluded_isa(&ray, t_max, isa), b.is_some(), "{isa:?}");
+            }
+            hits += usize::from(b.is_some());
         }
         assert!(hits > 700, "{hits}");
     }
 
     #[test]
-    fn mesh_bunny_bvh_and_bvh4_equal_brute_force() {
+    fn mesh_bunny_bvh8_equals_brute_force() {
         // The embedded bunny: rays aimed at vertices (shared by ~6 triangles each, the tie
         // rule's hardest case) and random rays from around it.
         let g = MeshGeometry::new(crate::testing::bunny()).unwrap();
@@ -512,10 +551,11 @@ mod tests {
                 rng.unit_vector()
             };
             let ray = Ray::new(o, d);
-            assert_eq!(
-                g.intersect_fast(&ray, f32::INFINITY),
-                g.intersect_brute_force(&ray, f32::INFINITY)
-            );
+            let b = g.intersect_brute_force(&ray, f32::INFINITY);
+            for isa in ISAS {
+                assert_eq!(g.intersect_fast_isa(&ray, f32::INFINITY, isa), b, "{isa:?}");
+                assert_eq!(g.occluded_isa(&ray, f32::INFINITY, isa), b.is_some());
+            }
         }
     }
 

@@ -15,7 +15,7 @@
 //! The per-ray part (permutation, shear) is computed once in [`TriangleRay`] and reused over
 //! every triangle the ray meets; the arithmetic per triangle is the same as pbrt's.
 
-use glam::{Vec3, Vec3A};
+use glam::{Vec3, Vec3A, Vec4};
 use infographe_math::float::gamma;
 
 use crate::ray::{PointErr, Ray};
@@ -160,14 +160,14 @@ pub fn intersect_triangle_arrays(
     }
 
     // Reject t within its own rounding-error bound of zero (pbrt's deltaT).
-    let max_zt = p0z.abs().max(p1z.abs()).max(p2z.abs());
+    let max_zt = maxps(maxps(p0z.abs(), p1z.abs()), p2z.abs());
     let delta_z = gamma(3) * max_zt;
-    let max_xt = p0x.abs().max(p1x.abs()).max(p2x.abs());
-    let max_yt = p0y.abs().max(p1y.abs()).max(p2y.abs());
+    let max_xt = maxps(maxps(p0x.abs(), p1x.abs()), p2x.abs());
+    let max_yt = maxps(maxps(p0y.abs(), p1y.abs()), p2y.abs());
     let delta_x = gamma(5) * (max_xt + max_zt);
     let delta_y = gamma(5) * (max_yt + max_zt);
     let delta_e = 2.0 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
-    let max_e = e0.abs().max(e1.abs()).max(e2.abs());
+    let max_e = maxps(maxps(e0.abs(), e1.abs()), e2.abs());
     let delta_t =
         3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
     if t <= delta_t {
@@ -179,6 +179,159 @@ pub fn intersect_triangle_arrays(
         b1: e1 * inv_det,
         b2: e2 * inv_det,
     })
+}
+
+/// Four triangles in SoA layout, `p[vertex][axis]` one lane per triangle, for
+/// [`intersect_triangle4`]: the permuted components of the watertight test are then whole
+/// vector loads. Leaves with fewer than four triangles repeat their last one (a repeated
+/// triangle gives the same hit with the same index, which the tie rule never prefers to
+/// itself).
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(64))]
+pub struct Triangle4 {
+    /// Vertex coordinates, `p[vertex][axis]`, lane `i` for triangle `i`.
+    pub p: [[Vec4; 3]; 3],
+    /// The triangle index of each lane.
+    pub prim: [u32; 4],
+}
+
+impl Triangle4 {
+    /// Packs up to four triangles `(index, [p0, p1, p2])`; fewer than four repeat the last.
+    /// `None` for an empty slice.
+    pub fn pack(tris: &[(u32, [[f32; 3]; 3])]) -> Option<Self> {
+        let last = *tris.last()?;
+        let mut out = Self::default();
+        for lane in 0..4 {
+            let (prim, p) = tris.get(lane).copied().unwrap_or(last);
+            out.prim[lane] = prim;
+            for (v, pv) in p.iter().enumerate() {
+                for (a, &c) in pv.iter().enumerate() {
+                    out.p[v][a][lane] = c;
+                }
+            }
+        }
+        Some(out)
+    }
+}
+
+/// The result of [`intersect_triangle4`]: bit `i` of `mask` is set when lane `i` hits, and then
+/// lane `i` of `t`, `b0`, `b1`, `b2` is what [`intersect_triangle_arrays`] returns for it.
+#[derive(Debug, Clone, Copy)]
+pub struct Hit4 {
+    /// The lanes that hit.
+    pub mask: u32,
+    /// Ray parameters.
+    pub t: Vec4,
+    /// Barycentric weights of `p0`.
+    pub b0: Vec4,
+    /// Barycentric weights of `p1`.
+    pub b1: Vec4,
+    /// Barycentric weights of `p2`.
+    pub b2: Vec4,
+}
+
+/// The edge functions of four lanes in f64 (exact products, one rounding), as the scalar test.
+#[inline(always)]
+fn edge4(ax: Vec4, ay: Vec4, bx: Vec4, by: Vec4) -> [f64; 4] {
+    let (ax, ay, bx, by) = (ax.to_array(), ay.to_array(), bx.to_array(), by.to_array());
+    let mut e = [0.0f64; 4];
+    for i in 0..4 {
+        e[i] = f64::from(ax[i]) * f64::from(by[i]) - f64::from(ay[i]) * f64::from(bx[i]);
+    }
+    e
+}
+
+/// [`intersect_triangle_arrays`] on four triangles at once, **the same IEEE operations in the
+/// same order on each lane** (Rust never contracts `a + b·c` into an FMA; `max` is the SSE
+/// `maxps` in both, see [`maxps`]), so every lane's accept decision, `t` and barycentrics are
+/// bit-identical to the scalar test's: the batch inherits its watertightness. The scalar
+/// branches become lane masks; the early exit after the edge signs (where most triangles are
+/// rejected) is kept for the whole batch. The f32 part is glam `Vec4` (SSE); the f64 edge
+/// functions are plain four-lane loops that the compiler vectorizes for the caller's target
+/// features (two SSE2 or one AVX register). Tests compare it with the scalar test lane by lane.
+#[inline(always)]
+pub fn intersect_triangle4(tr: &TriangleRay, b: &Triangle4, t_max: f32) -> Hit4 {
+    let (kx, ky, kz) = (tr.kx, tr.ky, tr.kz);
+    let (ox, oy, oz) = (
+        Vec4::splat(tr.o[kx]),
+        Vec4::splat(tr.o[ky]),
+        Vec4::splat(tr.o[kz]),
+    );
+    let (sx, sy) = (Vec4::splat(tr.sx), Vec4::splat(tr.sy));
+    let mut x = [Vec4::ZERO; 3];
+    let mut y = [Vec4::ZERO; 3];
+    let mut z = [Vec4::ZERO; 3];
+    for v in 0..3 {
+        let zi = b.p[v][kz] - oz;
+        x[v] = (b.p[v][kx] - ox) + sx * zi;
+        y[v] = (b.p[v][ky] - oy) + sy * zi;
+        z[v] = zi;
+    }
+    let e0d = edge4(x[1], y[1], x[2], y[2]);
+    let e1d = edge4(x[2], y[2], x[0], y[0]);
+    let e2d = edge4(x[0], y[0], x[1], y[1]);
+    // Non-short-circuit `|`/`&`: one vector compare per edge instead of a branch per lane.
+    let mut sign_ok = [false; 4];
+    for i in 0..4 {
+        let neg = (e0d[i] < 0.0) | (e1d[i] < 0.0) | (e2d[i] < 0.0);
+        let pos = (e0d[i] > 0.0) | (e1d[i] > 0.0) | (e2d[i] > 0.0);
+        sign_ok[i] = !(neg & pos);
+    }
+    let mut out = Hit4 {
+        mask: 0,
+        t: Vec4::ZERO,
+        b0: Vec4::ZERO,
+        b1: Vec4::ZERO,
+        b2: Vec4::ZERO,
+    };
+    if sign_ok == [false; 4] {
+        return out;
+    }
+    let f32s = |e: [f64; 4]| Vec4::new(e[0] as f32, e[1] as f32, e[2] as f32, e[3] as f32);
+    let (e0, e1, e2) = (f32s(e0d), f32s(e1d), f32s(e2d));
+    let det = e0 + e1 + e2;
+    let sz = Vec4::splat(tr.sz);
+    let (p0z, p1z, p2z) = (z[0] * sz, z[1] * sz, z[2] * sz);
+    let t_scaled = e0 * p0z + e1 * p1z + e2 * p2z;
+    let zero = Vec4::ZERO;
+    let tm = Vec4::splat(t_max);
+    let reach = tm * det.abs() * Vec4::splat(1.0 + gamma(3));
+    let det_neg = det.cmplt(zero);
+    let det_pos = det.cmpgt(zero);
+    let reject_scaled = (det_neg & (t_scaled.cmpge(zero) | (-t_scaled).cmpgt(reach)))
+        | (det_pos & (t_scaled.cmple(zero) | t_scaled.cmpgt(reach)));
+    let inv_det = Vec4::ONE / det;
+    let t = t_scaled * inv_det;
+    let max_zt = p0z.abs().max(p1z.abs()).max(p2z.abs());
+    let delta_z = Vec4::splat(gamma(3)) * max_zt;
+    let max_xt = x[0].abs().max(x[1].abs()).max(x[2].abs());
+    let max_yt = y[0].abs().max(y[1].abs()).max(y[2].abs());
+    let delta_x = Vec4::splat(gamma(5)) * (max_xt + max_zt);
+    let delta_y = Vec4::splat(gamma(5)) * (max_yt + max_zt);
+    let delta_e = Vec4::splat(2.0)
+        * (Vec4::splat(gamma(2)) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+    let max_e = e0.abs().max(e1.abs()).max(e2.abs());
+    let delta_t = Vec4::splat(3.0)
+        * (Vec4::splat(gamma(3)) * max_e * max_zt + delta_e * max_zt + delta_z * max_e)
+        * inv_det.abs();
+    let hit = glam::BVec4A::from_array(sign_ok)
+        & det.cmpne(zero)
+        & !reject_scaled
+        & !t.cmpgt(tm)
+        & !t.cmple(delta_t);
+    out.mask = hit.bitmask();
+    out.t = t;
+    out.b0 = e0 * inv_det;
+    out.b1 = e1 * inv_det;
+    out.b2 = e2 * inv_det;
+    out
+}
+
+/// `max` as SSE's `maxps` computes it (`a > b ? a : b`), used by the scalar test so that the
+/// batched test, which uses `maxps` through glam, agrees with it bit for bit even on NaN.
+#[inline(always)]
+fn maxps(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
 }
 
 /// The hit point `b0·p0 + b1·p1 + b2·p2` and its bound `γ₇·Σ|bᵢpᵢ|` (pbrt): computing the
@@ -237,6 +390,73 @@ mod tests {
         let repeated = [Vec3::ZERO, Vec3::ZERO, Vec3::Y];
         assert!(tri(repeated, Ray::new(Vec3::new(0.0, 0.5, 1.0), Vec3::NEG_Z)).is_none());
         assert!(tri(T, Ray::new(Vec3::new(-1.0, 0.25, 0.0), Vec3::X)).is_none());
+    }
+
+    #[test]
+    fn intersect_triangle4_equals_scalar_lane_by_lane() {
+        // Batches of a fan around a shared vertex (shared edges), random triangles, and
+        // partial batches (padded by repetition), at offsets 0, 1e3 and 1e5; rays at the shared
+        // vertex, at points on shared edges and at random, with finite and infinite t_max.
+        // Every lane must give the scalar result bit for bit (to_bits: NaN-proof equality).
+        let mut rng = crate::testing::SplitMix::new(77);
+        let mut hits = 0;
+        for k in 0..3000 {
+            let off = [Vec3::ZERO, Vec3::splat(1e3), Vec3::new(1e5, -1e5, 1e5)][k % 3];
+            let c = off + rng.vector(1.0);
+            let fan: Vec<[Vec3; 3]> = (0..4)
+                .map(|i| {
+                    let a = i as f32 * std::f32::consts::FRAC_PI_2;
+                    let (s0, c0) = a.sin_cos();
+                    let (s1, c1) = (a + std::f32::consts::FRAC_PI_2).sin_cos();
+                    if k % 4 == 3 {
+                        [
+                            off + rng.vector(1.0),
+                            off + rng.vector(1.0),
+                            off + rng.vector(1.0),
+                        ]
+                    } else {
+                        [c, c + Vec3::new(c0, s0, 0.3), c + Vec3::new(c1, s1, -0.2)]
+                    }
+                })
+                .collect();
+            let n = 1 + k % 4;
+            let tris: Vec<(u32, [[f32; 3]; 3])> = fan[..n]
+                .iter()
+                .enumerate()
+                .map(|(i, t)| (i as u32, t.map(|p| p.to_array())))
+                .collect();
+            let batch = Triangle4::pack(&tris).unwrap();
+            let o = c + rng.vector(3.0);
+            let target = match k % 3 {
+                0 => c,
+                1 => c + rng.f32() * (fan[0][2] - c),
+                _ => c + rng.vector(1.0),
+            };
+            let ray = Ray::new(o, target - o);
+            let t_max = if k % 5 == 0 {
+                rng.f32() * 2.0
+            } else {
+                f32::INFINITY
+            };
+            let tr = TriangleRay::new(&ray);
+            let h4 = intersect_triangle4(&tr, &batch, t_max);
+            for lane in 0..4 {
+                let (_, p) = tris[lane.min(n - 1)];
+                let scalar = intersect_triangle_arrays(&tr, &p, t_max);
+                assert_eq!(
+                    h4.mask >> lane & 1 == 1,
+                    scalar.is_some(),
+                    "k {k} lane {lane}"
+                );
+                if let Some(h) = scalar {
+                    let got = [h4.t, h4.b0, h4.b1, h4.b2].map(|v| v[lane].to_bits());
+                    assert_eq!(got, [h.t, h.b0, h.b1, h.b2].map(f32::to_bits), "k {k}");
+                    hits += 1;
+                }
+            }
+        }
+        // The test is only as good as its hits: most rays aim into the fan.
+        assert!(hits > 3000, "{hits}");
     }
 
     #[test]

@@ -1,0 +1,68 @@
+//! A minimal driver for profilers (`perf record`, `valgrind --tool=callgrind`): traces one ray
+//! set through one mesh, closest hit or occlusion, and prints the hit count.
+//!
+//! `cargo run --release -p infographe-raytrace --example rayprofile -- MESH RAYS QUERY N`
+//! with MESH `bunny` or `bunny940k`, RAYS `camera` or `random` (the rays of `raybench`),
+//! QUERY `closest`, `occluded` or `both`, and N rays (default 65 536). Instruction counts under
+//! callgrind are deterministic, so they compare traversal variants on a loaded machine where
+//! timings are not.
+
+// A measurement tool: its output is the count.
+#![allow(clippy::print_stdout)]
+
+use glam::Vec3;
+use infographe_math::random::SplitMix64;
+use infographe_raytrace::mesh::MeshGeometry;
+use infographe_raytrace::ray::Ray;
+
+#[path = "../workload.rs"]
+mod workload;
+
+/// The random rays of `raybench` (same generator and seed).
+fn random_rays(lo: Vec3, hi: Vec3, n: usize) -> Vec<Ray> {
+    let mut rng = SplitMix64::new(12345);
+    (0..n)
+        .map(|_| {
+            let o = lo + (hi - lo) * Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
+            let d = loop {
+                let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - Vec3::ONE;
+                if v.length_squared() > 1e-4 && v.length_squared() <= 1.0 {
+                    break v.normalize();
+                }
+            };
+            Ray::new(o, d)
+        })
+        .collect()
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let arg = |i: usize, d: &str| args.get(i).cloned().unwrap_or_else(|| d.to_string());
+    let mut mesh = workload::bunny();
+    if arg(0, "bunny") == "bunny940k" {
+        for _ in 0..4 {
+            mesh = mesh.subdivide_midpoint();
+        }
+    }
+    let n: usize = arg(3, "65536").parse().expect("N");
+    let g = MeshGeometry::new(mesh).expect("mesh");
+    let (lo, hi) = g.bounds().expect("non-empty");
+    let side = (n as f64).sqrt().ceil() as u32;
+    let rays = if arg(1, "camera") == "random" {
+        random_rays(lo, hi, n)
+    } else {
+        workload::camera_rays(lo, hi, side)
+    };
+    let query = arg(2, "both");
+    let mut hits = 0usize;
+    if query != "occluded" {
+        hits += rays
+            .iter()
+            .filter(|r| g.intersect_fast(r, f32::INFINITY).is_some())
+            .count();
+    }
+    if query != "closest" {
+        hits += rays.iter().filter(|r| g.occluded(r, f32::INFINITY)).count();
+    }
+    println!("{} rays, {hits} hits, depths {:?}", rays.len(), g.depths());
+}

@@ -1,0 +1,534 @@
+//! The triangle BVH that meshes trace: 8 children per node collapsed from the binary obvhs
+//! BVH, leaves of up to four triangles stored as one [`Triangle4`] batch, and traversal code
+//! compiled twice from one source: once for the baseline target (SSE2) and once with
+//! `avx2,fma` enabled, chosen at run time ([`Isa::detect`]).
+//!
+//! Why it is exact: the slab test is the conservative one of [`crate::bvh`] (near/far planes
+//! picked by the sign of the direction, exit widened by `2γ₃`, culling at
+//! `t_max·(1 + TIE_SLACK)`), evaluated eight lanes at a time; a merged leaf's box is the union
+//! of the boxes it replaces, so every triangle whose binary leaf a ray reaches is still
+//! offered to the triangle test; the batched triangle test is lane-for-lane the scalar
+//! watertight test ([`intersect_triangle4`]); and ties are broken by [`closer`]. Both compiled
+//! versions execute the same IEEE operations in the same order (Rust never fuses or
+//! reassociates floating-point operations), so they return the same bits; the tests check both
+//! against brute force anyway. Only rays whose `1/d` is finite take this path (callers use the
+//! binary traversal otherwise).
+//!
+//! Speed choices, measured with `examples/raybench.rs` against Embree: children are visited
+//! nearest first (closest hit) with leaves queued like inner nodes, so a near leaf shrinks
+//! `t_max` before far subtrees are opened; occlusion tests leaves as soon as their box is hit.
+
+use std::cell::RefCell;
+
+use glam::{Vec3, Vec4};
+
+use crate::bvh::{Bvh, TIE_SLACK, closer};
+use crate::triangle::{Hit4, Triangle4, TriangleRay, intersect_triangle4};
+
+/// Exit widening `2γ₃` (see [`crate::bvh`]).
+const EXIT_WIDEN: f32 = 2.0 * 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
+
+/// Leaves hold at most this many triangles (one [`Triangle4`] batch).
+const LEAF_MAX: u32 = 4;
+
+/// Traversal stack entries. Each level leaves at most 7 siblings pending, so trees with
+/// `7·depth < STACK` fit ([`TriangleBvh8::fits_stack`]; the 940k-triangle bunny has depth 10).
+const STACK: usize = 128;
+
+thread_local! {
+    /// The closest-hit traversal stack of this thread (see [`TriangleBvh8::closest`]).
+    static CLOSEST_STACK: RefCell<[(u32, f32); STACK]> = const { RefCell::new([(0, 0.0); STACK]) };
+    /// The any-hit traversal stack of this thread.
+    static ANY_STACK: RefCell<[u32; STACK]> = const { RefCell::new([0; STACK]) };
+}
+
+/// Child tag: set for a leaf (the rest is its batch index), clear for an inner node.
+const LEAF_BIT: u32 = 1 << 31;
+
+/// Eight children's boxes, `b[2·axis]` the minima and `b[2·axis + 1]` the maxima, lane `i` for
+/// child `i`; empty lanes hold the inverted box `[+∞, −∞]`, which no ray enters.
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+struct Node8 {
+    b: [[Vec4; 2]; 6],
+    /// Inner child: node index; leaf child: `LEAF_BIT | batch`.
+    child: [u32; 8],
+}
+
+/// The instruction sets the traversal is compiled for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Isa {
+    /// The baseline target (SSE2 on x86-64): always available.
+    Portable,
+    /// AVX2 and FMA, when the CPU has them (checked at run time).
+    Avx2Fma,
+}
+
+impl Isa {
+    /// The best set this CPU supports.
+    pub fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            return Isa::Avx2Fma;
+        }
+        Isa::Portable
+    }
+
+    /// `self` if this CPU supports it, else [`Isa::Portable`].
+    pub fn or_portable(self) -> Self {
+        if self == Isa::Avx2Fma && Isa::detect() == Isa::Avx2Fma {
+            Isa::Avx2Fma
+        } else {
+            Isa::Portable
+        }
+    }
+}
+
+/// Per-ray data of the 8-wide slab test.
+#[derive(Debug, Clone, Copy)]
+pub struct Ray8 {
+    o: [Vec4; 3],
+    inv: [Vec4; 3],
+    /// Index into `Node8::b` of the near plane per axis (`2a`, or `2a + 1` for `d < 0`).
+    near: [usize; 3],
+}
+
+impl Ray8 {
+    /// `None` when some `1/d` is infinite (use the binary traversal then).
+    pub fn new(origin: Vec3, direction: Vec3) -> Option<Self> {
+        let inv = Vec3::ONE / direction;
+        if !inv.is_finite() {
+            return None;
+        }
+        let near = |a: usize| 2 * a + usize::from(direction[a] < 0.0);
+        Some(Self {
+            o: [origin.x, origin.y, origin.z].map(Vec4::splat),
+            inv: [inv.x, inv.y, inv.z].map(Vec4::splat),
+            near: [near(0), near(1), near(2)],
+        })
+    }
+}
+
+/// The closest hit found by [`TriangleBvh8::closest`]: triangle index, `t` and barycentrics,
+/// exactly as the scalar watertight test reports them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Closest {
+    /// Triangle index (as given to [`TriangleBvh8::build`]).
+    pub prim: u32,
+    /// Ray parameter.
+    pub t: f32,
+    /// Barycentrics `(b0, b1, b2)`.
+    pub b: [f32; 3],
+}
+
+/// An 8-wide BVH over triangles with their vertices in leaf batches.
+#[derive(Debug, Clone, Default)]
+pub struct TriangleBvh8 {
+    nodes: Vec<Node8>,
+    batches: Vec<Triangle4>,
+    /// When the whole tree is a single leaf: its batch.
+    root_leaf: Option<u32>,
+    depth: usize,
+}
+
+impl TriangleBvh8 {
+    /// Collapses `b` (whose leaf slots index `tris`, `tris[slot] = (triangle index, vertices)`):
+    /// each node takes the binary children and repeatedly opens the one with the largest
+    /// surface area until it has eight; subtrees of at most four triangles become leaves.
+    pub fn build(b: &Bvh, tris: &[(u32, [[f32; 3]; 3])]) -> Self {
+        let mut out = Self::default();
+        if b.nodes.is_empty() {
+            return out;
+        }
+        // Triangles per binary subtree (children follow their parent in obvhs's layout, but
+        // do not rely on it: a post-order walk).
+        let mut count = vec![0u32; b.nodes.len()];
+        let mut order = Vec::with_capacity(b.nodes.len());
+        let mut stack = vec![0usize];
+        while let Some(i) = stack.pop() {
+            order.push(i);
+            if b.nodes[i].count == 0 {
+                stack.push(b.nodes[i].first as usize);
+                stack.push(b.nodes[i].first as usize + 1);
+            }
+        }
+        for &i in order.iter().rev() {
+            let n = &b.nodes[i];
+            count[i] = if n.count > 0 {
+                n.count
+            } else {
+                count[n.first as usize] + count[n.first as usize + 1]
+            };
+        }
+        if count[0] <= LEAF_MAX {
+            out.root_leaf = Some(out.leaf(b, 0, tris));
+            out.depth = 1;
+            return out;
+        }
+        out.inner(b, 0, &count, tris, 1);
+        out
+    }
+
+    /// Gathers the triangles of binary subtree `i` into one batch.
+    fn leaf(&mut self, b: &Bvh, i: usize, tris: &[(u32, [[f32; 3]; 3])]) -> u32 {
+        let mut list = Vec::with_capacity(LEAF_MAX as usize);
+        let mut stack = vec![i];
+        while let Some(k) = stack.pop() {
+            let n = &b.nodes[k];
+            if n.count > 0 {
+                for s in n.first..n.first + n.count {
+                    list.push(tris[b.primitives[s as usize] as usize]);
+                }
+            } else {
+                stack.push(n.first as usize + 1);
+                stack.push(n.first as usize);
+            }
+        }
+        let batch = Triangle4::pack(&list).unwrap_or_default();
+        self.batches.push(batch);
+        (self.batches.len() - 1) as u32
+    }
+
+    fn inner(
+        &mut self,
+        b: &Bvh,
+        i: usize,
+        count: &[u32],
+        tris: &[(u32, [[f32; 3]; 3])],
+        depth: usize,
+    ) -> u32 {
+        self.depth = self.depth.max(depth);
+        let area = |k: usize| {
+            let n = &b.nodes[k];
+            let e = Vec3::from(n.max) - Vec3::from(n.min);
+            e.x * e.y + e.y * e.z + e.z * e.x
+        };
+        let n = &b.nodes[i];
+        let mut kids = vec![n.first as usize, n.first as usize + 1];
+        while kids.len() < 8 {
+            let open = kids
+                .iter()
+                .enumerate()
+                .filter(|(_, k)| count[**k] > LEAF_MAX)
+                .max_by(|a, c| area(*a.1).total_cmp(&area(*c.1)))
+                .map(|(j, _)| j);
+            let Some(j) = open else { break };
+            let k = kids.swap_remove(j);
+            kids.push(b.nodes[k].first as usize);
+            kids.push(b.nodes[k].first as usize + 1);
+        }
+        let index = self.nodes.len();
+        self.nodes.push(Node8 {
+            b: [
+                [Vec4::INFINITY; 2],
+                [Vec4::NEG_INFINITY; 2],
+                [Vec4::INFINITY; 2],
+                [Vec4::NEG_INFINITY; 2],
+                [Vec4::INFINITY; 2],
+                [Vec4::NEG_INFINITY; 2],
+            ],
+            child: [0; 8],
+        });
+        let mut node = self.nodes[index];
+        for (lane, &k) in kids.iter().enumerate() {
+            let c = b.nodes[k];
+            for a in 0..3 {
+                node.b[2 * a][lane / 4][lane % 4] = c.min[a];
+                node.b[2 * a + 1][lane / 4][lane % 4] = c.max[a];
+            }
+            node.child[lane] = if count[k] <= LEAF_MAX {
+                LEAF_BIT | self.leaf(b, k, tris)
+            } else {
+                self.inner(b, k, count, tris, depth + 1)
+            };
+        }
+        self.nodes[index] = node;
+        index as u32
+    }
+
+    /// Depth of the tree (root = 1).
+    pub fn depth(&self) -> usize {
+        self.depth
+    }
+
+    /// Whether the tree is shallow enough for the fixed traversal stack.
+    pub fn fits_stack(&self) -> bool {
+        7 * self.depth < STACK
+    }
+
+    /// Node and leaf-batch counts (statistics).
+    pub fn sizes(&self) -> (usize, usize) {
+        (self.nodes.len(), self.batches.len())
+    }
+
+    /// The lanes whose boxes meet `(0, t_max·(1 + TIE_SLACK)]` (bit `i` for child `i`) and
+    /// their entry distances, four lanes per SSE register. With a finite `1/d` and finite or
+    /// inverted-infinite boxes no NaN arises (`(±∞ − o)·(1/d)` is `±∞`, never `0·∞`).
+    #[inline(always)]
+    fn slab8(n: &Node8, r: &Ray8, t_max: f32) -> (u32, [Vec4; 2]) {
+        let mut mask = 0u32;
+        let mut entries = [Vec4::ZERO; 2];
+        let far_init = Vec4::splat(t_max + t_max * TIE_SLACK);
+        for (g, entry) in entries.iter_mut().enumerate() {
+            let mut tn = Vec4::ZERO;
+            let mut tf = far_init;
+            for a in 0..3 {
+                let (near, far) = (n.b[r.near[a]][g], n.b[r.near[a] ^ 1][g]);
+                tn = tn.max((near - r.o[a]) * r.inv[a]);
+                tf = tf.min((far - r.o[a]) * r.inv[a]);
+            }
+            // Widening the smallest exit widens each (x ↦ max(x, x·(1+w)) is monotone).
+            let exit = tf.max(tf * (1.0 + EXIT_WIDEN));
+            mask |= tn.cmple(exit).bitmask() << (4 * g);
+            *entry = tn;
+        }
+        (mask, entries)
+    }
+
+    /// Closest hit on `(0, t_max]` with the [`closer`] tie rule, compiled for `isa` (which
+    /// must be supported: use [`Isa::or_portable`]).
+    ///
+    /// The stack lives in a thread-local: zeroing a fresh 1 KB array per ray cost ~7% of the
+    /// ray (callgrind). It is fetched here, outside the compiled traversal, because a closure
+    /// given to `LocalKey::with` would be compiled without the AVX2 features. Nothing called
+    /// inside can re-enter, so the borrow always succeeds; a fresh array is the fallback
+    /// rather than a panic.
+    #[inline]
+    pub fn closest(&self, isa: Isa, tr: &TriangleRay, r: &Ray8, t_max: f32) -> Option<Closest> {
+        CLOSEST_STACK.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut stack) => self.closest_isa(isa, tr, r, t_max, &mut stack),
+            Err(_) => self.closest_isa(isa, tr, r, t_max, &mut [(0, 0.0); STACK]),
+        })
+    }
+
+    #[inline(always)]
+    fn closest_isa(
+        &self,
+        isa: Isa,
+        tr: &TriangleRay,
+        r: &Ray8,
+        t_max: f32,
+        stack: &mut [(u32, f32); STACK],
+    ) -> Option<Closest> {
+        match isa {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2Fma if Isa::detect() == Isa::Avx2Fma => {
+                #[allow(unsafe_code)]
+                // SAFETY: `closest_avx2` only needs AVX2 and FMA, and `Isa::detect` has just
+                // confirmed with `is_x86_feature_detected!` that this CPU has both.
+                unsafe {
+                    self.closest_avx2(tr, r, t_max, stack)
+                }
+            }
+            _ => self.closest_impl(tr, r, t_max, stack),
+        }
+    }
+
+    /// Any hit on `(0, t_max]`, compiled for `isa` as [`Self::closest`].
+    #[inline]
+    pub fn occluded(&self, isa: Isa, tr: &TriangleRay, r: &Ray8, t_max: f32) -> bool {
+        ANY_STACK.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut stack) => self.occluded_isa(isa, tr, r, t_max, &mut stack),
+            Err(_) => self.occluded_isa(isa, tr, r, t_max, &mut [0; STACK]),
+        })
+    }
+
+    #[inline(always)]
+    fn occluded_isa(
+        &self,
+        isa: Isa,
+        tr: &TriangleRay,
+        r: &Ray8,
+        t_max: f32,
+        stack: &mut [u32; STACK],
+    ) -> bool {
+        match isa {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2Fma if Isa::detect() == Isa::Avx2Fma => {
+                #[allow(unsafe_code)]
+                // SAFETY: `occluded_avx2` only needs AVX2 and FMA, and `Isa::detect` has just
+                // confirmed with `is_x86_feature_detected!` that this CPU has both.
+                unsafe {
+                    self.occluded_avx2(tr, r, t_max, stack)
+                }
+            }
+            _ => self.occluded_impl(tr, r, t_max, stack),
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn closest_avx2(
+        &self,
+        tr: &TriangleRay,
+        r: &Ray8,
+        t_max: f32,
+        stack: &mut [(u32, f32); STACK],
+    ) -> Option<Closest> {
+        self.closest_impl(tr, r, t_max, stack)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn occluded_avx2(
+        &self,
+        tr: &TriangleRay,
+        r: &Ray8,
+        t_max: f32,
+        stack: &mut [u32; STACK],
+    ) -> bool {
+        self.occluded_impl(tr, r, t_max, stack)
+    }
+
+    /// Tests one batch against the best hit so far.
+    #[inline(always)]
+    fn leaf_closest(&self, batch: u32, tr: &TriangleRay, t_max: &mut f32, best: &mut Closest) {
+        let bt = &self.batches[batch as usize];
+        let h: Hit4 = intersect_triangle4(tr, bt, *t_max);
+        let mut m = h.mask;
+        while m != 0 {
+            let i = m.trailing_zeros() as usize;
+            m &= m - 1;
+            if closer(h.t[i], bt.prim[i], best.t, best.prim) {
+                *best = Closest {
+                    prim: bt.prim[i],
+                    t: h.t[i],
+                    b: [h.b0[i], h.b1[i], h.b2[i]],
+                };
+                *t_max = h.t[i];
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn closest_impl(
+        &self,
+        tr: &TriangleRay,
+        r: &Ray8,
+        t_max: f32,
+        stack: &mut [(u32, f32); STACK],
+    ) -> Option<Closest> {
+        let mut best = Closest {
+            prim: u32::MAX,
+            t: f32::INFINITY,
+            b: [0.0; 3],
+        };
+        let mut t_max = t_max;
+        if let Some(batch) = self.root_leaf {
+            self.leaf_closest(batch, tr, &mut t_max, &mut best);
+        } else if !self.nodes.is_empty() {
+            self.closest_loop(tr, r, t_max, &mut best, stack);
+        }
+        (best.prim != u32::MAX).then_some(best)
+    }
+
+    #[inline(always)]
+    fn closest_loop(
+        &self,
+        tr: &TriangleRay,
+        r: &Ray8,
+        mut t_max: f32,
+        best: &mut Closest,
+        stack: &mut [(u32, f32); STACK],
+    ) {
+        let mut sp = 0usize;
+        let mut cur = 0u32;
+        loop {
+            if cur & LEAF_BIT != 0 {
+                self.leaf_closest(cur & !LEAF_BIT, tr, &mut t_max, best);
+            } else {
+                let n = &self.nodes[cur as usize];
+                let (mask, tn) = Self::slab8(n, r, t_max);
+                let tn = [tn[0].to_array(), tn[1].to_array()];
+                if mask != 0 {
+                    let first = mask.trailing_zeros() as usize;
+                    if mask & (mask - 1) == 0 {
+                        // One child: no stack traffic.
+                        cur = n.child[first];
+                        continue;
+                    }
+                    // Push every hit child, then sort the pushed run far to near so the
+                    // nearest is on top (insertion sort: at most eight entries).
+                    let base = sp;
+                    let mut m = mask;
+                    while m != 0 {
+                        let i = m.trailing_zeros() as usize;
+                        m &= m - 1;
+                        let e = (n.child[i], tn[i >> 2][i & 3]);
+                        let mut j = sp;
+                        while j > base && stack[j - 1].1 < e.1 {
+                            stack[j] = stack[j - 1];
+                            j -= 1;
+                        }
+                        stack[j] = e;
+                        sp += 1;
+                    }
+                }
+            }
+            // Pop the nearest pending child still within reach.
+            loop {
+                if sp == 0 {
+                    return;
+                }
+                sp -= 1;
+                let (c, t) = stack[sp];
+                if t <= t_max + t_max * TIE_SLACK {
+                    cur = c;
+                    break;
+                }
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn occluded_impl(
+        &self,
+        tr: &TriangleRay,
+        r: &Ray8,
+        t_max: f32,
+        stack: &mut [u32; STACK],
+    ) -> bool {
+        if let Some(batch) = self.root_leaf {
+            return intersect_triangle4(tr, &self.batches[batch as usize], t_max).mask != 0;
+        }
+        !self.nodes.is_empty() && self.occluded_loop(tr, r, t_max, stack)
+    }
+
+    #[inline(always)]
+    fn occluded_loop(
+        &self,
+        tr: &TriangleRay,
+        r: &Ray8,
+        t_max: f32,
+        stack: &mut [u32; STACK],
+    ) -> bool {
+        let hit =
+            |batch: u32| intersect_triangle4(tr, &self.batches[batch as usize], t_max).mask != 0;
+        let mut sp = 0usize;
+        let mut cur = 0u32;
+        loop {
+            let n = &self.nodes[cur as usize];
+            let (mut m, _) = Self::slab8(n, r, t_max);
+            // Leaves first (an early exit saves the subtrees), inner children pushed.
+            while m != 0 {
+                let i = m.trailing_zeros() as usize;
+                m &= m - 1;
+                let c = n.child[i];
+                if c & LEAF_BIT != 0 {
+                    if hit(c & !LEAF_BIT) {
+                        return true;
+                    }
+                } else {
+                    stack[sp] = c;
+                    sp += 1;
+                }
+            }
+            if sp == 0 {
+                return false;
+            }
+            sp -= 1;
+            cur = stack[sp];
+        }
+    }
+}
