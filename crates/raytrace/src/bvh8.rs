@@ -66,6 +66,7 @@ pub enum Isa {
 
 impl Isa {
     /// The best set this CPU supports.
+    #[inline]
     pub fn detect() -> Self {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
@@ -96,6 +97,7 @@ pub struct Ray8 {
 
 impl Ray8 {
     /// `None` when some `1/d` is infinite (use the binary traversal then).
+    #[inline]
     pub fn new(origin: Vec3, direction: Vec3) -> Option<Self> {
         let inv = Vec3::ONE / direction;
         if !inv.is_finite() {
@@ -286,6 +288,36 @@ impl TriangleBvh8 {
         (mask, entries)
     }
 
+    /// [`Self::slab8`] with one AVX register per eight lanes: the same IEEE operations in the
+    /// same order and operand order (`vmaxps`/`vminps` are `maxps`/`minps` on eight lanes), so
+    /// the same mask and entries bit for bit. The loads go through glam's `Vec4` halves, which
+    /// the compiler fuses into one 256-bit load (no pointer, no `unsafe`).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn slab8_avx(n: &Node8, r: &Ray8, t_max: f32) -> (u32, [Vec4; 2]) {
+        use std::arch::x86_64::{
+            _CMP_LE_OQ, _mm256_castps256_ps128, _mm256_cmp_ps, _mm256_extractf128_ps,
+            _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_set_m128,
+            _mm256_set1_ps, _mm256_sub_ps,
+        };
+        let wide = |v: [Vec4; 2]| _mm256_set_m128(v[1].into(), v[0].into());
+        let splat = |v: Vec4| _mm256_set_m128(v.into(), v.into());
+        let mut tn = _mm256_set1_ps(0.0);
+        let mut tf = _mm256_set1_ps(t_max + t_max * TIE_SLACK);
+        for a in 0..3 {
+            let (near, far) = (wide(n.b[r.near[a]]), wide(n.b[r.near[a] ^ 1]));
+            let (o, inv) = (splat(r.o[a]), splat(r.inv[a]));
+            tn = _mm256_max_ps(tn, _mm256_mul_ps(_mm256_sub_ps(near, o), inv));
+            tf = _mm256_min_ps(tf, _mm256_mul_ps(_mm256_sub_ps(far, o), inv));
+        }
+        let exit = _mm256_max_ps(tf, _mm256_mul_ps(tf, _mm256_set1_ps(1.0 + EXIT_WIDEN)));
+        let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(tn, exit)) as u32;
+        let lo = Vec4::from(_mm256_castps256_ps128(tn));
+        let hi = Vec4::from(_mm256_extractf128_ps::<1>(tn));
+        (mask, [lo, hi])
+    }
+
     /// Closest hit on `(0, t_max]` with the [`closer`] tie rule, compiled for `isa` (which
     /// must be supported: use [`Isa::or_portable`]).
     ///
@@ -321,7 +353,7 @@ impl TriangleBvh8 {
                     self.closest_avx2(tr, r, t_max, stack)
                 }
             }
-            _ => self.closest_impl(tr, r, t_max, stack),
+            _ => self.closest_impl(tr, r, t_max, stack, Self::slab8),
         }
     }
 
@@ -353,7 +385,7 @@ impl TriangleBvh8 {
                     self.occluded_avx2(tr, r, t_max, stack)
                 }
             }
-            _ => self.occluded_impl(tr, r, t_max, stack),
+            _ => self.occluded_impl(tr, r, t_max, stack, Self::slab8),
         }
     }
 
@@ -366,7 +398,8 @@ impl TriangleBvh8 {
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
     ) -> Option<Closest> {
-        self.closest_impl(tr, r, t_max, stack)
+        // (A closure inherits its function's target features, so it may call `slab8_avx`.)
+        self.closest_impl(tr, r, t_max, stack, |n, r, t| Self::slab8_avx(n, r, t))
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -378,7 +411,7 @@ impl TriangleBvh8 {
         t_max: f32,
         stack: &mut [u32; STACK],
     ) -> bool {
-        self.occluded_impl(tr, r, t_max, stack)
+        self.occluded_impl(tr, r, t_max, stack, |n, r, t| Self::slab8_avx(n, r, t))
     }
 
     /// Tests one batch against the best hit so far.
@@ -408,6 +441,7 @@ impl TriangleBvh8 {
         r: &Ray8,
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
+        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
     ) -> Option<Closest> {
         let mut best = Closest {
             prim: u32::MAX,
@@ -418,7 +452,7 @@ impl TriangleBvh8 {
         if let Some(batch) = self.root_leaf {
             self.leaf_closest(batch, tr, &mut t_max, &mut best);
         } else if !self.nodes.is_empty() {
-            self.closest_loop(tr, r, t_max, &mut best, stack);
+            self.closest_loop(tr, r, t_max, &mut best, stack, slab);
         }
         (best.prim != u32::MAX).then_some(best)
     }
@@ -431,6 +465,7 @@ impl TriangleBvh8 {
         mut t_max: f32,
         best: &mut Closest,
         stack: &mut [(u32, f32); STACK],
+        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
     ) {
         let mut sp = 0usize;
         let mut cur = 0u32;
@@ -439,7 +474,7 @@ impl TriangleBvh8 {
                 self.leaf_closest(cur & !LEAF_BIT, tr, &mut t_max, best);
             } else {
                 let n = &self.nodes[cur as usize];
-                let (mask, tn) = Self::slab8(n, r, t_max);
+                let (mask, tn) = slab(n, r, t_max);
                 let tn = [tn[0].to_array(), tn[1].to_array()];
                 if mask != 0 {
                     let first = mask.trailing_zeros() as usize;
@@ -488,11 +523,12 @@ impl TriangleBvh8 {
         r: &Ray8,
         t_max: f32,
         stack: &mut [u32; STACK],
+        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
     ) -> bool {
         if let Some(batch) = self.root_leaf {
             return intersect_triangle4(tr, &self.batches[batch as usize], t_max).mask != 0;
         }
-        !self.nodes.is_empty() && self.occluded_loop(tr, r, t_max, stack)
+        !self.nodes.is_empty() && self.occluded_loop(tr, r, t_max, stack, slab)
     }
 
     #[inline(always)]
@@ -502,6 +538,7 @@ impl TriangleBvh8 {
         r: &Ray8,
         t_max: f32,
         stack: &mut [u32; STACK],
+        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
     ) -> bool {
         let hit =
             |batch: u32| intersect_triangle4(tr, &self.batches[batch as usize], t_max).mask != 0;
@@ -509,7 +546,7 @@ impl TriangleBvh8 {
         let mut cur = 0u32;
         loop {
             let n = &self.nodes[cur as usize];
-            let (mut m, _) = Self::slab8(n, r, t_max);
+            let (mut m, _) = slab(n, r, t_max);
             // Leaves first (an early exit saves the subtrees), inner children pushed.
             while m != 0 {
                 let i = m.trailing_zeros() as usize;
