@@ -296,7 +296,7 @@ impl BlendState {
 }
 
 /// [`blend_over`] of 16 pixels, `s` over `d` into `d`, the same operations lane by lane.
-#[inline]
+#[inline(always)]
 pub(crate) fn blend_over16(s: &Soa16, d: &mut Soa16) {
     let a = s[3];
     for ch in 0..3 {

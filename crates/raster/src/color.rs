@@ -83,26 +83,48 @@ impl ColorFormat {
     }
 }
 
-/// Clamps to [0, 1] with NaN mapped to 0.
-#[inline]
-#[allow(clippy::manual_clamp)]
+/// Clamps to [0, 1] with NaN and −0 mapped to +0, as two comparisons (`x > 0 ? x : 0`, then
+/// `x < 1 ? x : 1`), which are one SIMD max and one min.
+#[inline(always)]
 fn clamp01(x: f32) -> f32 {
-    // `max` returns the non-NaN operand (IEEE maxNum), which `clamp` would not.
-    x.max(0.0).min(1.0)
+    let x = if x > 0.0 { x } else { 0.0 };
+    if x < 1.0 { x } else { 1.0 }
 }
 
-/// `round(255·clamp(x, 0, 1))`, ties to even, NaN → 0, exactly.
-#[inline]
+/// 1.5·2^23: adding it to `0 ≤ t < 2^22` rounds `t` to an integer (ties to even) held in the
+/// low mantissa bits of the sum.
+const ROUND_MAGIC: f32 = 12_582_912.0;
+
+/// `round(255·clamp(x, 0, 1))`, ties to even, NaN → 0, exactly, in f32 arithmetic (so
+/// that 16 of them vectorise 4 or 8 to a register).
+///
+/// `t = fl(255·x)` rounds correctly unless `t` lands exactly on a half `k + ½`: a half
+/// strictly between 255·x and `t` would be an f32 nearer to 255·x than `t`. On a half, the
+/// sign of the exact `255·x − t` decides: `256·x − t` is exact (Sterbenz:
+/// `256·x / t ∈ [½, 2]`), and subtracting `x` rounds `255·x − t` to an f32 of the same sign,
+/// zero only for the one true tie `x = ½` (255·x = (2k+1)/2 needs 255 | 2k+1), which keeps
+/// ties-to-even.
+#[inline(always)]
 pub fn unorm8_encode(x: f32) -> u8 {
-    // The f64 product is exact; adding 2^52 leaves the rounded integer (ties to even) in the
-    // low mantissa bits.
-    (f64::from(clamp01(x)) * 255.0 + 4_503_599_627_370_496.0).to_bits() as u8
+    let x = clamp01(x);
+    let t = x * 255.0;
+    let rp = t + ROUND_MAGIC;
+    let r = rp - ROUND_MAGIC;
+    if (r - t).abs() == 0.5 {
+        let s = (x * 256.0 - t) - x;
+        if s != 0.0 {
+            return (if s > 0.0 { t + 0.5 } else { t - 0.5 }) as u8;
+        }
+    }
+    // The rounded integer `r` ∈ [0, 255] is the low byte of the sum's bits.
+    (rp.to_bits() & 0xFF) as u8
 }
 
-/// `b / 255` in f32.
-#[inline]
+/// `b / 255` in f32 (computed as an f64 product rounded once to f32, which vectorises; a test
+/// checks it equals the correctly rounded f32 quotient for all 256 codes).
+#[inline(always)]
 pub fn unorm8_decode(b: u8) -> f32 {
-    f32::from(b) / 255.0
+    (f64::from(b) * (1.0 / 255.0)) as f32
 }
 
 /// The sRGB OETF (linear → encoded) in f64.
@@ -183,7 +205,7 @@ fn tables() -> &'static SrgbTables {
 #[inline]
 pub fn srgb8_encode(x: f32) -> u8 {
     let t = tables();
-    let x = clamp01(x) + 0.0;
+    let x = clamp01(x);
     let base = t.bucket[(x.to_bits() >> BUCKET_SHIFT) as usize];
     base + u8::from(x >= t.threshold[usize::from(base) + 1])
 }
@@ -197,20 +219,29 @@ pub fn srgb8_decode(b: u8) -> f32 {
 /// 16 values of one channel, structure of arrays.
 pub(crate) type Lane16 = [f32; 16];
 
-/// Encodes 16 unorm8 values (the same operations as [`unorm8_encode`], in a loop that
-/// vectorises).
-#[inline]
+/// Encodes 16 unorm8 values: [`unorm8_encode`]'s rounding in a loop that vectorises, and
+/// the scalar function for all 16 in the rare block where some product lands on a half.
+#[inline(always)]
 pub(crate) fn unorm8_encode_16(x: &Lane16, out: &mut [u8; 16]) {
+    let mut halves = 0u32;
     for t in 0..16 {
-        out[t] = (f64::from(clamp01(x[t])) * 255.0 + 4_503_599_627_370_496.0).to_bits() as u8;
+        let tt = clamp01(x[t]) * 255.0;
+        let rp = tt + ROUND_MAGIC;
+        out[t] = (rp.to_bits() & 0xFF) as u8;
+        halves |= u32::from(((rp - ROUND_MAGIC) - tt).abs() == 0.5);
+    }
+    if halves != 0 {
+        for t in 0..16 {
+            out[t] = unorm8_encode(x[t]);
+        }
     }
 }
 
 /// Decodes 16 unorm8 values.
-#[inline]
+#[inline(always)]
 pub(crate) fn unorm8_decode_16(b: &[u8; 16], out: &mut Lane16) {
     for t in 0..16 {
-        out[t] = f32::from(b[t]) / 255.0;
+        out[t] = unorm8_decode(b[t]);
     }
 }
 
@@ -245,10 +276,33 @@ mod tests {
     fn unorm8_encode_is_exact_rounding() {
         // Every code's neighbourhood: the f32 values nearest to k ± ½ over 255 (where rounding
         // flips), a sweep, and the special values.
-        let mut xs = vec![f32::NAN, -1.0, -0.0, 0.0, 1.0, 2.0, f32::INFINITY];
-        for k in 0..=255u32 {
+        let mut xs = vec![f32::NAN, -1.0, -0.0, 0.0, 1.0, 2.0, f32::INFINITY, 1e-40];
+        let mut halves = 0;
+        for k in 0..=254u32 {
             let mid = (f64::from(k) + 0.5) / 255.0;
             let m = mid as f32;
+            // 255·x rounds onto k + ½ only within an ulp or two of the midpoint: ±64 ulp
+            // covers those values (the tie correction) and their neighbours.
+            for d in -64i32..=64 {
+                let x = f32::from_bits((m.to_bits() as i32 + d) as u32);
+                if x * 255.0 == k as f32 + 0.5 {
+                    halves += 1;
+                    // The 16-wide encoder's fallback, with the half in one lane.
+                    let mut a: Lane16 = std::array::from_fn(|t| t as f32 / 15.0);
+                    a[(k % 16) as usize] = x;
+                    let mut out = [0u8; 16];
+                    unorm8_encode_16(&a, &mut out);
+                    assert_eq!(out, a.map(unorm8_reference), "{x:e}");
+                }
+                xs.push(x);
+            }
+        }
+        // The tie correction is exercised: measured 256 values whose product rounds onto a
+        // half. (An exhaustive run over all 2^30 f32 in [0, 1] against the f64 reference,
+        // 20 s so not kept as a test, found no disagreement.)
+        assert!(halves > 200, "{halves}");
+        for k in 0..=255u32 {
+            let m = ((f64::from(k) + 0.5) / 255.0) as f32;
             for d in -3i32..=3 {
                 xs.push(f32::from_bits((m.to_bits() as i32 + d) as u32));
             }
@@ -264,8 +318,9 @@ mod tests {
         let mut out = [0u8; 16];
         unorm8_encode_16(&a, &mut out);
         assert_eq!(out, a.map(unorm8_encode));
-        // Decoding then encoding returns every code.
+        // Decoding is the correctly rounded quotient, and then encoding returns every code.
         for b in 0..=255u8 {
+            assert_eq!(unorm8_decode(b), f32::from(b) / 255.0);
             assert_eq!(unorm8_encode(unorm8_decode(b)), b);
         }
     }

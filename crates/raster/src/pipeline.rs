@@ -498,12 +498,12 @@ fn write_color(ctx: &Ctx<'_>, tile: &mut Tile, idx: usize, src: Vec4) {
 /// The colours of a 4×4 block at `base` (index of its top-left pixel in the tile) stored for
 /// the lanes set in `keep`: [`write_color`] for 16 pixels in structure-of-arrays form, with
 /// the format and blend-state `match`es outside the pixel loops.
-#[inline]
+#[inline(always)]
 fn store_16(ctx: &Ctx<'_>, tile: &mut Tile, base: usize, src: &Soa16, keep: &[bool; 16]) {
     let row = |j: usize| base + j * TILE as usize;
-    let mut out = *src;
-    if let Some(b) = &ctx.state.blend {
-        let mut d = [[0.0f32; 16]; 4];
+    // The blended colours are computed in place in `d`; unblended draws store `src`.
+    let mut d = [[0.0f32; 16]; 4];
+    let out: &Soa16 = if let Some(b) = &ctx.state.blend {
         load_16(ctx.color, tile, base, &mut d);
         if ctx.over {
             crate::blend::blend_over16(src, &mut d);
@@ -513,17 +513,18 @@ fn store_16(ctx: &Ctx<'_>, tile: &mut Tile, base: usize, src: &Soa16, keep: &[bo
         if ctx.opaque_skip {
             for ch in 0..4 {
                 for t in 0..16 {
-                    out[ch][t] = if src[3][t] == 1.0 {
+                    d[ch][t] = if src[3][t] == 1.0 {
                         src[ch][t]
                     } else {
                         d[ch][t]
                     };
                 }
             }
-        } else {
-            out = d;
         }
-    }
+        &d
+    } else {
+        src
+    };
     match ctx.color {
         ColorFormat::Rgba32F => {
             for j in 0..4 {
@@ -561,7 +562,7 @@ fn store_16(ctx: &Ctx<'_>, tile: &mut Tile, base: usize, src: &Soa16, keep: &[bo
 }
 
 /// Loads the linear colours of a 4×4 block (see [`store_16`]).
-#[inline]
+#[inline(always)]
 fn load_16(format: ColorFormat, tile: &Tile, base: usize, d: &mut Soa16) {
     match format {
         ColorFormat::Rgba32F => {
