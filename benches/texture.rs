@@ -87,7 +87,7 @@ fn screen_lookups(c: &mut Criterion) {
                 b.iter(|| {
                     let mut acc = Vec4::ZERO;
                     for &p in &points {
-                        acc += f(&tex, &sampler, black_box(p), dx, dy);
+                        acc += f(&tex, &sampler, black_box(p), black_box(dx), black_box(dy));
                     }
                     acc
                 })
@@ -99,7 +99,7 @@ fn screen_lookups(c: &mut Criterion) {
         b.iter(|| {
             let mut acc = Vec4::ZERO;
             for &q in &quads {
-                for v in tex.sample_quad(&tri, black_box(q), dx, dy) {
+                for v in tex.sample_quad(&tri, black_box(q), black_box(dx), black_box(dy)) {
                     acc += v;
                 }
             }

@@ -26,6 +26,11 @@ use glam::{Vec2, Vec4};
 trait Wrap {
     /// GL's wrap of texel index `i` on a level of `size` texels (never the border).
     fn wrap(i: i32, size: i32) -> i32;
+    /// The same on four integer-valued f32 lanes `f` (`|f| ≤ 2^30`), for the indices `f` and
+    /// `f + 1` of a bilinear footprint, exactly (every value involved is an integer of at most
+    /// 31 bits whose exact result is representable, so each f32 operation is exact): returns
+    /// `(wrap(f), wrap(f + 1))` as f32 lanes in `[0, size)`.
+    fn wrap4(f: Vec4, size: f32, inv_size: f32) -> (Vec4, Vec4);
 }
 
 /// `GL_REPEAT` on a power-of-two size: `i mod size` is `i & (size − 1)` in two's complement.
@@ -34,6 +39,18 @@ impl Wrap for RepeatPow2 {
     #[inline(always)]
     fn wrap(i: i32, size: i32) -> i32 {
         i & (size - 1)
+    }
+    #[inline(always)]
+    fn wrap4(f: Vec4, size: f32, inv_size: f32) -> (Vec4, Vec4) {
+        // `f − ⌊f/size⌋·size`: `f·inv_size` is exact (a power-of-two scaling), so is the
+        // floor, the product and the difference (an integer in [0, size)).
+        let x0 = f - (f * inv_size).floor() * size;
+        // `(f + 1) mod size` from x0 (f + 1 itself would round beyond 2^24).
+        let x1 = x0 + Vec4::ONE;
+        (
+            x0,
+            Vec4::select(x1.cmplt(Vec4::splat(size)), x1, Vec4::ZERO),
+        )
     }
 }
 
@@ -44,6 +61,30 @@ impl Wrap for ClampEdge {
     fn wrap(i: i32, size: i32) -> i32 {
         i.clamp(0, size - 1)
     }
+    #[inline(always)]
+    fn wrap4(f: Vec4, size: f32, _inv_size: f32) -> (Vec4, Vec4) {
+        // `f + 1` rounds only for |f| > 2^24, where both clamps already saturate (sizes are
+        // at most 2^22 on this path).
+        let last = Vec4::splat(size - 1.0);
+        (
+            f.clamp(Vec4::ZERO, last),
+            (f + Vec4::ONE).clamp(Vec4::ZERO, last),
+        )
+    }
+}
+
+/// Largest side the four-lane path takes: its indices go through the f32 "magic number"
+/// conversion, exact for integers in `[0, 2^22)`.
+const QUAD_MAX_SIDE: usize = 1 << 22;
+
+/// The integer in each lane of `v` (integer-valued, in `[0, 2^22)`): adding `1.5·2^23` puts
+/// it in the low mantissa bits exactly, without the saturating conversion `as` compiles to.
+#[inline(always)]
+fn lane_indices(v: Vec4) -> [usize; 4] {
+    const MAGIC: f32 = 12_582_912.0;
+    (v + Vec4::splat(MAGIC))
+        .to_array()
+        .map(|x| (x.to_bits() - MAGIC.to_bits()) as usize)
 }
 
 /// Which fast lookup a sampler asks for.
@@ -105,6 +146,42 @@ fn bilinear<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, st: Vec2) -> Vec4 {
     let r1 = l.offset + T::wrap(j0 + 1, l.h) as usize * l.w as usize;
     let (t00, t10, t01, t11) = (data[r0 + x0], data[r0 + x1], data[r1 + x0], data[r1 + x1]);
     (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b
+}
+
+/// [`bilinear`] at four points at once: the coordinate arithmetic (scaling, `⌊·⌋`, weights)
+/// runs in the four SSE lanes of a `Vec4`, lane `k` doing exactly the scalar operations of
+/// point `k` (IEEE operations are the same in a lane as in a scalar register), then the texel
+/// fetches and the blend are the scalar ones.
+///
+/// `⌊clamp(x, ±2^30)⌋` by glam's exact SIMD floor equals [`floor_index`] (truncation with
+/// correction) for every non-NaN `x`; `x` is never NaN here because the coordinates had their
+/// NaNs replaced and sizes are finite and positive (`±∞·size − ½` stays `±∞`, clamped).
+#[inline(always)]
+fn bilinear4<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, sx: Vec4, sy: Vec4) -> [Vec4; 4] {
+    const LIM: f32 = (1u32 << 30) as f32;
+    let (lo, hi) = (Vec4::splat(-LIM), Vec4::splat(LIM));
+    let uu = sx * l.wf - Vec4::splat(0.5);
+    let vv = sy * l.hf - Vec4::splat(0.5);
+    let fu = uu.clamp(lo, hi).floor();
+    let fv = vv.clamp(lo, hi).floor();
+    let a = (uu - fu).clamp(Vec4::ZERO, Vec4::ONE).to_array();
+    let b = (vv - fv).clamp(Vec4::ZERO, Vec4::ONE).to_array();
+    let (x0, x1) = S::wrap4(fu, l.wf, l.inv_wf);
+    let (y0, y1) = T::wrap4(fv, l.hf, l.inv_hf);
+    let (x0, x1, y0, y1) = (
+        lane_indices(x0),
+        lane_indices(x1),
+        lane_indices(y0),
+        lane_indices(y1),
+    );
+    let w = l.w as usize;
+    std::array::from_fn(|k| {
+        let (r0, r1) = (l.offset + y0[k] * w, l.offset + y1[k] * w);
+        let (x0, x1) = (x0[k], x1[k]);
+        let (t00, t10, t01, t11) = (data[r0 + x0], data[r0 + x1], data[r1 + x0], data[r1 + x1]);
+        let (a, b) = (a[k], b[k]);
+        (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b
+    })
 }
 
 /// What a trilinear lookup at λ reads (the general `filter_lambda` with mag = min = Linear,
@@ -169,6 +246,15 @@ fn sample_wrapped<S: Wrap, T: Wrap>(
     }
 }
 
+/// The s and t of four points as two lane vectors.
+#[inline(always)]
+fn lanes(st: [Vec2; 4]) -> (Vec4, Vec4) {
+    (
+        Vec4::new(st[0].x, st[1].x, st[2].x, st[3].x),
+        Vec4::new(st[0].y, st[1].y, st[2].y, st[3].y),
+    )
+}
+
 /// Four lookups sharing derivatives, λ and levels resolved once.
 #[inline(always)]
 fn quad_wrapped<S: Wrap, T: Wrap>(
@@ -187,13 +273,21 @@ fn quad_wrapped<S: Wrap, T: Wrap>(
         }
         Kind::Bilinear => {
             let (data, l) = img.base();
-            st.map(|p| bilinear::<S, T>(data, l, p))
+            let (sx, sy) = lanes(st);
+            bilinear4::<S, T>(data, l, sx, sy)
         }
         Kind::Trilinear => {
             let b = img.base().1;
             let lambda = lod::lambda_sized(dx, dy, b.wf, b.hf, &s.lod);
             let (data, l1, l2, f) = trilinear_levels(img, lambda);
-            st.map(|p| trilinear_on::<S, T>(data, l1, l2, f, p))
+            let (sx, sy) = lanes(st);
+            let a = bilinear4::<S, T>(data, l1, sx, sy);
+            if f == 0.0 {
+                a
+            } else {
+                let c = bilinear4::<S, T>(data, l2, sx, sy);
+                std::array::from_fn(|k| a[k] * (1.0 - f) + c[k] * f)
+            }
         }
     }
 }
@@ -222,6 +316,9 @@ pub(crate) fn sample_quad(
 ) -> Option<[Vec4; 4]> {
     let k = kind(s)?;
     let (w, h) = img.base_size();
+    if w > QUAD_MAX_SIDE || h > QUAD_MAX_SIDE {
+        return None;
+    }
     Some(match (fast_wrap(s.wrap_s, w)?, fast_wrap(s.wrap_t, h)?) {
         (true, true) => quad_wrapped::<RepeatPow2, RepeatPow2>(img, s, k, st, dx, dy),
         (true, false) => quad_wrapped::<RepeatPow2, ClampEdge>(img, s, k, st, dx, dy),
@@ -352,13 +449,17 @@ mod tests {
 
     #[test]
     fn fast_quad_equals_four_lookups() {
-        let tex = random_texture(64, 32, 7);
         let mut rng = SplitMix64::new(8);
         let mut samplers = samplers();
         // The general path behind the quad API too (mirrored repeat and anisotropy).
         samplers.push(Sampler::trilinear().with_wrap(WrapMode::MirroredRepeat));
         samplers.push(Sampler::anisotropic(4));
-        for s in samplers {
+        // Power-of-two, non-power-of-two (clamp only on the fast path), one texel, one row.
+        let textures = [(64, 32), (37, 20), (1, 1), (1, 16)].map(|(w, h)| random_texture(w, h, 7));
+        for (tex, s) in textures
+            .iter()
+            .flat_map(|t| samplers.iter().map(move |s| (t, *s)))
+        {
             for _ in 0..200 {
                 let st = [(); 4].map(|_| Vec2::new(coord(&mut rng), coord(&mut rng)));
                 let (dx, dy) = (derivative(&mut rng), derivative(&mut rng));

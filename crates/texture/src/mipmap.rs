@@ -54,6 +54,10 @@ pub(crate) struct LevelInfo {
     pub w: i32,
     /// Height as i32.
     pub h: i32,
+    /// `1/width` (exact for the power-of-two sizes the repeat fast path uses).
+    pub inv_wf: f32,
+    /// `1/height`.
+    pub inv_hf: f32,
     /// Offset of the level's first texel in its block.
     pub offset: usize,
 }
@@ -66,6 +70,8 @@ impl LevelInfo {
             hf: h as f32,
             w: w as i32,
             h: h as i32,
+            inv_wf: 1.0 / w as f32,
+            inv_hf: 1.0 / h as f32,
             offset,
         }
     }
