@@ -64,5 +64,11 @@ fn main() {
     if query != "closest" {
         hits += rays.iter().filter(|r| g.occluded(r, f32::INFINITY)).count();
     }
-    println!("{} rays, {hits} hits, depths {:?}", rays.len(), g.depths());
+    println!(
+        "{} rays, {hits} hits, depths {:?}, 8-wide nodes and batches {:?} for {} triangles",
+        rays.len(),
+        g.depths(),
+        g.wide_sizes(),
+        g.triangle_count()
+    );
 }

@@ -42,6 +42,11 @@ thread_local! {
     static ANY_STACK: RefCell<[u32; STACK]> = const { RefCell::new([0; STACK]) };
 }
 
+/// Trees with more node and leaf bytes than this prefetch the children they push. Measured:
+/// the bunny's 350 KB tree ran 15% more instructions with prefetching and gained nothing; the
+/// 940k-triangle tree (85 MB) gained ~30% on random rays. 2 MiB is half this CPU's L2.
+const PREFETCH_ABOVE: usize = 2 << 20;
+
 /// Child tag: set for a leaf (the rest is its batch index), clear for an inner node.
 const LEAF_BIT: u32 = 1 << 31;
 
@@ -131,7 +136,19 @@ pub struct TriangleBvh8 {
     batches: Vec<Triangle4>,
     /// When the whole tree is a single leaf: its batch.
     root_leaf: Option<u32>,
+    /// Whether traversal prefetches pushed children: only for trees larger than
+    /// [`PREFETCH_ABOVE`], where it pays (cache-resident trees only pay its instructions).
+    prefetch: bool,
     depth: usize,
+}
+
+/// A prefetch hint for the line at `p` (`prefetcht0`: a hint, it never faults or reads).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn prefetch_line(p: *const u8) {
+    use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+    _mm_prefetch::<_MM_HINT_T0>(p.cast());
 }
 
 impl TriangleBvh8 {
@@ -169,6 +186,9 @@ impl TriangleBvh8 {
             return out;
         }
         out.inner(b, 0, &count, tris, 1);
+        let bytes =
+            out.nodes.len() * size_of::<Node8>() + out.batches.len() * size_of::<Triangle4>();
+        out.prefetch = bytes > PREFETCH_ABOVE;
         out
     }
 
@@ -353,7 +373,7 @@ impl TriangleBvh8 {
                     self.closest_avx2(tr, r, t_max, stack)
                 }
             }
-            _ => self.closest_impl(tr, r, t_max, stack, Self::slab8),
+            _ => self.closest_impl(tr, r, t_max, stack, Self::slab8, |_| {}),
         }
     }
 
@@ -385,7 +405,7 @@ impl TriangleBvh8 {
                     self.occluded_avx2(tr, r, t_max, stack)
                 }
             }
-            _ => self.occluded_impl(tr, r, t_max, stack, Self::slab8),
+            _ => self.occluded_impl(tr, r, t_max, stack, Self::slab8, |_| {}),
         }
     }
 
@@ -399,7 +419,14 @@ impl TriangleBvh8 {
         stack: &mut [(u32, f32); STACK],
     ) -> Option<Closest> {
         // (A closure inherits its function's target features, so it may call `slab8_avx`.)
-        self.closest_impl(tr, r, t_max, stack, |n, r, t| Self::slab8_avx(n, r, t))
+        self.closest_impl(
+            tr,
+            r,
+            t_max,
+            stack,
+            |n, r, t| Self::slab8_avx(n, r, t),
+            |p| prefetch_line(p),
+        )
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -411,7 +438,34 @@ impl TriangleBvh8 {
         t_max: f32,
         stack: &mut [u32; STACK],
     ) -> bool {
-        self.occluded_impl(tr, r, t_max, stack, |n, r, t| Self::slab8_avx(n, r, t))
+        self.occluded_impl(
+            tr,
+            r,
+            t_max,
+            stack,
+            |n, r, t| Self::slab8_avx(n, r, t),
+            |p| prefetch_line(p),
+        )
+    }
+
+    /// Asks for the cache lines of child `c` (a node or a leaf batch) ahead of its visit:
+    /// children pushed on the stack are visited later, and on the 940k-triangle mesh a ray is
+    /// bound by memory latency. Only addresses are formed (`wrapping_add`), nothing is read.
+    #[inline(always)]
+    fn prefetch_child(&self, c: u32, prefetch: &impl Fn(*const u8)) {
+        if !self.prefetch {
+            return;
+        }
+        let (p, bytes) = if c & LEAF_BIT != 0 {
+            let p = self.batches.as_ptr().wrapping_add((c & !LEAF_BIT) as usize);
+            (p.cast::<u8>(), size_of::<Triangle4>())
+        } else {
+            let p = self.nodes.as_ptr().wrapping_add(c as usize);
+            (p.cast::<u8>(), size_of::<Node8>())
+        };
+        for line in (0..bytes).step_by(64) {
+            prefetch(p.wrapping_add(line));
+        }
     }
 
     /// Tests one batch against the best hit so far.
@@ -442,6 +496,7 @@ impl TriangleBvh8 {
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
         slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
+        prefetch: impl Fn(*const u8),
     ) -> Option<Closest> {
         let mut best = Closest {
             prim: u32::MAX,
@@ -452,7 +507,7 @@ impl TriangleBvh8 {
         if let Some(batch) = self.root_leaf {
             self.leaf_closest(batch, tr, &mut t_max, &mut best);
         } else if !self.nodes.is_empty() {
-            self.closest_loop(tr, r, t_max, &mut best, stack, slab);
+            self.closest_loop(tr, r, t_max, &mut best, stack, slab, prefetch);
         }
         (best.prim != u32::MAX).then_some(best)
     }
@@ -466,6 +521,7 @@ impl TriangleBvh8 {
         best: &mut Closest,
         stack: &mut [(u32, f32); STACK],
         slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
+        prefetch: impl Fn(*const u8),
     ) {
         let mut sp = 0usize;
         let mut cur = 0u32;
@@ -497,6 +553,7 @@ impl TriangleBvh8 {
                             j -= 1;
                         }
                         stack[j] = e;
+                        self.prefetch_child(e.0, &prefetch);
                         sp += 1;
                     }
                 }
@@ -524,11 +581,12 @@ impl TriangleBvh8 {
         t_max: f32,
         stack: &mut [u32; STACK],
         slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
+        prefetch: impl Fn(*const u8),
     ) -> bool {
         if let Some(batch) = self.root_leaf {
             return intersect_triangle4(tr, &self.batches[batch as usize], t_max).mask != 0;
         }
-        !self.nodes.is_empty() && self.occluded_loop(tr, r, t_max, stack, slab)
+        !self.nodes.is_empty() && self.occluded_loop(tr, r, t_max, stack, slab, prefetch)
     }
 
     #[inline(always)]
@@ -539,6 +597,7 @@ impl TriangleBvh8 {
         t_max: f32,
         stack: &mut [u32; STACK],
         slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
+        prefetch: impl Fn(*const u8),
     ) -> bool {
         let hit =
             |batch: u32| intersect_triangle4(tr, &self.batches[batch as usize], t_max).mask != 0;
@@ -559,6 +618,7 @@ impl TriangleBvh8 {
                 } else {
                     stack[sp] = c;
                     sp += 1;
+                    self.prefetch_child(c, &prefetch);
                 }
             }
             if sp == 0 {

@@ -215,6 +215,11 @@ impl MeshGeometry {
         (self.bvh.depth, self.bvh8.depth())
     }
 
+    /// Node and leaf-batch counts of the 8-wide tree (statistics).
+    pub fn wide_sizes(&self) -> (usize, usize) {
+        self.bvh8.sizes()
+    }
+
     /// The number of triangles in the BVH.
     pub fn triangle_count(&self) -> usize {
         self.packed.len()
