@@ -512,6 +512,9 @@ impl TriangleBvh8 {
         (best.prim != u32::MAX).then_some(best)
     }
 
+    // The two compiled kernels (slab test, prefetch) are parameters so that one source serves
+    // both instruction sets; bundling them in a struct would only rename them.
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn closest_loop(
         &self,
