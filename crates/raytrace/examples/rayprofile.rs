@@ -55,13 +55,13 @@ fn main() {
     };
     let query = arg(2, "both");
     let mut hits = 0usize;
-    if query != "occluded" {
+    if query != "occluded" && query != "none" {
         hits += rays
             .iter()
             .filter(|r| g.intersect_fast(r, f32::INFINITY).is_some())
             .count();
     }
-    if query != "closest" {
+    if query != "closest" && query != "none" {
         hits += rays.iter().filter(|r| g.occluded(r, f32::INFINITY)).count();
     }
     println!(

@@ -350,8 +350,28 @@ impl TriangleBvh8 {
     pub fn closest(&self, isa: Isa, tr: &TriangleRay, r: &Ray8, t_max: f32) -> Option<Closest> {
         CLOSEST_STACK.with(|cell| match cell.try_borrow_mut() {
             Ok(mut stack) => self.closest_isa(isa, tr, r, t_max, &mut stack),
-            Err(_) => self.closest_isa(isa, tr, r, t_max, &mut [(0, 0.0); STACK]),
+            Err(_) => self.closest_fresh_stack(isa, tr, r, t_max),
         })
+    }
+
+    // The unreachable fallbacks live out of line: inline, the compiler zeroed their array on
+    // every call, before the borrow was even tried.
+    #[cold]
+    #[inline(never)]
+    fn closest_fresh_stack(
+        &self,
+        isa: Isa,
+        tr: &TriangleRay,
+        r: &Ray8,
+        t_max: f32,
+    ) -> Option<Closest> {
+        self.closest_isa(isa, tr, r, t_max, &mut [(0, 0.0); STACK])
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn occluded_fresh_stack(&self, isa: Isa, tr: &TriangleRay, r: &Ray8, t_max: f32) -> bool {
+        self.occluded_isa(isa, tr, r, t_max, &mut [0; STACK])
     }
 
     #[inline(always)]
@@ -382,7 +402,7 @@ impl TriangleBvh8 {
     pub fn occluded(&self, isa: Isa, tr: &TriangleRay, r: &Ray8, t_max: f32) -> bool {
         ANY_STACK.with(|cell| match cell.try_borrow_mut() {
             Ok(mut stack) => self.occluded_isa(isa, tr, r, t_max, &mut stack),
-            Err(_) => self.occluded_isa(isa, tr, r, t_max, &mut [0; STACK]),
+            Err(_) => self.occluded_fresh_stack(isa, tr, r, t_max),
         })
     }
 
@@ -540,6 +560,23 @@ impl TriangleBvh8 {
                     if mask & (mask - 1) == 0 {
                         // One child: no stack traffic.
                         cur = n.child[first];
+                        continue;
+                    }
+                    let rest = mask & (mask - 1);
+                    if rest & (rest - 1) == 0 {
+                        // Two children (the common case): push the farther, visit the
+                        // nearer at once.
+                        let second = rest.trailing_zeros() as usize;
+                        let (ta, tb) = (tn[first >> 2][first & 3], tn[second >> 2][second & 3]);
+                        let (near, far, t_far) = if tb < ta {
+                            (second, first, ta)
+                        } else {
+                            (first, second, tb)
+                        };
+                        stack[sp] = (n.child[far], t_far);
+                        sp += 1;
+                        self.prefetch_child(n.child[far], &prefetch);
+                        cur = n.child[near];
                         continue;
                     }
                     // Push every hit child, then sort the pushed run far to near so the
