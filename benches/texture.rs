@@ -39,8 +39,9 @@ fn lookups(c: &mut Criterion) {
 /// checkerboard (16 MiB level 0), `s ∈ [0, 2]` across 1920 pixels and `t ∈ [0, 1]` down 1080,
 /// so λ ≈ 0.09 (levels 0 and 1), scanned row by row over a 1920×64 band (coherent, like the
 /// rasterizer's tiles). Each filter runs through [`Texture2D::sample`] (the fast path), through
-/// [`Texture2D::sample_general`] (the general path, the baseline) and, for trilinear, through
-/// [`Texture2D::sample_quad`] on 2×2 quads, all in the same run.
+/// [`Texture2D::sample_general`] (the general path, the baseline), through a
+/// [`infographe_texture::BoundTexture`] (the path chosen once) and through
+/// [`infographe_texture::BoundTexture::sample_quad`] on 2×2 quads, all in the same run.
 fn screen_lookups(c: &mut Criterion) {
     use glam::{Vec2, Vec4};
     use infographe_texture::{Sampler, Texture2D};
@@ -94,18 +95,29 @@ fn screen_lookups(c: &mut Criterion) {
             });
         }
     }
-    let tri = Sampler::trilinear();
-    g.bench_function(BenchmarkId::new("trilinear", "quad"), |b| {
-        b.iter(|| {
-            let mut acc = Vec4::ZERO;
-            for &q in &quads {
-                for v in tex.sample_quad(&tri, black_box(q), black_box(dx), black_box(dy)) {
-                    acc += v;
+    for (name, sampler) in filters {
+        let bound = tex.bind(&sampler);
+        g.bench_function(BenchmarkId::new(name, "bound"), |b| {
+            b.iter(|| {
+                let mut acc = Vec4::ZERO;
+                for &p in &points {
+                    acc += bound.sample(black_box(p), black_box(dx), black_box(dy));
                 }
-            }
-            acc
-        })
-    });
+                acc
+            })
+        });
+        g.bench_function(BenchmarkId::new(name, "bound_quad"), |b| {
+            b.iter(|| {
+                let mut acc = Vec4::ZERO;
+                for &q in &quads {
+                    for v in bound.sample_quad(black_box(q), black_box(dx), black_box(dy)) {
+                        acc += v;
+                    }
+                }
+                acc
+            })
+        });
+    }
     g.finish();
 }
 

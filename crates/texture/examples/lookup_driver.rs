@@ -34,13 +34,32 @@ fn main() {
     };
     let mut acc = Vec4::ZERO;
     match variant {
-        v if v.ends_with("quad") => {
+        v if v.ends_with("_quad") => {
             for y in (0..rows).step_by(2) {
                 for x in (0..w).step_by(2) {
                     let q = [st(x, y), st(x + 1, y), st(x, y + 1), st(x + 1, y + 1)];
                     for v in tex.sample_quad(&s, black_box(q), black_box(dx), black_box(dy)) {
                         acc += v;
                     }
+                }
+            }
+        }
+        v if v.ends_with("boundquad") => {
+            let b = tex.bind(&s);
+            for y in (0..rows).step_by(2) {
+                for x in (0..w).step_by(2) {
+                    let q = [st(x, y), st(x + 1, y), st(x, y + 1), st(x + 1, y + 1)];
+                    for v in b.sample_quad(black_box(q), black_box(dx), black_box(dy)) {
+                        acc += v;
+                    }
+                }
+            }
+        }
+        v if v.ends_with("bound") => {
+            let b = tex.bind(&s);
+            for y in 0..rows {
+                for x in 0..w {
+                    acc += b.sample(black_box(st(x, y)), black_box(dx), black_box(dy));
                 }
             }
         }

@@ -15,57 +15,48 @@
 //! - [`sample_quad`] computes λ and the level choice once for a 2×2 pixel quad that shares its
 //!   derivatives (as llvmpipe does), then does four lookups.
 
-use crate::lod;
+use crate::lod::{self, LodParams};
 use crate::mipmap::LevelInfo;
 use crate::sampler::{Anisotropy, Filter, Levels, MipFilter, Sampler, nan_to_zero};
 use crate::texture::Image;
-use crate::wrap::{WrapMode, floor_index};
+use crate::wrap::WrapMode;
 use glam::{Vec2, Vec4};
 
 /// A wrap mode known at compile time.
 trait Wrap {
-    /// GL's wrap of texel index `i` on a level of `size` texels (never the border).
-    fn wrap(i: i32, size: i32) -> i32;
-    /// The same on four integer-valued f32 lanes `f` (`|f| ≤ 2^30`), for the indices `f` and
+    /// GL's wrap of texel index (never the border) on four integer-valued f32 lanes `f` (`|f| ≤ 2^30`), for the indices `f` and
     /// `f + 1` of a bilinear footprint, exactly (every value involved is an integer of at most
     /// 31 bits whose exact result is representable, so each f32 operation is exact): returns
     /// `(wrap(f), wrap(f + 1))` as f32 lanes in `[0, size)`.
-    fn wrap4(f: Vec4, size: f32, inv_size: f32) -> (Vec4, Vec4);
+    fn wrap4(f: Vec4, size: Vec4, inv_size: Vec4) -> (Vec4, Vec4);
+    /// Whether this is [`RepeatPow2`] (to skip a lane merge when both axes wrap alike).
+    const REPEAT: bool;
 }
 
 /// `GL_REPEAT` on a power-of-two size: `i mod size` is `i & (size − 1)` in two's complement.
 struct RepeatPow2;
 impl Wrap for RepeatPow2 {
+    const REPEAT: bool = true;
     #[inline(always)]
-    fn wrap(i: i32, size: i32) -> i32 {
-        i & (size - 1)
-    }
-    #[inline(always)]
-    fn wrap4(f: Vec4, size: f32, inv_size: f32) -> (Vec4, Vec4) {
+    fn wrap4(f: Vec4, size: Vec4, inv_size: Vec4) -> (Vec4, Vec4) {
         // `f − ⌊f/size⌋·size`: `f·inv_size` is exact (a power-of-two scaling), so is the
         // floor, the product and the difference (an integer in [0, size)).
         let x0 = f - (f * inv_size).floor() * size;
         // `(f + 1) mod size` from x0 (f + 1 itself would round beyond 2^24).
         let x1 = x0 + Vec4::ONE;
-        (
-            x0,
-            Vec4::select(x1.cmplt(Vec4::splat(size)), x1, Vec4::ZERO),
-        )
+        (x0, Vec4::select(x1.cmplt(size), x1, Vec4::ZERO))
     }
 }
 
 /// `GL_CLAMP_TO_EDGE`.
 struct ClampEdge;
 impl Wrap for ClampEdge {
+    const REPEAT: bool = false;
     #[inline(always)]
-    fn wrap(i: i32, size: i32) -> i32 {
-        i.clamp(0, size - 1)
-    }
-    #[inline(always)]
-    fn wrap4(f: Vec4, size: f32, _inv_size: f32) -> (Vec4, Vec4) {
+    fn wrap4(f: Vec4, size: Vec4, _inv_size: Vec4) -> (Vec4, Vec4) {
         // `f + 1` rounds only for |f| > 2^24, where both clamps already saturate (sizes are
         // at most 2^22 on this path).
-        let last = Vec4::splat(size - 1.0);
+        let last = size - Vec4::ONE;
         (
             f.clamp(Vec4::ZERO, last),
             (f + Vec4::ONE).clamp(Vec4::ZERO, last),
@@ -120,40 +111,12 @@ fn fast_wrap(mode: WrapMode, n: usize) -> Option<bool> {
     }
 }
 
-/// Nearest texel of a level (the general path's `filter_level` with `Filter::Nearest`).
-#[inline(always)]
-fn nearest<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, st: Vec2) -> Vec4 {
-    let u = st.x * l.wf;
-    let v = st.y * l.hf;
-    let i = S::wrap(floor_index(u), l.w) as usize;
-    let j = T::wrap(floor_index(v), l.h) as usize;
-    data[l.offset + j * l.w as usize + i]
-}
-
-/// Bilinear reconstruction of a level (the general path's `filter_level` with
-/// `Filter::Linear`, the same operations in the same order).
-#[inline(always)]
-fn bilinear<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, st: Vec2) -> Vec4 {
-    let u = st.x * l.wf;
-    let v = st.y * l.hf;
-    let (uu, vv) = (u - 0.5, v - 0.5);
-    let (i0, j0) = (floor_index(uu), floor_index(vv));
-    let a = (uu - i0 as f32).clamp(0.0, 1.0);
-    let b = (vv - j0 as f32).clamp(0.0, 1.0);
-    let x0 = S::wrap(i0, l.w) as usize;
-    let x1 = S::wrap(i0 + 1, l.w) as usize;
-    let r0 = l.offset + T::wrap(j0, l.h) as usize * l.w as usize;
-    let r1 = l.offset + T::wrap(j0 + 1, l.h) as usize * l.w as usize;
-    let (t00, t10, t01, t11) = (data[r0 + x0], data[r0 + x1], data[r1 + x0], data[r1 + x1]);
-    (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b
-}
-
-/// [`bilinear`] at four points at once: the coordinate arithmetic (scaling, `⌊·⌋`, weights)
+/// The general path's bilinear `filter_level` at four points at once: the coordinate arithmetic (scaling, `⌊·⌋`, weights)
 /// runs in the four SSE lanes of a `Vec4`, lane `k` doing exactly the scalar operations of
 /// point `k` (IEEE operations are the same in a lane as in a scalar register), then the texel
 /// fetches and the blend are the scalar ones.
 ///
-/// `⌊clamp(x, ±2^30)⌋` by glam's exact SIMD floor equals [`floor_index`] (truncation with
+/// `⌊clamp(x, ±2^30)⌋` by glam's exact SIMD floor equals `floor_index` (truncation with
 /// correction) for every non-NaN `x`; `x` is never NaN here because the coordinates had their
 /// NaNs replaced and sizes are finite and positive (`±∞·size − ½` stays `±∞`, clamped).
 #[inline(always)]
@@ -166,8 +129,8 @@ fn bilinear4<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, sx: Vec4, sy: Vec4) 
     let fv = vv.clamp(lo, hi).floor();
     let a = (uu - fu).clamp(Vec4::ZERO, Vec4::ONE).to_array();
     let b = (vv - fv).clamp(Vec4::ZERO, Vec4::ONE).to_array();
-    let (x0, x1) = S::wrap4(fu, l.wf, l.inv_wf);
-    let (y0, y1) = T::wrap4(fv, l.hf, l.inv_hf);
+    let (x0, x1) = S::wrap4(fu, Vec4::splat(l.wf), Vec4::splat(l.inv_wf));
+    let (y0, y1) = T::wrap4(fv, Vec4::splat(l.hf), Vec4::splat(l.inv_hf));
     let (x0, x1, y0, y1) = (
         lane_indices(x0),
         lane_indices(x1),
@@ -182,6 +145,83 @@ fn bilinear4<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, sx: Vec4, sy: Vec4) 
         let (a, b) = (a[k], b[k]);
         (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b
     })
+}
+
+/// `(wrap(f), wrap(f + 1))` on lanes laid out `[s, t, s, t]`: `S` on lanes 0 and 2, `T` on
+/// lanes 1 and 3.
+#[inline(always)]
+fn wrap_st<S: Wrap, T: Wrap>(f: Vec4, size: Vec4, inv: Vec4) -> (Vec4, Vec4) {
+    let (s0, s1) = S::wrap4(f, size, inv);
+    if S::REPEAT == T::REPEAT {
+        return (s0, s1);
+    }
+    let (t0, t1) = T::wrap4(f, size, inv);
+    let even = glam::BVec4A::new(true, false, true, false);
+    (Vec4::select(even, s0, t0), Vec4::select(even, s1, t1))
+}
+
+/// The bilinear blend of the four texels at columns `x0, x1` and rows `y0, y1` of level `l`
+/// with weights `a` (along s) and `b` (along t), as the general path writes it.
+#[inline(always)]
+fn blend(
+    data: &[Vec4],
+    l: LevelInfo,
+    x: (usize, usize),
+    y: (usize, usize),
+    a: f32,
+    b: f32,
+) -> Vec4 {
+    let w = l.w as usize;
+    let (r0, r1) = (l.offset + y.0 * w, l.offset + y.1 * w);
+    let (t00, t10, t01, t11) = (
+        data[r0 + x.0],
+        data[r0 + x.1],
+        data[r1 + x.0],
+        data[r1 + x.1],
+    );
+    (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b
+}
+
+/// One trilinear lookup (levels `l1`, `l2`, weight `f` of `l2`; `f = 0` reads `l1` only) with
+/// the coordinate arithmetic of both levels in the lanes `[s₁, t₁, s₂, t₂]` of one `Vec4`:
+/// the same operations as the general path's `filter_level` per lane (see [`bilinear4`] for the floor and the
+/// index conversion).
+#[inline(always)]
+fn trilinear1<S: Wrap, T: Wrap>(
+    data: &[Vec4],
+    l1: LevelInfo,
+    l2: LevelInfo,
+    f: f32,
+    st: Vec2,
+) -> Vec4 {
+    const LIM: f32 = (1u32 << 30) as f32;
+    let size = Vec4::new(l1.wf, l1.hf, l2.wf, l2.hf);
+    let inv = Vec4::new(l1.inv_wf, l1.inv_hf, l2.inv_wf, l2.inv_hf);
+    let p = Vec4::new(st.x, st.y, st.x, st.y) * size - Vec4::splat(0.5);
+    let fl = p.clamp(Vec4::splat(-LIM), Vec4::splat(LIM)).floor();
+    let wt = (p - fl).clamp(Vec4::ZERO, Vec4::ONE).to_array();
+    let (w0, w1) = wrap_st::<S, T>(fl, size, inv);
+    let (i0, i1) = (lane_indices(w0), lane_indices(w1));
+    let a = blend(data, l1, (i0[0], i1[0]), (i0[1], i1[1]), wt[0], wt[1]);
+    if f == 0.0 {
+        a
+    } else {
+        let b = blend(data, l2, (i0[2], i1[2]), (i0[3], i1[3]), wt[2], wt[3]);
+        a * (1.0 - f) + b * f
+    }
+}
+
+/// The general path's nearest `filter_level`, both coordinates in SSE lanes (as in
+/// [`trilinear1`], without the −½).
+#[inline(always)]
+fn nearest1<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, st: Vec2) -> Vec4 {
+    const LIM: f32 = (1u32 << 30) as f32;
+    let size = Vec4::new(l.wf, l.hf, l.wf, l.hf);
+    let inv = Vec4::new(l.inv_wf, l.inv_hf, l.inv_wf, l.inv_hf);
+    let p = Vec4::new(st.x, st.y, st.x, st.y) * size;
+    let fl = p.clamp(Vec4::splat(-LIM), Vec4::splat(LIM)).floor();
+    let i = lane_indices(wrap_st::<S, T>(fl, size, inv).0);
+    data[l.offset + i[1] * l.w as usize + i[0]]
 }
 
 /// What a trilinear lookup at λ reads (the general `filter_lambda` with mag = min = Linear,
@@ -200,52 +240,6 @@ fn trilinear_levels(img: &Image<Vec4>, lambda: f32) -> (&[Vec4], LevelInfo, Leve
     (data, l1, l2, if d2 == d1 { 0.0 } else { f })
 }
 
-/// One trilinear lookup on chosen levels (`f = 0`: the first level only).
-#[inline(always)]
-fn trilinear_on<S: Wrap, T: Wrap>(
-    data: &[Vec4],
-    l1: LevelInfo,
-    l2: LevelInfo,
-    f: f32,
-    st: Vec2,
-) -> Vec4 {
-    let a = bilinear::<S, T>(data, l1, st);
-    if f == 0.0 {
-        a
-    } else {
-        a * (1.0 - f) + bilinear::<S, T>(data, l2, st) * f
-    }
-}
-
-/// The fast lookup, monomorphised on the two wrap modes.
-#[inline(always)]
-fn sample_wrapped<S: Wrap, T: Wrap>(
-    img: &Image<Vec4>,
-    s: &Sampler,
-    k: Kind,
-    st: Vec2,
-    dx: Vec2,
-    dy: Vec2,
-) -> Vec4 {
-    let st = nan_to_zero(st);
-    match k {
-        Kind::Nearest => {
-            let (data, l) = img.base();
-            nearest::<S, T>(data, l, st)
-        }
-        Kind::Bilinear => {
-            let (data, l) = img.base();
-            bilinear::<S, T>(data, l, st)
-        }
-        Kind::Trilinear => {
-            let b = img.base().1;
-            let lambda = lod::lambda_sized(dx, dy, b.wf, b.hf, &s.lod);
-            let (data, l1, l2, f) = trilinear_levels(img, lambda);
-            trilinear_on::<S, T>(data, l1, l2, f, st)
-        }
-    }
-}
-
 /// The s and t of four points as two lane vectors.
 #[inline(always)]
 fn lanes(st: [Vec2; 4]) -> (Vec4, Vec4) {
@@ -255,30 +249,70 @@ fn lanes(st: [Vec2; 4]) -> (Vec4, Vec4) {
     )
 }
 
-/// Four lookups sharing derivatives, λ and levels resolved once.
+/// A resolved fast path: lookup kind and wrap pair, decided once per sampler and image
+/// (by [`plan`]) so that a lookup only dispatches on one small integer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Plan(u8);
+
+/// The fast path of `s` on `img` (see the module doc), or `None` when the general one runs.
+#[inline]
+pub(crate) fn plan(img: &Image<Vec4>, s: &Sampler) -> Option<Plan> {
+    let k = kind(s)?;
+    let (w, h) = img.base_size();
+    if w > QUAD_MAX_SIDE || h > QUAD_MAX_SIDE {
+        return None;
+    }
+    let (rs, rt) = (fast_wrap(s.wrap_s, w)?, fast_wrap(s.wrap_t, h)?);
+    let k = match k {
+        Kind::Nearest => 0,
+        Kind::Bilinear => 1,
+        Kind::Trilinear => 2,
+    };
+    Some(Plan(k * 4 + 2 * (rs as u8) + rt as u8))
+}
+
+/// The lookup kind `K` (0 nearest, 1 bilinear, 2 trilinear), monomorphised on the wraps.
 #[inline(always)]
-fn quad_wrapped<S: Wrap, T: Wrap>(
+fn sample_k<const K: u8, S: Wrap, T: Wrap>(
     img: &Image<Vec4>,
-    s: &Sampler,
-    k: Kind,
+    lod: &LodParams,
+    st: Vec2,
+    dx: Vec2,
+    dy: Vec2,
+) -> Vec4 {
+    let st = nan_to_zero(st);
+    let (data, l) = img.base();
+    match K {
+        0 => nearest1::<S, T>(data, l, st),
+        1 => trilinear1::<S, T>(data, l, l, 0.0, st),
+        _ => {
+            let lambda = lod::lambda_sized(dx, dy, l.wf, l.hf, lod);
+            let (data, l1, l2, f) = trilinear_levels(img, lambda);
+            trilinear1::<S, T>(data, l1, l2, f, st)
+        }
+    }
+}
+
+/// [`sample_k`] for the four points of a quad sharing derivatives: λ and the levels once, the
+/// coordinates of the four points in the SSE lanes.
+#[inline(always)]
+fn quad_k<const K: u8, S: Wrap, T: Wrap>(
+    img: &Image<Vec4>,
+    lod: &LodParams,
     st: [Vec2; 4],
     dx: Vec2,
     dy: Vec2,
 ) -> [Vec4; 4] {
     let st = st.map(nan_to_zero);
-    match k {
-        Kind::Nearest => {
-            let (data, l) = img.base();
-            st.map(|p| nearest::<S, T>(data, l, p))
-        }
-        Kind::Bilinear => {
-            let (data, l) = img.base();
+    let (data, l) = img.base();
+    match K {
+        0 => st.map(|p| nearest1::<S, T>(data, l, p)),
+        1 => {
             let (sx, sy) = lanes(st);
             bilinear4::<S, T>(data, l, sx, sy)
         }
-        Kind::Trilinear => {
-            let b = img.base().1;
-            let lambda = lod::lambda_sized(dx, dy, b.wf, b.hf, &s.lod);
+        _ => {
+            let lambda = lod::lambda_sized(dx, dy, l.wf, l.hf, lod);
             let (data, l1, l2, f) = trilinear_levels(img, lambda);
             let (sx, sy) = lanes(st);
             let a = bilinear4::<S, T>(data, l1, sx, sy);
@@ -292,17 +326,50 @@ fn quad_wrapped<S: Wrap, T: Wrap>(
     }
 }
 
-/// The fast lookup when `s` and the image allow one (see the module doc), else `None`.
+/// Expands to the twelve monomorphised calls of a [`Plan`] (kind × wrap pair).
+macro_rules! dispatch {
+    ($plan:expr, $f:ident, $($arg:expr),*) => {
+        match $plan.0 {
+            0 => $f::<0, ClampEdge, ClampEdge>($($arg),*),
+            1 => $f::<0, ClampEdge, RepeatPow2>($($arg),*),
+            2 => $f::<0, RepeatPow2, ClampEdge>($($arg),*),
+            3 => $f::<0, RepeatPow2, RepeatPow2>($($arg),*),
+            4 => $f::<1, ClampEdge, ClampEdge>($($arg),*),
+            5 => $f::<1, ClampEdge, RepeatPow2>($($arg),*),
+            6 => $f::<1, RepeatPow2, ClampEdge>($($arg),*),
+            7 => $f::<1, RepeatPow2, RepeatPow2>($($arg),*),
+            8 => $f::<2, ClampEdge, ClampEdge>($($arg),*),
+            9 => $f::<2, ClampEdge, RepeatPow2>($($arg),*),
+            10 => $f::<2, RepeatPow2, ClampEdge>($($arg),*),
+            // `plan` builds codes 0..=11 only.
+            _ => $f::<2, RepeatPow2, RepeatPow2>($($arg),*),
+        }
+    };
+}
+
+/// One lookup along a plan made by [`plan`] for this image and sampler.
+#[inline]
+pub(crate) fn run(p: Plan, img: &Image<Vec4>, s: &Sampler, st: Vec2, dx: Vec2, dy: Vec2) -> Vec4 {
+    dispatch!(p, sample_k, img, &s.lod, st, dx, dy)
+}
+
+/// Four lookups of a quad sharing `dx`, `dy` along a plan made by [`plan`].
+#[inline]
+pub(crate) fn run_quad(
+    p: Plan,
+    img: &Image<Vec4>,
+    s: &Sampler,
+    st: [Vec2; 4],
+    dx: Vec2,
+    dy: Vec2,
+) -> [Vec4; 4] {
+    dispatch!(p, quad_k, img, &s.lod, st, dx, dy)
+}
+
+/// The fast lookup when `s` and the image allow one, else `None`.
 #[inline]
 pub(crate) fn sample(img: &Image<Vec4>, s: &Sampler, st: Vec2, dx: Vec2, dy: Vec2) -> Option<Vec4> {
-    let k = kind(s)?;
-    let (w, h) = img.base_size();
-    Some(match (fast_wrap(s.wrap_s, w)?, fast_wrap(s.wrap_t, h)?) {
-        (true, true) => sample_wrapped::<RepeatPow2, RepeatPow2>(img, s, k, st, dx, dy),
-        (true, false) => sample_wrapped::<RepeatPow2, ClampEdge>(img, s, k, st, dx, dy),
-        (false, true) => sample_wrapped::<ClampEdge, RepeatPow2>(img, s, k, st, dx, dy),
-        (false, false) => sample_wrapped::<ClampEdge, ClampEdge>(img, s, k, st, dx, dy),
-    })
+    Some(run(plan(img, s)?, img, s, st, dx, dy))
 }
 
 /// [`sample`] for a 2×2 quad sharing `dx`, `dy`, else `None`.
@@ -314,17 +381,7 @@ pub(crate) fn sample_quad(
     dx: Vec2,
     dy: Vec2,
 ) -> Option<[Vec4; 4]> {
-    let k = kind(s)?;
-    let (w, h) = img.base_size();
-    if w > QUAD_MAX_SIDE || h > QUAD_MAX_SIDE {
-        return None;
-    }
-    Some(match (fast_wrap(s.wrap_s, w)?, fast_wrap(s.wrap_t, h)?) {
-        (true, true) => quad_wrapped::<RepeatPow2, RepeatPow2>(img, s, k, st, dx, dy),
-        (true, false) => quad_wrapped::<RepeatPow2, ClampEdge>(img, s, k, st, dx, dy),
-        (false, true) => quad_wrapped::<ClampEdge, RepeatPow2>(img, s, k, st, dx, dy),
-        (false, false) => quad_wrapped::<ClampEdge, ClampEdge>(img, s, k, st, dx, dy),
-    })
+    Some(run_quad(plan(img, s)?, img, s, st, dx, dy))
 }
 
 #[cfg(test)]
@@ -441,6 +498,7 @@ mod tests {
                         }
                     }
                     assert_eq!(bits(tex.sample(&s, st, dx, dy)), bits(general));
+                    assert_eq!(bits(tex.bind(&s).sample(st, dx, dy)), bits(general));
                 }
             }
             assert!(fast_hits > 0);
@@ -464,11 +522,33 @@ mod tests {
                 let st = [(); 4].map(|_| Vec2::new(coord(&mut rng), coord(&mut rng)));
                 let (dx, dy) = (derivative(&mut rng), derivative(&mut rng));
                 let quad = tex.sample_quad(&s, st, dx, dy);
+                let bound = tex.bind(&s).sample_quad(st, dx, dy);
                 for k in 0..4 {
                     let one = tex.sample_general(&s, st[k], dx, dy);
                     assert_eq!(bits(quad[k]), bits(one), "{s:?} {st:?} {dx} {dy}");
+                    assert_eq!(bits(bound[k]), bits(one), "{s:?} {st:?} {dx} {dy}");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn fast_bound_one_channel_uses_general_path() {
+        let mut rng = SplitMix64::new(12);
+        let tex = Texture2D::from_r(16, 8, (0..128).map(|_| rng.next_f32()).collect()).unwrap();
+        let s = Sampler::trilinear();
+        for _ in 0..100 {
+            let st = Vec2::new(coord(&mut rng), coord(&mut rng));
+            let (dx, dy) = (derivative(&mut rng), derivative(&mut rng));
+            let b = tex.bind(&s);
+            assert_eq!(
+                bits(b.sample(st, dx, dy)),
+                bits(tex.sample_general(&s, st, dx, dy))
+            );
+            assert_eq!(
+                bits(b.sample_quad([st; 4], dx, dy)[3]),
+                bits(tex.sample(&s, st, dx, dy))
+            );
         }
     }
 

@@ -41,5 +41,5 @@ pub use cube::{CubeFace, CubeMap};
 pub use error::{Origin, TextureError};
 pub use mesh::{MeshError, TriangleMesh};
 pub use sampler::{Anisotropy, Filter, MipFilter, Sampler};
-pub use texture::Texture2D;
+pub use texture::{BoundTexture, Texture2D};
 pub use wrap::WrapMode;

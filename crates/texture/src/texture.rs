@@ -324,6 +324,8 @@ impl Texture2D {
     /// RGBA textures with a nearest, bilinear or trilinear sampler (no anisotropy) and repeat
     /// on power-of-two sizes or clamp-to-edge take a monomorphised fast path
     /// ([`crate::fast`]) that is bit-identical to [`Texture2D::sample_general`].
+    ///
+    /// The path is chosen per call; [`Texture2D::bind`] chooses it once for many lookups.
     #[inline]
     pub fn sample(&self, s: &Sampler, st: Vec2, dst_dx: Vec2, dst_dy: Vec2) -> Vec4 {
         if let Storage::Rgba(img) = &self.storage
@@ -332,6 +334,22 @@ impl Texture2D {
             return v;
         }
         self.sample_general(s, st, dst_dx, dst_dy)
+    }
+
+    /// This texture with sampler `s` bound to it (a GL texture unit): the lookup path
+    /// (fast kind and wrap pair, or the general path) is resolved here once, so that each
+    /// [`BoundTexture::sample`] / [`BoundTexture::sample_quad`] only dispatches on one small
+    /// integer. Results are bit-identical to [`Texture2D::sample`] with the same sampler.
+    pub fn bind(&self, s: &Sampler) -> BoundTexture<'_> {
+        let fast = match &self.storage {
+            Storage::Rgba(img) => fast::plan(img, s).map(|p| (img, p)),
+            Storage::R(_) => None,
+        };
+        BoundTexture {
+            texture: self,
+            sampler: *s,
+            fast,
+        }
     }
 
     /// [`Texture2D::sample`] for the four pixels of a 2×2 quad that share the derivatives
@@ -406,6 +424,52 @@ impl Texture2D {
                 let m = img.texels.iter().map(|&v| v as f64).sum::<f64>() / n;
                 (m as f32).to_vec4()
             }
+        }
+    }
+}
+
+/// A [`Texture2D`] with a [`Sampler`] bound to it, from [`Texture2D::bind`]: the per-draw
+/// setup of a lookup (which fast path, if any) done once. Cheap to copy; borrow it into
+/// fragment shaders.
+#[derive(Clone, Copy, Debug)]
+pub struct BoundTexture<'a> {
+    texture: &'a Texture2D,
+    sampler: Sampler,
+    fast: Option<(&'a Image<Vec4>, fast::Plan)>,
+}
+
+impl BoundTexture<'_> {
+    /// The texture.
+    pub fn texture(&self) -> &Texture2D {
+        self.texture
+    }
+
+    /// The bound sampler.
+    pub fn sampler(&self) -> &Sampler {
+        &self.sampler
+    }
+
+    /// [`Texture2D::sample`] with the bound sampler (bit-identical).
+    #[inline]
+    pub fn sample(&self, st: Vec2, dst_dx: Vec2, dst_dy: Vec2) -> Vec4 {
+        match self.fast {
+            Some((img, p)) => fast::run(p, img, &self.sampler, st, dst_dx, dst_dy),
+            None => self
+                .texture
+                .sample_general(&self.sampler, st, dst_dx, dst_dy),
+        }
+    }
+
+    /// [`Texture2D::sample_quad`] with the bound sampler (bit-identical): four points of a 2×2
+    /// quad sharing the derivatives, λ computed once.
+    #[inline]
+    pub fn sample_quad(&self, st: [Vec2; 4], dst_dx: Vec2, dst_dy: Vec2) -> [Vec4; 4] {
+        match self.fast {
+            Some((img, p)) => fast::run_quad(p, img, &self.sampler, st, dst_dx, dst_dy),
+            None => st.map(|q| {
+                self.texture
+                    .sample_general(&self.sampler, q, dst_dx, dst_dy)
+            }),
         }
     }
 }
