@@ -141,7 +141,7 @@ fn main() {
                 &[],
             );
             let n = rays.len() as f64;
-            let (tc, prims) = best_of(3, || {
+            let (tc, prims) = best_of(5, || {
                 rays.iter()
                     .map(|r| {
                         g.intersect_fast(r, f32::INFINITY)
@@ -149,7 +149,7 @@ fn main() {
                     })
                     .collect::<Vec<i32>>()
             });
-            let (to, _) = best_of(3, || {
+            let (to, _) = best_of(5, || {
                 rays.iter().filter(|r| g.occluded(r, f32::INFINITY)).count()
             });
             let out = if no_embree {

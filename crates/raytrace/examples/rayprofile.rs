@@ -1,17 +1,19 @@
 //! A minimal driver for profilers (`perf record`, `valgrind --tool=callgrind`): traces one ray
 //! set through one mesh, closest hit or occlusion, and prints the hit count.
 //!
-//! `cargo run --release -p infographe-raytrace --example rayprofile -- MESH RAYS QUERY N`
+//! `cargo run --release -p infographe-raytrace --example rayprofile -- MESH RAYS QUERY N Q`
 //! with MESH `bunny` or `bunny940k`, RAYS `camera` or `random` (the rays of `raybench`),
-//! QUERY `closest`, `occluded` or `both`, and N rays (default 65 536). Instruction counts under
-//! callgrind are deterministic, so they compare traversal variants on a loaded machine where
-//! timings are not.
+//! QUERY `closest`, `occluded`, `both` or `none` (setup only, to subtract), N rays (default
+//! 65 536) and the build quality Q, `fast`, `medium` (default) or `slow`. Instruction counts
+//! under callgrind are deterministic, so they compare traversal variants on a loaded machine
+//! where timings are not: (count − count with `none`) / N is instructions per ray.
 
 // A measurement tool: its output is the count.
 #![allow(clippy::print_stdout)]
 
 use glam::Vec3;
 use infographe_math::random::SplitMix64;
+use infographe_raytrace::bvh::BuildQuality;
 use infographe_raytrace::mesh::MeshGeometry;
 use infographe_raytrace::ray::Ray;
 
@@ -45,7 +47,12 @@ fn main() {
         }
     }
     let n: usize = arg(3, "65536").parse().expect("N");
-    let g = MeshGeometry::new(mesh).expect("mesh");
+    let quality = match arg(4, "medium").as_str() {
+        "fast" => BuildQuality::Fast,
+        "slow" => BuildQuality::Slow,
+        _ => BuildQuality::Medium,
+    };
+    let g = MeshGeometry::with_quality(mesh, quality).expect("mesh");
     let (lo, hi) = g.bounds().expect("non-empty");
     let side = (n as f64).sqrt().ceil() as u32;
     let rays = if arg(1, "camera") == "random" {

@@ -57,8 +57,8 @@ def main():
         scene, build_ms = scenes[mesh]
         o, dirs = load_rays(f"{d}/rays_{name}.bin")
         n = len(o)
-        tc, prim = best_of(3, lambda: scene.run(o, dirs))
-        to, _ = best_of(3, lambda: scene.run(o, dirs, query="OCCLUDED"))
+        tc, prim = best_of(5, lambda: scene.run(o, dirs))
+        to, _ = best_of(5, lambda: scene.run(o, dirs, query="OCCLUDED"))
         np.asarray(prim, dtype=np.int32).tofile(f"{d}/prim_{name}.bin")
         print(f"{name} {n / tc / 1e6:.3f} {n / to / 1e6:.3f} {build_ms:.2f}")
 

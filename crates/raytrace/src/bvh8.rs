@@ -65,9 +65,15 @@ struct Node8 {
 pub enum Isa {
     /// The baseline target (SSE2 on x86-64): always available.
     Portable,
-    /// AVX2 and FMA, when the CPU has them (checked at run time).
-    Avx2Fma,
+    /// AVX2 and FMA. Only [`Isa::detect`] makes one, after checking the CPU, so holding one is
+    /// the proof the AVX2 traversal may run (no re-check per ray).
+    Avx2Fma(Avx2Proof),
 }
+
+/// The private witness inside [`Isa::Avx2Fma`]: only [`Isa::detect`] constructs it, once
+/// `is_x86_feature_detected!` has confirmed AVX2 and FMA.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Avx2Proof(());
 
 impl Isa {
     /// The best set this CPU supports.
@@ -76,18 +82,9 @@ impl Isa {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
-            return Isa::Avx2Fma;
+            return Isa::Avx2Fma(Avx2Proof(()));
         }
         Isa::Portable
-    }
-
-    /// `self` if this CPU supports it, else [`Isa::Portable`].
-    pub fn or_portable(self) -> Self {
-        if self == Isa::Avx2Fma && Isa::detect() == Isa::Avx2Fma {
-            Isa::Avx2Fma
-        } else {
-            Isa::Portable
-        }
     }
 }
 
@@ -284,14 +281,15 @@ impl TriangleBvh8 {
         (self.nodes.len(), self.batches.len())
     }
 
-    /// The lanes whose boxes meet `(0, t_max·(1 + TIE_SLACK)]` (bit `i` for child `i`) and
+    /// The lanes whose boxes meet `(0, reach]` (bit `i` for child `i`; callers pass
+    /// `reach = t_max + t_max·TIE_SLACK`, computed once per change of `t_max`) and
     /// their entry distances, four lanes per SSE register. With a finite `1/d` and finite or
     /// inverted-infinite boxes no NaN arises (`(±∞ − o)·(1/d)` is `±∞`, never `0·∞`).
     #[inline(always)]
-    fn slab8(n: &Node8, r: &Ray8, t_max: f32) -> (u32, [Vec4; 2]) {
+    fn slab8(n: &Node8, r: &Ray8, reach: f32) -> (u32, [Vec4; 2]) {
         let mut mask = 0u32;
         let mut entries = [Vec4::ZERO; 2];
-        let far_init = Vec4::splat(t_max + t_max * TIE_SLACK);
+        let far_init = Vec4::splat(reach);
         for (g, entry) in entries.iter_mut().enumerate() {
             let mut tn = Vec4::ZERO;
             let mut tf = far_init;
@@ -315,7 +313,7 @@ impl TriangleBvh8 {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    fn slab8_avx(n: &Node8, r: &Ray8, t_max: f32) -> (u32, [Vec4; 2]) {
+    fn slab8_avx(n: &Node8, r: &Ray8, reach: f32) -> (u32, [Vec4; 2]) {
         use std::arch::x86_64::{
             _CMP_LE_OQ, _mm256_castps256_ps128, _mm256_cmp_ps, _mm256_extractf128_ps,
             _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_set_m128,
@@ -324,7 +322,7 @@ impl TriangleBvh8 {
         let wide = |v: [Vec4; 2]| _mm256_set_m128(v[1].into(), v[0].into());
         let splat = |v: Vec4| _mm256_set_m128(v.into(), v.into());
         let mut tn = _mm256_set1_ps(0.0);
-        let mut tf = _mm256_set1_ps(t_max + t_max * TIE_SLACK);
+        let mut tf = _mm256_set1_ps(reach);
         for a in 0..3 {
             let (near, far) = (wide(n.b[r.near[a]]), wide(n.b[r.near[a] ^ 1]));
             let (o, inv) = (splat(r.o[a]), splat(r.inv[a]));
@@ -338,8 +336,7 @@ impl TriangleBvh8 {
         (mask, [lo, hi])
     }
 
-    /// Closest hit on `(0, t_max]` with the [`closer`] tie rule, compiled for `isa` (which
-    /// must be supported: use [`Isa::or_portable`]).
+    /// Closest hit on `(0, t_max]` with the [`closer`] tie rule, compiled for `isa`.
     ///
     /// The stack lives in a thread-local: zeroing a fresh 1 KB array per ray cost ~7% of the
     /// ray (callgrind). It is fetched here, outside the compiled traversal, because a closure
@@ -385,10 +382,12 @@ impl TriangleBvh8 {
     ) -> Option<Closest> {
         match isa {
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx2Fma if Isa::detect() == Isa::Avx2Fma => {
+            Isa::Avx2Fma(_) => {
                 #[allow(unsafe_code)]
-                // SAFETY: `closest_avx2` only needs AVX2 and FMA, and `Isa::detect` has just
-                // confirmed with `is_x86_feature_detected!` that this CPU has both.
+                // SAFETY: `closest_avx2` only needs AVX2 and FMA. An `Isa::Avx2Fma` carries an
+                // `Avx2Proof`, whose field is private to this module and which only
+                // `Isa::detect` constructs, right after `is_x86_feature_detected!` confirmed
+                // that this CPU has both.
                 unsafe {
                     self.closest_avx2(tr, r, t_max, stack)
                 }
@@ -417,10 +416,10 @@ impl TriangleBvh8 {
     ) -> bool {
         match isa {
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx2Fma if Isa::detect() == Isa::Avx2Fma => {
+            Isa::Avx2Fma(_) => {
                 #[allow(unsafe_code)]
-                // SAFETY: `occluded_avx2` only needs AVX2 and FMA, and `Isa::detect` has just
-                // confirmed with `is_x86_feature_detected!` that this CPU has both.
+                // SAFETY: `occluded_avx2` only needs AVX2 and FMA; holding an `Isa::Avx2Fma`
+                // proves `Isa::detect` checked both (see `closest_isa`).
                 unsafe {
                     self.occluded_avx2(tr, r, t_max, stack)
                 }
@@ -548,12 +547,14 @@ impl TriangleBvh8 {
     ) {
         let mut sp = 0usize;
         let mut cur = 0u32;
+        let mut reach = t_max + t_max * TIE_SLACK;
         loop {
             if cur & LEAF_BIT != 0 {
                 self.leaf_closest(cur & !LEAF_BIT, tr, &mut t_max, best);
+                reach = t_max + t_max * TIE_SLACK;
             } else {
                 let n = &self.nodes[cur as usize];
-                let (mask, tn) = slab(n, r, t_max);
+                let (mask, tn) = slab(n, r, reach);
                 let tn = [tn[0].to_array(), tn[1].to_array()];
                 if mask != 0 {
                     let first = mask.trailing_zeros() as usize;
@@ -605,7 +606,7 @@ impl TriangleBvh8 {
                 }
                 sp -= 1;
                 let (c, t) = stack[sp];
-                if t <= t_max + t_max * TIE_SLACK {
+                if t <= reach {
                     cur = c;
                     break;
                 }
@@ -641,11 +642,12 @@ impl TriangleBvh8 {
     ) -> bool {
         let hit =
             |batch: u32| intersect_triangle4(tr, &self.batches[batch as usize], t_max).mask != 0;
+        let reach = t_max + t_max * TIE_SLACK;
         let mut sp = 0usize;
         let mut cur = 0u32;
         loop {
             let n = &self.nodes[cur as usize];
-            let (mut m, _) = slab(n, r, t_max);
+            let (mut m, _) = slab(n, r, reach);
             // Leaves first (an early exit saves the subtrees), inner children pushed.
             while m != 0 {
                 let i = m.trailing_zeros() as usize;

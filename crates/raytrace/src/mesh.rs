@@ -231,8 +231,8 @@ impl MeshGeometry {
         self.intersect_fast_isa(ray, t_max, self.isa)
     }
 
-    /// [`Self::intersect_fast`] with the 8-wide traversal compiled for `isa` (falls back to
-    /// [`Isa::Portable`] when the CPU lacks it): both give the same bits, which tests check.
+    /// [`Self::intersect_fast`] with the 8-wide traversal compiled for `isa` ([`Isa::detect`]
+    /// gives the best this CPU runs): both versions give the same bits, which tests check.
     #[inline]
     pub fn intersect_fast_isa(&self, ray: &Ray, t_max: f32, isa: Isa) -> Option<MeshHit> {
         if !ray.is_valid() {
@@ -382,9 +382,11 @@ mod tests {
     use super::*;
     use crate::testing::{SplitMix, uv_sphere};
 
-    /// Both compiled versions of the 8-wide traversal (the AVX2 one falls back to the portable
-    /// one on a CPU without AVX2, where the two entries then test the same code).
-    const ISAS: [Isa; 2] = [Isa::Portable, Isa::Avx2Fma];
+    /// Both compiled versions of the 8-wide traversal: the portable one and the best this
+    /// CPU runs (the AVX2 one here; on a CPU without AVX2 both entries test the same code).
+    fn isas() -> [Isa; 2] {
+        [Isa::Portable, Isa::detect()]
+    }
 
     #[test]
     fn uv_sphere_is_wound_outward() {
@@ -472,7 +474,7 @@ mod tests {
             let ray = Ray::new(o, d);
             let brute = g.intersect_brute_force(&ray, f32::INFINITY);
             // Both compiled traversals, and both must agree with brute force hit for hit.
-            for isa in ISAS {
+            for isa in isas() {
                 let fast = g.intersect_fast_isa(&ray, f32::INFINITY, isa);
                 assert_eq!(fast, brute, "{isa:?}, offset {offset}");
                 assert_eq!(g.occluded_isa(&ray, f32::INFINITY, isa), brute.is_some());
@@ -531,7 +533,7 @@ mod tests {
                 f32::INFINITY
             };
             let b = g.intersect_brute_force(&ray, t_max);
-            for isa in ISAS {
+            for isa in isas() {
                 assert_eq!(g.intersect_fast_isa(&ray, t_max, isa), b, "{isa:?}");
                 assert_eq!(g.occluded_isa(&ray, t_max, isa), b.is_some(), "{isa:?}");
             }
@@ -557,7 +559,7 @@ mod tests {
             };
             let ray = Ray::new(o, d);
             let b = g.intersect_brute_force(&ray, f32::INFINITY);
-            for isa in ISAS {
+            for isa in isas() {
                 assert_eq!(g.intersect_fast_isa(&ray, f32::INFINITY, isa), b, "{isa:?}");
                 assert_eq!(g.occluded_isa(&ray, f32::INFINITY, isa), b.is_some());
             }
