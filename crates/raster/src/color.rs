@@ -106,18 +106,22 @@ const ROUND_MAGIC: f32 = 12_582_912.0;
 /// ties-to-even.
 #[inline(always)]
 pub fn unorm8_encode(x: f32) -> u8 {
+    // Branch-free (selects), so that the 16-wide loop vectorises whatever the data: blending
+    // two 8-bit colours half and half lands near halves often.
     let x = clamp01(x);
     let t = x * 255.0;
     let rp = t + ROUND_MAGIC;
     let r = rp - ROUND_MAGIC;
-    if (r - t).abs() == 0.5 {
-        let s = (x * 256.0 - t) - x;
-        if s != 0.0 {
-            return (if s > 0.0 { t + 0.5 } else { t - 0.5 }) as u8;
-        }
-    }
-    // The rounded integer `r` ∈ [0, 255] is the low byte of the sum's bits.
-    (rp.to_bits() & 0xFF) as u8
+    let s = (x * 256.0 - t) - x;
+    let half = if s > 0.0 { t + 0.5 } else { t - 0.5 };
+    let code = if (r - t).abs() == 0.5 && s != 0.0 {
+        half
+    } else {
+        r
+    };
+    // `code` is an integer in [0, 255]: adding 2^23 leaves it in the low mantissa bits (bit
+    // operations vectorise where a saturating float → integer cast does not).
+    ((code + 8_388_608.0).to_bits() & 0xFF) as u8
 }
 
 /// `b / 255` in f32 (computed as an f64 product rounded once to f32, which vectorises; a test
@@ -219,46 +223,36 @@ pub fn srgb8_decode(b: u8) -> f32 {
 /// 16 values of one channel, structure of arrays.
 pub(crate) type Lane16 = [f32; 16];
 
-/// Encodes 16 unorm8 values: [`unorm8_encode`]'s rounding in a loop that vectorises, and
-/// the scalar function for all 16 in the rare block where some product lands on a half.
+/// Encodes 16 unorm8 values ([`unorm8_encode`] in a loop that vectorises), as u32 lanes.
 #[inline(always)]
-pub(crate) fn unorm8_encode_16(x: &Lane16, out: &mut [u8; 16]) {
-    let mut halves = 0u32;
+pub(crate) fn unorm8_encode_16(x: &Lane16, out: &mut [u32; 16]) {
     for t in 0..16 {
-        let tt = clamp01(x[t]) * 255.0;
-        let rp = tt + ROUND_MAGIC;
-        out[t] = (rp.to_bits() & 0xFF) as u8;
-        halves |= u32::from(((rp - ROUND_MAGIC) - tt).abs() == 0.5);
-    }
-    if halves != 0 {
-        for t in 0..16 {
-            out[t] = unorm8_encode(x[t]);
-        }
+        out[t] = u32::from(unorm8_encode(x[t]));
     }
 }
 
-/// Decodes 16 unorm8 values.
+/// Decodes 16 unorm8 codes held in u32 lanes (each < 256).
 #[inline(always)]
-pub(crate) fn unorm8_decode_16(b: &[u8; 16], out: &mut Lane16) {
+pub(crate) fn unorm8_decode_16(b: &[u32; 16], out: &mut Lane16) {
     for t in 0..16 {
-        out[t] = unorm8_decode(b[t]);
+        out[t] = (f64::from(b[t]) * (1.0 / 255.0)) as f32;
     }
 }
 
-/// Encodes 16 sRGB8 values.
-#[inline]
-pub(crate) fn srgb8_encode_16(x: &Lane16, out: &mut [u8; 16]) {
+/// Encodes 16 sRGB8 values as u32 lanes.
+#[inline(always)]
+pub(crate) fn srgb8_encode_16(x: &Lane16, out: &mut [u32; 16]) {
     for t in 0..16 {
-        out[t] = srgb8_encode(x[t]);
+        out[t] = u32::from(srgb8_encode(x[t]));
     }
 }
 
-/// Decodes 16 sRGB8 values.
-#[inline]
-pub(crate) fn srgb8_decode_16(b: &[u8; 16], out: &mut Lane16) {
+/// Decodes 16 sRGB8 codes held in u32 lanes (each < 256).
+#[inline(always)]
+pub(crate) fn srgb8_decode_16(b: &[u32; 16], out: &mut Lane16) {
     let d = &tables().decode;
     for t in 0..16 {
-        out[t] = d[usize::from(b[t])];
+        out[t] = d[(b[t] & 0xFF) as usize];
     }
 }
 
@@ -287,12 +281,12 @@ mod tests {
                 let x = f32::from_bits((m.to_bits() as i32 + d) as u32);
                 if x * 255.0 == k as f32 + 0.5 {
                     halves += 1;
-                    // The 16-wide encoder's fallback, with the half in one lane.
+                    // The 16-wide encoder with the half in one lane.
                     let mut a: Lane16 = std::array::from_fn(|t| t as f32 / 15.0);
                     a[(k % 16) as usize] = x;
-                    let mut out = [0u8; 16];
+                    let mut out = [0u32; 16];
                     unorm8_encode_16(&a, &mut out);
-                    assert_eq!(out, a.map(unorm8_reference), "{x:e}");
+                    assert_eq!(out, a.map(|x| u32::from(unorm8_reference(x))), "{x:e}");
                 }
                 xs.push(x);
             }
@@ -315,9 +309,13 @@ mod tests {
         for (t, v) in a.iter_mut().enumerate() {
             *v = (t as f32 - 1.5) / 13.0;
         }
-        let mut out = [0u8; 16];
+        let mut out = [0u32; 16];
         unorm8_encode_16(&a, &mut out);
-        assert_eq!(out, a.map(unorm8_encode));
+        assert_eq!(out, a.map(|x| u32::from(unorm8_encode(x))));
+        let codes: [u32; 16] = std::array::from_fn(|t| 17 * t as u32);
+        let mut dec = [0.0f32; 16];
+        unorm8_decode_16(&codes, &mut dec);
+        assert_eq!(dec, codes.map(|b| unorm8_decode(b as u8)));
         // Decoding is the correctly rounded quotient, and then encoding returns every code.
         for b in 0..=255u8 {
             assert_eq!(unorm8_decode(b), f32::from(b) / 255.0);
@@ -358,9 +356,13 @@ mod tests {
         // oetf(0.5) = 0.7354, 255·0.7354 = 187.5 → 188 (value 187.54).
         assert_eq!(srgb8_encode(0.5), 188);
         let a: Lane16 = std::array::from_fn(|t| t as f32 / 15.0);
-        let mut out = [0u8; 16];
+        let mut out = [0u32; 16];
         srgb8_encode_16(&a, &mut out);
-        assert_eq!(out, a.map(srgb8_encode));
+        assert_eq!(out, a.map(|x| u32::from(srgb8_encode(x))));
+        let codes: [u32; 16] = std::array::from_fn(|t| 17 * t as u32);
+        let mut dec = [0.0f32; 16];
+        srgb8_decode_16(&codes, &mut dec);
+        assert_eq!(dec, codes.map(|b| srgb8_decode(b as u8)));
     }
 
     #[test]

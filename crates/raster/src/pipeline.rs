@@ -90,6 +90,8 @@ struct Ctx<'a> {
     over: bool,
     /// The target's colour format.
     color: ColorFormat,
+    /// Whether the full-block path runs its AVX2 build (the CPU has it).
+    avx2: bool,
 }
 
 /// Draws an indexed triangle list.
@@ -110,6 +112,31 @@ pub fn draw<VS: VertexShader, FS: FragmentShader>(
     fs: &FS,
     vertices: &[VS::Vertex],
     indices: &[u32],
+) -> Result<DrawStats, RasterError> {
+    draw_impl(target, state, vs, fs, vertices, indices, cpu_has_avx2())
+}
+
+/// Whether the CPU runs AVX2 (the full-block path has a build for it).
+fn cpu_has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// [`draw`], with the AVX2 build of the full-block path allowed or not (tests compare both).
+pub(crate) fn draw_impl<VS: VertexShader, FS: FragmentShader>(
+    target: &mut RenderTarget,
+    state: &PipelineState,
+    vs: &VS,
+    fs: &FS,
+    vertices: &[VS::Vertex],
+    indices: &[u32],
+    avx2: bool,
 ) -> Result<DrawStats, RasterError> {
     if indices.len() % 3 != 0 {
         return Err(RasterError::IndexCount(indices.len()));
@@ -183,6 +210,7 @@ pub fn draw<VS: VertexShader, FS: FragmentShader>(
         opaque_skip: state.blend.is_some_and(|b| b.opaque_passes_source()),
         over: state.blend.is_some_and(|b| b.is_over()),
         color: target.color_format(),
+        avx2,
     };
 
     // Vertex stage: each vertex once, results by index.
@@ -487,10 +515,13 @@ fn write_color(ctx: &Ctx<'_>, tile: &mut Tile, idx: usize, src: Vec4) {
         f => {
             let dst = &mut tile.color8[idx];
             let v = match blend {
-                Some(b) => Vec4::from_array(blend_one(ctx, b, src, f.decode8(*dst).to_array())),
+                Some(b) => {
+                    let d = f.decode8(dst.to_le_bytes()).to_array();
+                    Vec4::from_array(blend_one(ctx, b, src, d))
+                }
                 None => src,
             };
-            *dst = f.encode8(v);
+            *dst = u32::from_le_bytes(f.encode8(v));
         }
     }
 }
@@ -538,22 +569,24 @@ fn store_16(ctx: &Ctx<'_>, tile: &mut Tile, base: usize, src: &Soa16, keep: &[bo
             }
         }
         f => {
-            let mut bytes = [[0u8; 16]; 4];
+            // Codes per channel in u32 lanes, packed with shifts (vector operations).
+            let mut codes = [[0u32; 16]; 4];
             if f == ColorFormat::Rgba8Srgb {
                 for ch in 0..3 {
-                    color::srgb8_encode_16(&out[ch], &mut bytes[ch]);
+                    color::srgb8_encode_16(&out[ch], &mut codes[ch]);
                 }
             } else {
                 for ch in 0..3 {
-                    color::unorm8_encode_16(&out[ch], &mut bytes[ch]);
+                    color::unorm8_encode_16(&out[ch], &mut codes[ch]);
                 }
             }
-            color::unorm8_encode_16(&out[3], &mut bytes[3]);
+            color::unorm8_encode_16(&out[3], &mut codes[3]);
             for j in 0..4 {
                 let r = row(j);
                 for (i, px) in tile.color8[r..r + 4].iter_mut().enumerate() {
                     let t = 4 * j + i;
-                    let new = [bytes[0][t], bytes[1][t], bytes[2][t], bytes[3][t]];
+                    let new =
+                        codes[0][t] | codes[1][t] << 8 | codes[2][t] << 16 | codes[3][t] << 24;
                     *px = if keep[t] { new } else { *px };
                 }
             }
@@ -576,25 +609,25 @@ fn load_16(format: ColorFormat, tile: &Tile, base: usize, d: &mut Soa16) {
             }
         }
         f => {
-            let mut bytes = [[0u8; 16]; 4];
+            let mut codes = [[0u32; 16]; 4];
             for j in 0..4 {
                 let r = base + j * TILE as usize;
                 for (i, px) in tile.color8[r..r + 4].iter().enumerate() {
                     for ch in 0..4 {
-                        bytes[ch][4 * j + i] = px[ch];
+                        codes[ch][4 * j + i] = (px >> (8 * ch)) & 0xFF;
                     }
                 }
             }
             if f == ColorFormat::Rgba8Srgb {
                 for ch in 0..3 {
-                    color::srgb8_decode_16(&bytes[ch], &mut d[ch]);
+                    color::srgb8_decode_16(&codes[ch], &mut d[ch]);
                 }
             } else {
                 for ch in 0..3 {
-                    color::unorm8_decode_16(&bytes[ch], &mut d[ch]);
+                    color::unorm8_decode_16(&codes[ch], &mut d[ch]);
                 }
             }
-            color::unorm8_decode_16(&bytes[3], &mut d[3]);
+            color::unorm8_decode_16(&codes[3], &mut d[3]);
         }
     }
 }
@@ -670,11 +703,11 @@ fn raster_prim<FS: FragmentShader>(
                 let full = if m != u16::MAX {
                     None
                 } else if ctx.n == 0 {
-                    shade_full_block::<FS, 0>(ctx, fs, tile, p, arena, format, bx, by)
+                    full_block::<FS, 0>(ctx, fs, tile, p, arena, format, bx, by)
                 } else if ctx.n <= 4 {
-                    shade_full_block::<FS, 4>(ctx, fs, tile, p, arena, format, bx, by)
+                    full_block::<FS, 4>(ctx, fs, tile, p, arena, format, bx, by)
                 } else {
-                    shade_full_block::<FS, MAX_VARYINGS>(ctx, fs, tile, p, arena, format, bx, by)
+                    full_block::<FS, MAX_VARYINGS>(ctx, fs, tile, p, arena, format, bx, by)
                 };
                 count += full.unwrap_or_else(|| {
                     shade_block_single(ctx, fs, tile, p, arena, format, bx, by, m)
@@ -866,12 +899,56 @@ fn shade_block_single<FS: FragmentShader>(
     count
 }
 
+/// [`shade_full_block`] through its AVX2 build when the draw allows it. The build is the same
+/// source compiled for 8-wide vectors: IEEE operations give the same bits at any width, and
+/// Rust never contracts a multiply and an add into an FMA, so both builds agree bit for bit
+/// (a test renders with both).
+#[allow(clippy::too_many_arguments)]
+#[allow(unsafe_code)]
+#[inline]
+fn full_block<FS: FragmentShader, const NV: usize>(
+    ctx: &Ctx<'_>,
+    fs: &FS,
+    tile: &mut Tile,
+    p: &Prim,
+    arena: &[f32],
+    format: crate::target::DepthFormat,
+    bx: i32,
+    by: i32,
+) -> Option<u64> {
+    #[cfg(target_arch = "x86_64")]
+    if ctx.avx2 {
+        // SAFETY: `ctx.avx2` is true only when `is_x86_feature_detected!("avx2")` returned
+        // true for this CPU (`draw`), which is the only requirement of a
+        // `#[target_feature(enable = "avx2")]` function.
+        return unsafe { shade_full_block_avx2::<FS, NV>(ctx, fs, tile, p, arena, format, bx, by) };
+    }
+    shade_full_block::<FS, NV>(ctx, fs, tile, p, arena, format, bx, by)
+}
+
+/// The AVX2 build of [`shade_full_block`] (inlined into this function, with its callees).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn shade_full_block_avx2<FS: FragmentShader, const NV: usize>(
+    ctx: &Ctx<'_>,
+    fs: &FS,
+    tile: &mut Tile,
+    p: &Prim,
+    arena: &[f32],
+    format: crate::target::DepthFormat,
+    bx: i32,
+    by: i32,
+) -> Option<u64> {
+    shade_full_block::<FS, NV>(ctx, fs, tile, p, arena, format, bx, by)
+}
+
 /// A fully covered 4×4 block, single sample, early depth: the same values as
 /// [`shade_block_single`] bit for bit, computed in arrays the compiler vectorises. The exact
 /// edge functions are summed in f64, which is exact (hence equal to the i64 sums converted)
 /// while they stay below 2^52; otherwise `None` sends the block to the scalar path.
 #[allow(clippy::too_many_arguments)]
-#[inline]
+#[inline(always)]
 fn shade_full_block<FS: FragmentShader, const NV: usize>(
     ctx: &Ctx<'_>,
     fs: &FS,
@@ -1318,6 +1395,7 @@ mod tests {
             opaque_skip: false,
             over: false,
             color: ColorFormat::Rgba32F,
+            avx2: false,
         };
         let mut seed = 99u64;
         let mut rnd = || {

@@ -108,8 +108,9 @@ pub struct Tile {
     pub y0: u32,
     /// Linear RGBA per sample ([`ColorFormat::Rgba32F`]; empty otherwise).
     pub color: Vec<[f32; 4]>,
-    /// Encoded RGBA bytes per sample (the 8-bit formats; empty otherwise).
-    pub color8: Vec<[u8; 4]>,
+    /// Encoded RGBA bytes per sample, packed little-endian (R in the low byte: the memory
+    /// layout of `[r, g, b, a]`), for the 8-bit formats; empty otherwise.
+    pub color8: Vec<u32>,
     /// Depth codes per sample.
     pub depth: Vec<u32>,
 }
@@ -188,7 +189,7 @@ impl RenderTarget {
                         vec![[0.0; 4]; per_tile]
                     },
                     color8: if color_format.is_8bit() {
-                        vec![[0; 4]; per_tile]
+                        vec![0; per_tile]
                     } else {
                         Vec::new()
                     },
@@ -255,7 +256,7 @@ impl RenderTarget {
         let b = self.color_format.encode8(c);
         for t in &mut self.tiles {
             t.color.fill(c.to_array());
-            t.color8.fill(b);
+            t.color8.fill(u32::from_le_bytes(b));
         }
     }
 
@@ -290,7 +291,7 @@ impl RenderTarget {
             return None;
         }
         let (t, i) = self.locate(x, y, s);
-        self.tiles[t].color8.get(i).copied()
+        self.tiles[t].color8.get(i).map(|c| c.to_le_bytes())
     }
 
     /// The linear colour stored at index `i` of tile `t`.
@@ -298,7 +299,7 @@ impl RenderTarget {
     fn stored(&self, t: usize, i: usize) -> Vec4 {
         let tile = &self.tiles[t];
         if self.color_format.is_8bit() {
-            self.color_format.decode8(tile.color8[i])
+            self.color_format.decode8(tile.color8[i].to_le_bytes())
         } else {
             Vec4::from_array(tile.color[i])
         }
