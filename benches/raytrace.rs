@@ -2,15 +2,18 @@
 //! and random rays on the bunny and its 940k-triangle subdivision, single thread and all
 //! cores, BVH against the SAH kd-tree, and the Cornell box integrators.
 //!
-//! - `raytrace/build/*`: BVH (obvhs PLOC + 4-wide collapse) and kd-tree build times.
+//! - `raytrace/build/*`: BVH (obvhs PLOC + 8-wide collapse into 4-triangle leaves) and
+//!   kd-tree build times.
 //! - `raytrace/trace/<mesh>/<rays>/<query>`: 65 536 rays per iteration; criterion's
 //!   throughput line is rays per second. Camera rays: a 256² pinhole view of the whole model;
 //!   random rays: origins uniform in the bounding box, directions uniform on the sphere.
 //!   `par` variants split the same rays over all cores with rayon.
 //! - `raytrace/cornell/*`: a 64² Cornell box with each integrator.
 //!
-//! The Embree comparison (same mesh, same rays, same run) is
-//! `cargo run --release -p infographe-raytrace --example raybench`, which needs embreex.
+//! The Embree comparison (same mesh, same rays, same run, thread CPU time on both sides) is
+//! `cargo run --release -p infographe-raytrace --example raybench`, which needs embreex;
+//! `--example rayprofile` is the single-query driver for perf and callgrind. The traversal
+//! picks AVX2 at run time (`bvh8::Isa::detect`), so these numbers need no `-C target-cpu`.
 //! Run with `cargo bench --bench raytrace`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};

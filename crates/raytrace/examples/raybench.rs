@@ -216,7 +216,7 @@ fn main() {
     let bvh_hit = |r: &Ray| g.intersect_fast(r, f32::INFINITY).is_some();
     let kd_hit = |r: &Ray| kd.intersect(r, f32::INFINITY).is_some();
     println!(
-        "| BVH4 (obvhs PLOC) | {bvh_ms:.1} | {:.2} | {:.2} |",
+        "| BVH8 (obvhs PLOC, 8-wide collapse) | {bvh_ms:.1} | {:.2} | {:.2} |",
         rate(&bvh_hit, &cam),
         rate(&bvh_hit, &rnd)
     );
@@ -238,12 +238,12 @@ fn main() {
         rays.len() as f64 / t / 1e6
     };
     println!(
-        "| bunny BVH4 closest | camera | {:.2} | {:.2} |",
+        "| bunny BVH8 closest | camera | {:.2} | {:.2} |",
         rate(&bvh_hit, &cam),
         par_rate(&bvh_hit, &cam)
     );
     println!(
-        "| bunny BVH4 closest | random | {:.2} | {:.2} |",
+        "| bunny BVH8 closest | random | {:.2} | {:.2} |",
         rate(&bvh_hit, &rnd),
         par_rate(&bvh_hit, &rnd)
     );

@@ -1,5 +1,7 @@
 //! Wide BVHs (4 or 8 children per node) collapsed from the binary obvhs BVH, traversed with
-//! SIMD slab tests, four children per glam `Vec4` (one SSE register): [`Bvh4`] and [`Bvh8`].
+//! SIMD slab tests, four children per glam `Vec4` (one SSE register): [`Bvh4`] and [`Bvh8`],
+//! generic over what the leaves hold (a callback tests leaf slots). Meshes no longer use them:
+//! [`crate::bvh8`] stores the triangles in the leaves and is faster (see its docs).
 //!
 //! The collapse keeps the binary tree's leaves (same primitive slots), so the set of
 //! primitives reachable by a ray is the same and the conservative slab test is the binary

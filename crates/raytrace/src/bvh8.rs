@@ -671,3 +671,47 @@ impl TriangleBvh8 {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bvh::BuildQuality;
+
+    #[test]
+    fn bvh8_leaves_hold_every_triangle_once() {
+        // A random soup: every triangle must sit in exactly one leaf (padding lanes repeat a
+        // triangle of the same leaf, so count distinct indices per batch).
+        let mut rng = crate::testing::SplitMix::new(3);
+        let tris: Vec<(u32, [[f32; 3]; 3])> = (0..1000u32)
+            .map(|k| {
+                let c = rng.vector(10.0);
+                (k, [0, 1, 2].map(|_| (c + rng.vector(1.0)).to_array()))
+            })
+            .collect();
+        let bounds: Vec<(Vec3, Vec3)> = tris
+            .iter()
+            .map(|(_, p)| {
+                let [a, b, c] = p.map(Vec3::from);
+                (a.min(b).min(c), a.max(b).max(c))
+            })
+            .collect();
+        let bin = Bvh::build(&bounds, BuildQuality::Medium);
+        let slots: Vec<(u32, [[f32; 3]; 3])> =
+            bin.primitives.iter().map(|&k| tris[k as usize]).collect();
+        let mut bin = bin;
+        bin.primitives = (0..slots.len() as u32).collect();
+        let wide = TriangleBvh8::build(&bin, &slots);
+        assert!(wide.fits_stack());
+        let mut seen = vec![0u32; tris.len()];
+        for b in &wide.batches {
+            let mut lanes = b.prim.to_vec();
+            lanes.dedup();
+            for p in lanes {
+                seen[p as usize] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&n| n == 1), "{:?}", seen.iter().max());
+        // Leaves of at most four: at least a quarter as many batches as triangles.
+        assert!(wide.batches.len() * 4 >= tris.len());
+    }
+}

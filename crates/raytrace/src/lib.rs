@@ -10,8 +10,10 @@
 //! - [`shapes`]: sphere (the course's quadratic in the stable form of Ray Tracing Gems ch. 7),
 //!   plane, parallelogram, disk, box.
 //! - [`mesh`]: indexed triangle meshes with barycentric interpolation of normals and UVs.
-//! - [`bvh`]: obvhs-built BVH with a conservative traversal; [`kdtree`]: the course's BSP tree
-//!   for rays as an SAH kd-tree, for comparison.
+//! - [`bvh`]: obvhs-built BVH with a conservative traversal; [`bvh8`]: the 8-wide triangle BVH
+//!   that meshes trace (4-triangle SoA leaves, AVX2 chosen at run time, results equal to brute
+//!   force bit for bit); [`kdtree`]: the course's BSP tree for rays as an SAH kd-tree, for
+//!   comparison.
 //! - [`scene`]: instances with transforms (object-space rays, normals by the inverse
 //!   transpose) over a top-level BVH.
 //! - [`camera`]: pinhole matching the rasterizer's `look_at`·`perspective_gl` pixel for
