@@ -1,64 +1,124 @@
-//! A profiling driver (run under `perf`): renders the bench's fill and small-triangle
-//! workloads once each and reports wall times on stderr.
+//! A profiling driver (run it alone or under `perf`): renders the bench's fill, blend and
+//! small-triangle workloads on one thread, for each colour format, and reports on stderr the
+//! *CPU* time per frame read from `/proc/self/stat` (so that other jobs sharing the machine
+//! inflate it much less than wall time).
+//!
+//! `cargo run --release -p infographe-raster --example raster_profile [fill|over|small|all]`
 
 use glam::Vec4;
 use infographe_raster::*;
 
-fn main() {
-    let (w, h) = (1920u32, 1080u32);
-    let which = std::env::args().nth(1).unwrap_or_default();
-    let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
-    let fs = FragmentFn::new(|_| Some(Vec4::new(0.2, 0.5, 0.8, 0.5)));
-    let mut target = RenderTarget::new(w, h, DepthFormat::Unorm24).unwrap();
+/// Process CPU time (user + system) in seconds, from `/proc/self/stat` (Linux; 0 elsewhere).
+fn cpu_seconds() -> f64 {
+    let Ok(s) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    // Fields after the parenthesised command name; utime and stime are fields 14 and 15.
+    let rest = s.rsplit_once(')').map_or("", |(_, r)| r);
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11..13).map_or(0.0, |v| {
+        v.iter().filter_map(|x| x.parse::<f64>().ok()).sum()
+    });
+    ticks / 100.0
+}
+
+fn small_triangles(w: u32, h: u32) -> Vec<Vec4> {
+    let mut s = 1u64;
+    let mut f = || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 40) as f32 / (1u64 << 24) as f32
+    };
     let mut tris = Vec::new();
-    if which == "small" {
-        let mut s = 1u64;
-        let mut f = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 40) as f32 / (1u64 << 24) as f32
-        };
-        for _ in 0..1_000_000 {
-            let (cx, cy, z) = (f() * w as f32, f() * h as f32, 2.0 * f() - 1.0);
-            for (dx, dy) in [(0.0, 0.0), (4.5, 0.0), (0.0, 4.5)] {
-                let (x, y) = (cx + dx, cy + dy);
-                tris.push(Vec4::new(
-                    2.0 * x / w as f32 - 1.0,
-                    1.0 - 2.0 * y / h as f32,
-                    z,
-                    1.0,
-                ));
-            }
-        }
-    } else {
-        for k in 0..50 {
-            let z = 0.9 - 1.8 * k as f32 / 50.0;
-            for (x, y) in [
-                (-1.0, -1.0),
-                (1.0, -1.0),
-                (1.0, 1.0),
-                (-1.0, -1.0),
-                (1.0, 1.0),
-                (-1.0, 1.0),
-            ] {
-                tris.push(Vec4::new(x, y, z, 1.0));
-            }
+    for _ in 0..1_000_000 {
+        let (cx, cy, z) = (f() * w as f32, f() * h as f32, 2.0 * f() - 1.0);
+        let (sn, c) = (f() * std::f32::consts::TAU).sin_cos();
+        for (dx, dy) in [(0.0, 0.0), (4.5, 0.0), (0.0, 4.5)] {
+            let (x, y) = (cx + c * dx - sn * dy, cy + sn * dx + c * dy);
+            tris.push(Vec4::new(
+                2.0 * x / w as f32 - 1.0,
+                1.0 - 2.0 * y / h as f32,
+                z,
+                1.0,
+            ));
         }
     }
-    let idx: Vec<u32> = (0..tris.len() as u32).collect();
-    for _ in 0..3 {
-        let t0 = std::time::Instant::now();
-        target.clear_depth(1.0);
-        let st = draw(
-            &mut target,
-            &PipelineState::default(),
-            &vs,
-            &fs,
-            &tris,
-            &idx,
-        )
-        .unwrap();
-        eprintln!("{which}: {:?} {} fragments", t0.elapsed(), st.fragments);
+    tris
+}
+
+fn screen_triangles() -> Vec<Vec4> {
+    let mut tris = Vec::new();
+    for k in 0..50 {
+        let z = 0.9 - 1.8 * k as f32 / 50.0;
+        for (x, y) in [
+            (-1.0, -1.0),
+            (1.0, -1.0),
+            (1.0, 1.0),
+            (-1.0, -1.0),
+            (1.0, 1.0),
+            (-1.0, 1.0),
+        ] {
+            tris.push(Vec4::new(x, y, z, 1.0));
+        }
+    }
+    tris
+}
+
+fn main() {
+    let (w, h) = (1920u32, 1080u32);
+    let which = std::env::args().nth(1).unwrap_or_else(|| "all".into());
+    let frames: usize = std::env::args()
+        .nth(2)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(4);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a one-thread pool");
+    let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
+    let fs = FragmentFn::new(|_| Some(Vec4::new(0.2, 0.5, 0.8, 0.5)));
+    let small = small_triangles(w, h);
+    let screen = screen_triangles();
+    let cases: [(&str, &[Vec4], Option<BlendState>); 3] = [
+        ("small", &small, None),
+        ("fill", &screen, None),
+        ("over", &screen, Some(BlendState::over())),
+    ];
+    for format in [ColorFormat::Rgba8Unorm, ColorFormat::Rgba32F] {
+        let mut target =
+            RenderTarget::with_format(w, h, DepthFormat::Unorm24, SamplePattern::Single, format)
+                .expect("a 1080p target");
+        for (name, tris, blend) in cases {
+            if which != "all" && which != name {
+                continue;
+            }
+            let idx: Vec<u32> = (0..tris.len() as u32).collect();
+            let st = PipelineState {
+                blend,
+                depth: Some(DepthState {
+                    func: CompareFunc::Less,
+                    write: blend.is_none(),
+                }),
+                ..PipelineState::default()
+            };
+            let (t0, c0) = (std::time::Instant::now(), cpu_seconds());
+            let mut fragments = 0;
+            for _ in 0..frames {
+                pool.install(|| {
+                    target.clear_depth(1.0);
+                    fragments = draw(&mut target, &st, &vs, &fs, tris, &idx)
+                        .expect("valid draw")
+                        .fragments;
+                });
+            }
+            let cpu = (cpu_seconds() - c0) / frames as f64;
+            let wall = t0.elapsed().as_secs_f64() / frames as f64;
+            eprintln!(
+                "{name:5} {format:?}: {:.1} ms CPU, {:.1} ms wall per frame, {fragments} fragments",
+                1e3 * cpu,
+                1e3 * wall
+            );
+        }
     }
 }
