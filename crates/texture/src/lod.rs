@@ -15,7 +15,7 @@
 //! `P_x`, `P_y` the two lengths above, `N = min(⌈P_max/P_min⌉, maxAniso)`, `λ = log2(P_max/N)`,
 //! then `N` probes along the major axis.
 
-use glam::Vec2;
+use glam::{Vec2, Vec4};
 
 /// The maximum absolute LOD bias (GL's `MAX_TEXTURE_LOD_BIAS`; the spec minimum is 2, Mesa and
 /// most drivers report 16+; we use the GL 4.6 minimum-maximum of 16 as in llvmpipe).
@@ -98,12 +98,16 @@ pub fn apply_lod_params(lambda_base: f32, p: &LodParams) -> f32 {
 
 /// λ for an isotropic lookup: `clamp(log2 ρ + bias)`.
 ///
-/// Computed as `½·log2(ρ²)` in f64 with [`half_log2`] (ρ² = the larger squared footprint
-/// length, exact up to f64 rounding), so neither a square root nor a libm `log2f` call is
-/// needed: the result is the f32 rounding of a value within 1.1e-9 of the exact `log2 ρ` of
-/// the given derivatives (powers of two give exact integers), i.e. λ is f32-exact up to a
-/// 1.1e-9 shift of the rounding boundaries, far inside GL's allowance (§8.14: λ may be
-/// approximated) and the 1/256 of the issue.
+/// Computed as `½·log2(ρ²)` in f32 with [`half_log2`] (ρ² = the larger squared footprint
+/// length), without a square root, a division or a libm call, on a short dependency chain
+/// (the texel addresses of a lookup wait on it). Accuracy: ρ² carries three f32 roundings
+/// (relative 3·2^-24, i.e. 1.3e-7 in λ) and [`half_log2`] adds at most 1e-7 plus the
+/// rounding of its result, so λ is within 2.3e-7 + 1 ulp(λ) of the exact `log2 ρ` of the given
+/// derivatives: far inside GL's allowance (§8.14 lets λ be approximated; hardware keeps 8
+/// fractional bits) and the issue's 1/256. Powers of two give exact integers, so a 1:1 mapping
+/// is exactly λ = 0 (magnification). Footprints beyond f32 (ρ² > 3.4e38 texels²) give λ = +∞
+/// (the last level, as the old f64 value past 64 did); NaN derivatives are dropped by the
+/// `max` (the other axis decides), and a NaN λ becomes the base level in [`apply_lod_params`].
 #[inline]
 pub fn lambda(dst_dx: Vec2, dst_dy: Vec2, width: usize, height: usize, p: &LodParams) -> f32 {
     // Sides up to 2^24 are exact in f32 (textures refuse larger ones).
@@ -113,45 +117,54 @@ pub fn lambda(dst_dx: Vec2, dst_dy: Vec2, width: usize, height: usize, p: &LodPa
 /// [`lambda`] with the base size already as f32 (the fast path keeps it precomputed).
 #[inline(always)]
 pub(crate) fn lambda_sized(dst_dx: Vec2, dst_dy: Vec2, wf: f32, hf: f32, p: &LodParams) -> f32 {
-    let (w, h) = (wf as f64, hf as f64);
-    let (ux, vx) = (dst_dx.x as f64 * w, dst_dx.y as f64 * h);
-    let (uy, vy) = (dst_dy.x as f64 * w, dst_dy.y as f64 * h);
-    // `f64::max` drops a NaN operand as `footprint_lengths(..).max(..)` did.
-    let rho2 = (ux * ux + vx * vx).max(uy * uy + vy * vy);
-    apply_lod_params(half_log2(rho2) as f32, p)
+    // (u_x, v_x, u_y, v_y) in one SSE multiply, squared in another.
+    let d = Vec4::new(dst_dx.x, dst_dx.y, dst_dy.x, dst_dy.y) * Vec4::new(wf, hf, wf, hf);
+    let d2 = d * d;
+    // `f32::max` drops a NaN operand, as the f64 `max` of the footprint lengths did.
+    let rho2 = (d2.x + d2.y).max(d2.z + d2.w);
+    apply_lod_params(half_log2(rho2), p)
 }
 
-/// `½·log2 x` for f64 `x`, within 1.1e-9 absolute of the exact value for every positive
-/// finite `x` (exact for powers of four); `x = 0` gives −∞, `+∞` gives `+∞`, NaN and negative
-/// `x` give NaN (those take the libm path).
+/// Entries of the [`half_log2`] table: the top 7 mantissa bits pick `c = 1 + i/128`.
+const LOG2_TABLE_BITS: u32 = 7;
+
+/// `(1/c_i, log2 c_i)` for `c_i = 1 + i/128`, rounded to f32 once (from f64).
+fn log2_table() -> &'static [(f32, f32); 1 << LOG2_TABLE_BITS] {
+    static T: std::sync::OnceLock<[(f32, f32); 1 << LOG2_TABLE_BITS]> = std::sync::OnceLock::new();
+    T.get_or_init(|| {
+        std::array::from_fn(|i| {
+            let c = 1.0 + i as f64 / (1u32 << LOG2_TABLE_BITS) as f64;
+            ((1.0 / c) as f32, c.log2() as f32)
+        })
+    })
+}
+
+/// `½·log2 x` in f32 by table and a cubic: within 1e-7 plus one f32 rounding of the result's
+/// magnitude (≤ 1 ulp) of the exact value for every normal positive finite `x`, and exact for
+/// powers of four; 0 gives −∞, +∞ gives +∞, NaN, negative and subnormal `x` take the libm
+/// path (`0.5·x.log2()`).
 ///
-/// `x = m·2^e` with `m ∈ [√½, √2)`; `log2 m = (2/ln 2)·atanh z`, `z = (m − 1)/(m + 1)`,
-/// `|z| ≤ 3 − 2√2 < 0.1716`, summed as `z + z³/3 + … + z⁹/9`. The dropped tail is at most
-/// `(2/ln 2)·|z|¹¹/(11·(1 − z²)) < 1.05e-9`, halved below 5.3e-10; the f64 evaluation adds
-/// ~1e-15. Branch-free apart from the special-value test, no division other than `z`'s.
+/// `x = m·2^e`, `m ∈ [1, 2)`; the top 7 bits of m give `c = 1 + i/128 ≤ m`; `r = m·(1/c) − 1 ∈
+/// [0, 2^-7)` (the subtraction is exact, Sterbenz); `log2 m = log2 c + log2(1 + r)` with
+/// `log2(1 + r) ≈ (r − r²/2 + r³/3)/ln 2`, whose truncation error is below
+/// `r⁴/(4 ln 2) < 1.4e-9`. The f32 roundings of `1/c` and of `m·(1/c)` (2^-24 relative each)
+/// move r by at most 1.2e-7, i.e. `log2 m` by 1.7e-7; `log2 c` is rounded to 2^-25; halving
+/// gives the 1e-7. For `m = 1` (powers of two) `1/c = 1`, `log2 c = 0`, `r = 0`: exactly `e/2`.
 #[inline]
-pub fn half_log2(x: f64) -> f64 {
-    // Normal positive finite values only (f32 squares never reach f64 subnormals).
-    if !(f64::MIN_POSITIVE..f64::INFINITY).contains(&x) {
+pub fn half_log2(x: f32) -> f32 {
+    if !(f32::MIN_POSITIVE..f32::INFINITY).contains(&x) {
         return 0.5 * x.log2();
     }
     let bits = x.to_bits();
-    // Shift the split point of the mantissa to √2: mantissas at or above √2 count as m/2 in
-    // the next binade, so `m ∈ [√½, √2)` and |z| stays small.
-    const SQRT2_MANT: u64 = 0x0006_a09e_667f_3bcd;
-    let mant = bits & ((1u64 << 52) - 1);
-    let up = (mant >= SQRT2_MANT) as u64;
-    let e = ((bits >> 52) as i64 - 1023 + up as i64) as f64;
-    let m = f64::from_bits(mant | ((1023 - up) << 52));
-    let z = (m - 1.0) / (m + 1.0);
-    let z2 = z * z;
-    // (2/ln 2)/k for k = 1, 3, 5, 7, 9, pre-halved.
-    const C1: f64 = std::f64::consts::LOG2_E;
-    const C3: f64 = std::f64::consts::LOG2_E / 3.0;
-    const C5: f64 = std::f64::consts::LOG2_E / 5.0;
-    const C7: f64 = std::f64::consts::LOG2_E / 7.0;
-    const C9: f64 = std::f64::consts::LOG2_E / 9.0;
-    0.5 * e + z * (C1 + z2 * (C3 + z2 * (C5 + z2 * (C7 + z2 * C9))))
+    let e = ((bits >> 23) as i32 - 127) as f32;
+    let i = ((bits >> (23 - LOG2_TABLE_BITS)) & ((1 << LOG2_TABLE_BITS) - 1)) as usize;
+    let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    let (inv_c, log_c) = log2_table()[i];
+    let r = m * inv_c - 1.0;
+    const K1: f32 = std::f32::consts::LOG2_E;
+    const K2: f32 = -std::f32::consts::LOG2_E / 2.0;
+    const K3: f32 = std::f32::consts::LOG2_E / 3.0;
+    0.5 * ((e + log_c) + r * (K1 + r * (K2 + r * K3)))
 }
 
 /// The anisotropic probe count and λ: `N = min(⌈P_max/P_min⌉, max_aniso)` (at least 1) and
@@ -252,29 +265,41 @@ mod tests {
 
     #[test]
     fn half_log2_within_derived_bound() {
-        // Bound from the doc: series tail < 5.3e-10, plus the f64 evaluation (a few ulps of
-        // |½·log2 x| ≤ 512, ≲ 1e-12); libm's f64 `log2` (< 1 ulp) is the reference.
+        // The doc's bound: 1e-7 plus one rounding at the result's magnitude (two f32
+        // additions at |log2 x|, halved: 1 ulp of the result); libm's f64 `log2` (< 1 ulp of
+        // f64) is the reference.
         use infographe_math::random::SplitMix64;
         let mut rng = SplitMix64::new(11);
-        let mut worst = 0.0f64;
-        for _ in 0..100_000 {
-            let x = 2f64.powf(rng.uniform(-600.0, 600.0));
-            worst = worst.max((half_log2(x) - 0.5 * x.log2()).abs());
+        let check = |x: f32| {
+            let got = half_log2(x) as f64;
+            let exact = 0.5 * (x as f64).log2();
+            let ulp = (exact.abs() as f32).next_up() as f64 - exact.abs() as f32 as f64;
+            let err = (got - exact).abs();
+            assert!(err <= 1e-7 + ulp, "x {x:e}: {got} vs {exact} (err {err:e})");
+        };
+        for _ in 0..200_000 {
+            check(2f64.powf(rng.uniform(-126.0, 128.0)) as f32);
         }
-        // Mantissas right at the √2 split and powers of four (exact) too.
-        for e in -300..300 {
-            let p = 2f64.powi(e);
-            assert_eq!(half_log2(p * p), e as f64);
-            let r2 = std::f64::consts::SQRT_2;
-            for m in [r2, r2.next_up(), r2.next_down()] {
-                worst = worst.max((half_log2(p * m) - 0.5 * (p * m).log2()).abs());
+        // Every table cell's edges, at several binades.
+        for e in [-100i32, -7, -1, 0, 1, 5, 60] {
+            for i in 0..=128u32 {
+                let c = (1.0 + i as f32 / 128.0) * 2f32.powi(e);
+                for x in [c, c.next_up(), c.next_down()] {
+                    if x.is_finite() && x >= f32::MIN_POSITIVE {
+                        check(x);
+                    }
+                }
             }
         }
-        assert!(worst < 5.3e-10 + 1e-12, "worst {worst:e}");
-        assert_eq!(half_log2(0.0), f64::NEG_INFINITY);
-        assert_eq!(half_log2(f64::INFINITY), f64::INFINITY);
-        assert!(half_log2(f64::NAN).is_nan() && half_log2(-1.0).is_nan());
-        assert_eq!(half_log2(f64::MIN_POSITIVE / 4.0), -512.0);
+        // Powers of four are exact: λ = k for ρ = 2^k (a 1:1 mapping is exactly λ = 0).
+        for k in -63..=63 {
+            assert_eq!(half_log2(4f32.powi(k)), k as f32);
+        }
+        assert_eq!(half_log2(0.0), f32::NEG_INFINITY);
+        assert_eq!(half_log2(f32::INFINITY), f32::INFINITY);
+        assert!(half_log2(f32::NAN).is_nan() && half_log2(-1.0).is_nan());
+        // Subnormals go through libm: 2^-140 → −70.
+        assert_eq!(half_log2(2f32.powi(-140)), -70.0);
     }
 
     #[test]
