@@ -50,12 +50,12 @@ const PREFETCH_ABOVE: usize = 2 << 20;
 /// Child tag: set for a leaf (the rest is its batch index), clear for an inner node.
 const LEAF_BIT: u32 = 1 << 31;
 
-/// Eight children's boxes, `b[2·axis]` the minima and `b[2·axis + 1]` the maxima, lane `i` for
+/// Eight children's boxes, `b[axis][0]` the minima and `b[axis][1]` the maxima, lane `i` for
 /// child `i`; empty lanes hold the inverted box `[+∞, −∞]`, which no ray enters.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
 struct Node8 {
-    b: [[Vec4; 2]; 6],
+    b: [[[Vec4; 2]; 2]; 3],
     /// Inner child: node index; leaf child: `LEAF_BIT | batch`.
     child: [u32; 8],
 }
@@ -93,8 +93,9 @@ impl Isa {
 pub struct Ray8 {
     o: [Vec4; 3],
     inv: [Vec4; 3],
-    /// Index into `Node8::b` of the near plane per axis (`2a`, or `2a + 1` for `d < 0`).
-    near: [usize; 3],
+    /// Per axis, whether `d < 0` (then the near plane is the maximum): `Node8::b[a][neg]` is
+    /// the near plane, `b[a][!neg]` the far one. A `bool` index needs no bounds check.
+    neg: [bool; 3],
 }
 
 impl Ray8 {
@@ -105,11 +106,10 @@ impl Ray8 {
         if !inv.is_finite() {
             return None;
         }
-        let near = |a: usize| 2 * a + usize::from(direction[a] < 0.0);
         Some(Self {
             o: [origin.x, origin.y, origin.z].map(Vec4::splat),
             inv: [inv.x, inv.y, inv.z].map(Vec4::splat),
-            near: [near(0), near(1), near(2)],
+            neg: [direction.x < 0.0, direction.y < 0.0, direction.z < 0.0],
         })
     }
 }
@@ -239,22 +239,15 @@ impl TriangleBvh8 {
         }
         let index = self.nodes.len();
         self.nodes.push(Node8 {
-            b: [
-                [Vec4::INFINITY; 2],
-                [Vec4::NEG_INFINITY; 2],
-                [Vec4::INFINITY; 2],
-                [Vec4::NEG_INFINITY; 2],
-                [Vec4::INFINITY; 2],
-                [Vec4::NEG_INFINITY; 2],
-            ],
+            b: [[[Vec4::INFINITY; 2], [Vec4::NEG_INFINITY; 2]]; 3],
             child: [0; 8],
         });
         let mut node = self.nodes[index];
         for (lane, &k) in kids.iter().enumerate() {
             let c = b.nodes[k];
             for a in 0..3 {
-                node.b[2 * a][lane / 4][lane % 4] = c.min[a];
-                node.b[2 * a + 1][lane / 4][lane % 4] = c.max[a];
+                node.b[a][0][lane / 4][lane % 4] = c.min[a];
+                node.b[a][1][lane / 4][lane % 4] = c.max[a];
             }
             node.child[lane] = if count[k] <= LEAF_MAX {
                 LEAF_BIT | self.leaf(b, k, tris)
@@ -294,7 +287,8 @@ impl TriangleBvh8 {
             let mut tn = Vec4::ZERO;
             let mut tf = far_init;
             for a in 0..3 {
-                let (near, far) = (n.b[r.near[a]][g], n.b[r.near[a] ^ 1][g]);
+                let neg = r.neg[a];
+                let (near, far) = (n.b[a][usize::from(neg)][g], n.b[a][usize::from(!neg)][g]);
                 tn = tn.max((near - r.o[a]) * r.inv[a]);
                 tf = tf.min((far - r.o[a]) * r.inv[a]);
             }
@@ -324,7 +318,11 @@ impl TriangleBvh8 {
         let mut tn = _mm256_set1_ps(0.0);
         let mut tf = _mm256_set1_ps(reach);
         for a in 0..3 {
-            let (near, far) = (wide(n.b[r.near[a]]), wide(n.b[r.near[a] ^ 1]));
+            let neg = r.neg[a];
+            let (near, far) = (
+                wide(n.b[a][usize::from(neg)]),
+                wide(n.b[a][usize::from(!neg)]),
+            );
             let (o, inv) = (splat(r.o[a]), splat(r.inv[a]));
             tn = _mm256_max_ps(tn, _mm256_mul_ps(_mm256_sub_ps(near, o), inv));
             tf = _mm256_min_ps(tf, _mm256_mul_ps(_mm256_sub_ps(far, o), inv));
