@@ -111,6 +111,7 @@ fn main() {
         "| mesh | rays | n | ours closest Mrays/s | Embree | ratio | ours occluded | Embree | ratio | same prim | build ms ours / Embree |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    let mut per_ray = Vec::new();
     for (name, mesh) in meshes {
         let t = Instant::now();
         let g = MeshGeometry::with_quality(mesh.clone(), quality).expect("mesh");
@@ -141,7 +142,21 @@ fn main() {
                 &[],
             );
             let n = rays.len() as f64;
+            // The slice API (`intersect_many`), as embreex's `run` hands Embree the whole
+            // array; the per-ray API is timed too (the second table).
+            let mut hits = Vec::new();
             let (tc, prims) = best_of(5, || {
+                g.intersect_many(&rays, f32::INFINITY, &mut hits);
+                hits.iter()
+                    .map(|h| h.map_or(-1, |h| h.triangle as i32))
+                    .collect::<Vec<i32>>()
+            });
+            let mut occ = Vec::new();
+            let (to, _) = best_of(5, || {
+                g.occluded_many(&rays, f32::INFINITY, &mut occ);
+                occ.iter().filter(|&&o| o).count()
+            });
+            let (tc1, prims1) = best_of(5, || {
                 rays.iter()
                     .map(|r| {
                         g.intersect_fast(r, f32::INFINITY)
@@ -149,9 +164,15 @@ fn main() {
                     })
                     .collect::<Vec<i32>>()
             });
-            let (to, _) = best_of(5, || {
+            let (to1, _) = best_of(5, || {
                 rays.iter().filter(|r| g.occluded(r, f32::INFINITY)).count()
             });
+            assert_eq!(prims, prims1, "slice and per-ray APIs disagree");
+            per_ray.push(format!(
+                "| {name} | {kind} | {:.2} | {:.2} |",
+                n / tc1 / 1e6,
+                n / to1 / 1e6
+            ));
             let out = if no_embree {
                 Err(std::io::Error::other("--no-embree"))
             } else {
@@ -191,6 +212,14 @@ fn main() {
                 agree
             );
         }
+    }
+    println!();
+    println!(
+        "| per-ray API (`intersect_fast`, `occluded`) | rays | closest Mrays/s | occluded Mrays/s |"
+    );
+    println!("|---|---|---|---|");
+    for line in &per_ray {
+        println!("{line}");
     }
     // BVH vs the SAH kd-tree (the course's BSP tree for rays) on the bunny, same rays.
     let bunny = workload::bunny();

@@ -23,6 +23,7 @@ use std::cell::RefCell;
 use glam::{Vec3, Vec4};
 
 use crate::bvh::{Bvh, TIE_SLACK, closer};
+use crate::ray::Ray;
 use crate::triangle::{Hit4, Triangle4, TriangleRay, intersect_triangle4};
 
 /// Exit widening `2γ₃` (see [`crate::bvh`]).
@@ -347,6 +348,138 @@ impl TriangleBvh8 {
             Ok(mut stack) => self.closest_isa(isa, tr, r, t_max, &mut stack),
             Err(_) => self.closest_fresh_stack(isa, tr, r, t_max),
         })
+    }
+
+    /// [`Self::closest`] over many rays in one call: `out[i]` is `None` when ray `i` is not
+    /// this tree's to trace (some `1/d` infinite: the caller uses the binary traversal),
+    /// `Some(None)` for an invalid ray or a miss, else `Some(Some(hit))`, bit-identical to
+    /// [`Self::closest`]. One dispatch, one stack and one setup for the whole slice: on the
+    /// bunny's camera rays that is ~100 of ~600 instructions per ray (callgrind).
+    pub(crate) fn closest_many(
+        &self,
+        isa: Isa,
+        rays: &[Ray],
+        t_max: f32,
+        out: &mut [Option<Option<Closest>>],
+    ) {
+        let mut stack = [(0u32, 0.0f32); STACK];
+        match isa {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2Fma(_) => {
+                #[allow(unsafe_code)]
+                // SAFETY: `closest_many_avx2` only needs AVX2 and FMA; holding an
+                // `Isa::Avx2Fma` proves `Isa::detect` checked both (see `closest_isa`).
+                unsafe {
+                    self.closest_many_avx2(rays, t_max, out, &mut stack)
+                }
+            }
+            _ => self.closest_many_impl(rays, t_max, out, &mut stack, Self::slab8, |_| {}),
+        }
+    }
+
+    /// [`Self::occluded`] over many rays, `out[i]` as in [`Self::closest_many`].
+    pub(crate) fn occluded_many(
+        &self,
+        isa: Isa,
+        rays: &[Ray],
+        t_max: f32,
+        out: &mut [Option<bool>],
+    ) {
+        let mut stack = [0u32; STACK];
+        match isa {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2Fma(_) => {
+                #[allow(unsafe_code)]
+                // SAFETY: `occluded_many_avx2` only needs AVX2 and FMA; holding an
+                // `Isa::Avx2Fma` proves `Isa::detect` checked both (see `closest_isa`).
+                unsafe {
+                    self.occluded_many_avx2(rays, t_max, out, &mut stack)
+                }
+            }
+            _ => self.occluded_many_impl(rays, t_max, out, &mut stack, Self::slab8, |_| {}),
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn closest_many_avx2(
+        &self,
+        rays: &[Ray],
+        t_max: f32,
+        out: &mut [Option<Option<Closest>>],
+        stack: &mut [(u32, f32); STACK],
+    ) {
+        self.closest_many_impl(
+            rays,
+            t_max,
+            out,
+            stack,
+            |n, r, t| Self::slab8_avx(n, r, t),
+            |p| prefetch_line(p),
+        )
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn occluded_many_avx2(
+        &self,
+        rays: &[Ray],
+        t_max: f32,
+        out: &mut [Option<bool>],
+        stack: &mut [u32; STACK],
+    ) {
+        self.occluded_many_impl(
+            rays,
+            t_max,
+            out,
+            stack,
+            |n, r, t| Self::slab8_avx(n, r, t),
+            |p| prefetch_line(p),
+        )
+    }
+
+    #[inline(always)]
+    fn closest_many_impl(
+        &self,
+        rays: &[Ray],
+        t_max: f32,
+        out: &mut [Option<Option<Closest>>],
+        stack: &mut [(u32, f32); STACK],
+        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
+        prefetch: impl Fn(*const u8),
+    ) {
+        for (ray, o) in rays.iter().zip(out.iter_mut()) {
+            *o = if !ray.is_valid() {
+                Some(None)
+            } else {
+                Ray8::new(ray.origin, ray.direction).map(|r8| {
+                    let tr = TriangleRay::new(ray);
+                    self.closest_impl(&tr, &r8, t_max, stack, &slab, &prefetch)
+                })
+            };
+        }
+    }
+
+    #[inline(always)]
+    fn occluded_many_impl(
+        &self,
+        rays: &[Ray],
+        t_max: f32,
+        out: &mut [Option<bool>],
+        stack: &mut [u32; STACK],
+        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
+        prefetch: impl Fn(*const u8),
+    ) {
+        for (ray, o) in rays.iter().zip(out.iter_mut()) {
+            *o = if !ray.is_valid() {
+                Some(false)
+            } else {
+                Ray8::new(ray.origin, ray.direction).map(|r8| {
+                    let tr = TriangleRay::new(ray);
+                    self.occluded_impl(&tr, &r8, t_max, stack, &slab, &prefetch)
+                })
+            };
+        }
     }
 
     // The unreachable fallbacks live out of line: inline, the compiler zeroed their array on

@@ -20,6 +20,10 @@ use crate::error::RaytraceError;
 use crate::ray::{Ray, SurfaceHit};
 use crate::triangle::{TriangleHit, TriangleRay, intersect_triangle_arrays, triangle_hit_point};
 
+/// Rays per call of the 8-wide traversal in [`MeshGeometry::intersect_many`] (a small buffer
+/// on the stack; the per-slice setup is already negligible at this size).
+const CHUNK: usize = 64;
+
 /// An indexed triangle mesh; triangles wound counter-clockwise seen from the front, so
 /// that `(p1 − p0) × (p2 − p0)` is the outward normal.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -270,6 +274,56 @@ impl MeshGeometry {
         self.bvh
             .traverse_closest(&SlabRay::new(ray.origin, ray.direction), t_max, leaf);
         best
+    }
+
+    /// [`Self::intersect_fast`] of every ray of `rays` (same results, in order), with one
+    /// dispatch and one traversal setup per slice instead of per ray: the form to use for
+    /// bundles of rays (Embree's `rtcIntersect1M`, embreex's `run`, are the same idea).
+    pub fn intersect_many(&self, rays: &[Ray], t_max: f32, out: &mut Vec<Option<MeshHit>>) {
+        out.clear();
+        out.reserve(rays.len());
+        if !self.bvh8.fits_stack() {
+            out.extend(rays.iter().map(|r| self.intersect_fast(r, t_max)));
+            return;
+        }
+        let mut buf = [None; CHUNK];
+        for (k, chunk) in rays.chunks(CHUNK).enumerate() {
+            let buf = &mut buf[..chunk.len()];
+            self.bvh8.closest_many(self.isa, chunk, t_max, buf);
+            for (i, r) in buf.iter().enumerate() {
+                out.push(match r {
+                    Some(c) => c.map(|c| MeshHit {
+                        hit: TriangleHit {
+                            t: c.t,
+                            b0: c.b[0],
+                            b1: c.b[1],
+                            b2: c.b[2],
+                        },
+                        triangle: c.prim,
+                    }),
+                    // Infinite 1/d: the binary traversal, as `intersect_fast` does.
+                    None => self.intersect_fast(&rays[k * CHUNK + i], t_max),
+                });
+            }
+        }
+    }
+
+    /// [`Self::occluded`] of every ray of `rays`, as [`Self::intersect_many`].
+    pub fn occluded_many(&self, rays: &[Ray], t_max: f32, out: &mut Vec<bool>) {
+        out.clear();
+        out.reserve(rays.len());
+        if !self.bvh8.fits_stack() {
+            out.extend(rays.iter().map(|r| self.occluded(r, t_max)));
+            return;
+        }
+        let mut buf = [None; CHUNK];
+        for (k, chunk) in rays.chunks(CHUNK).enumerate() {
+            let buf = &mut buf[..chunk.len()];
+            self.bvh8.occluded_many(self.isa, chunk, t_max, buf);
+            for (i, r) in buf.iter().enumerate() {
+                out.push(r.unwrap_or_else(|| self.occluded(&rays[k * CHUNK + i], t_max)));
+            }
+        }
     }
 
     /// Closest hit by testing every triangle (the reference for the BVH; same tie rule).
@@ -550,6 +604,7 @@ mod tests {
         assert_eq!((g.triangle_count(), g.skipped_degenerate), (3674, 0));
         let (lo, hi) = g.bounds().unwrap();
         let mut rng = SplitMix::new(4);
+        let mut rays = Vec::new();
         for k in 0..4000 {
             let o = 0.5 * (lo + hi) + (hi - lo) * rng.vector(1.0);
             let d = if k % 2 == 0 {
@@ -563,7 +618,24 @@ mod tests {
                 assert_eq!(g.intersect_fast_isa(&ray, f32::INFINITY, isa), b, "{isa:?}");
                 assert_eq!(g.occluded_isa(&ray, f32::INFINITY, isa), b.is_some());
             }
+            rays.push(ray);
         }
+        // The slice API: the same answers, including the rays it hands back to the binary
+        // traversal (axis-parallel: infinite 1/d) and invalid ones, across chunk boundaries.
+        let c = 0.5 * (lo + hi);
+        rays.insert(100, Ray::new(c - Vec3::X, Vec3::X));
+        rays.insert(200, Ray::new(c, Vec3::ZERO));
+        rays.insert(300, Ray::new(c - Vec3::Y, Vec3::new(0.0, 1.0, 0.0)));
+        let (mut many, mut occ) = (Vec::new(), Vec::new());
+        g.intersect_many(&rays, f32::INFINITY, &mut many);
+        g.occluded_many(&rays, f32::INFINITY, &mut occ);
+        assert_eq!(many.len(), rays.len());
+        for ((r, m), o) in rays.iter().zip(&many).zip(&occ) {
+            let b = g.intersect_brute_force(r, f32::INFINITY);
+            assert_eq!(*m, b);
+            assert_eq!(*o, b.is_some());
+        }
+        assert!(many[100].is_some() && many[200].is_none() && many[300].is_some());
     }
 
     #[test]
