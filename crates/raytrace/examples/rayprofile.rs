@@ -3,7 +3,8 @@
 //!
 //! `cargo run --release -p infographe-raytrace --example rayprofile -- MESH RAYS QUERY N Q`
 //! with MESH `bunny` or `bunny940k`, RAYS `camera` or `random` (the rays of `raybench`),
-//! QUERY `closest`, `occluded`, `both` or `none` (setup only, to subtract), N rays (default
+//! QUERY `closest`, `occluded`, `both`, `closest_many`, `occluded_many` (the slice API) or
+//! `none` (setup only, to subtract), N rays (default
 //! 65 536) and the build quality Q, `fast`, `medium` (default) or `slow`. Instruction counts
 //! under callgrind are deterministic, so they compare traversal variants on a loaded machine
 //! where timings are not: (count − count with `none`) / N is instructions per ray.
@@ -62,13 +63,21 @@ fn main() {
     };
     let query = arg(2, "both");
     let mut hits = 0usize;
-    if query != "occluded" && query != "none" {
+    if query == "closest_many" {
+        let mut out = Vec::new();
+        g.intersect_many(&rays, f32::INFINITY, &mut out);
+        hits += out.iter().filter(|h| h.is_some()).count();
+    } else if query == "occluded_many" {
+        let mut out = Vec::new();
+        g.occluded_many(&rays, f32::INFINITY, &mut out);
+        hits += out.iter().filter(|&&o| o).count();
+    } else if query != "occluded" && query != "none" {
         hits += rays
             .iter()
             .filter(|r| g.intersect_fast(r, f32::INFINITY).is_some())
             .count();
     }
-    if query != "closest" && query != "none" {
+    if query != "closest" && query != "none" && !query.ends_with("_many") {
         hits += rays.iter().filter(|r| g.occluded(r, f32::INFINITY)).count();
     }
     println!(
