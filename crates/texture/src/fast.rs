@@ -24,7 +24,9 @@ use glam::{Vec2, Vec4};
 
 /// A wrap mode known at compile time.
 trait Wrap {
-    /// GL's wrap of texel index (never the border) on four integer-valued f32 lanes `f` (`|f| ≤ 2^30`), for the indices `f` and
+    /// GL's wrap of texel index `i` on a level of `size` texels (never the border).
+    fn wrap(i: i32, size: i32) -> i32;
+    /// The same on four integer-valued f32 lanes `f` (`|f| ≤ 2^30`), for the indices `f` and
     /// `f + 1` of a bilinear footprint, exactly (every value involved is an integer of at most
     /// 31 bits whose exact result is representable, so each f32 operation is exact): returns
     /// `(wrap(f), wrap(f + 1))` as f32 lanes in `[0, size)`.
@@ -37,6 +39,10 @@ trait Wrap {
 struct RepeatPow2;
 impl Wrap for RepeatPow2 {
     const REPEAT: bool = true;
+    #[inline(always)]
+    fn wrap(i: i32, size: i32) -> i32 {
+        i & (size - 1)
+    }
     #[inline(always)]
     fn wrap4(f: Vec4, size: Vec4, inv_size: Vec4) -> (Vec4, Vec4) {
         // `f − ⌊f/size⌋·size`: `f·inv_size` is exact (a power-of-two scaling), so is the
@@ -53,6 +59,10 @@ struct ClampEdge;
 impl Wrap for ClampEdge {
     const REPEAT: bool = false;
     #[inline(always)]
+    fn wrap(i: i32, size: i32) -> i32 {
+        i.clamp(0, size - 1)
+    }
+    #[inline(always)]
     fn wrap4(f: Vec4, size: Vec4, _inv_size: Vec4) -> (Vec4, Vec4) {
         // `f + 1` rounds only for |f| > 2^24, where both clamps already saturate (sizes are
         // at most 2^22 on this path).
@@ -67,6 +77,32 @@ impl Wrap for ClampEdge {
 /// Largest side the four-lane path takes: its indices go through the f32 "magic number"
 /// conversion, exact for integers in `[0, 2^22)`.
 const QUAD_MAX_SIDE: usize = 1 << 22;
+
+/// Below this magnitude a texel-space coordinate takes the short path of [`floor_small`].
+const SMALL: f32 = (1u32 << 21) as f32;
+
+/// Whether every lane of `a` and `b` is below [`SMALL`] in magnitude (false for NaN).
+#[inline(always)]
+fn all_small(a: Vec4, b: Vec4) -> bool {
+    a.abs().max(b.abs()).cmplt(Vec4::splat(SMALL)).all()
+}
+
+/// `⌊x⌋` of lanes with `|x| < 2^21`, as f32 and as i32: `x + 1.5·2^23` rounds x to the nearest
+/// integer in the low mantissa bits (the sum lies in `[2^23, 2^24)`, where the ulp is 1), the
+/// subtraction of `1.5·2^23` is exact, and one is taken off where rounding went up. The
+/// integer is read from the bits of `⌊x⌋ + 1.5·2^23` (exact again). Equal to `floor_index`
+/// (whose ±2^30 clamp does not act at these magnitudes).
+#[inline(always)]
+fn floor_small(x: Vec4) -> (Vec4, [i32; 4]) {
+    const MAGIC: f32 = 12_582_912.0;
+    let m = Vec4::splat(MAGIC);
+    let t = (x + m) - m;
+    let fl = t - Vec4::select(t.cmpgt(x), Vec4::ONE, Vec4::ZERO);
+    let i = (fl + m)
+        .to_array()
+        .map(|v| v.to_bits().wrapping_sub(MAGIC.to_bits()) as i32);
+    (fl, i)
+}
 
 /// The integer in each lane of `v` (integer-valued, in `[0, 2^22)`): adding `1.5·2^23` puts
 /// it in the low mantissa bits exactly, without the saturating conversion `as` compiles to.
@@ -125,6 +161,25 @@ fn bilinear4<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, sx: Vec4, sy: Vec4) 
     let (lo, hi) = (Vec4::splat(-LIM), Vec4::splat(LIM));
     let uu = sx * l.wf - Vec4::splat(0.5);
     let vv = sy * l.hf - Vec4::splat(0.5);
+    if all_small(uu, vv) {
+        // The common case: integer wraps on exact floors, and `uu − ⌊uu⌋ ∈ [0, 1)` needs no
+        // clamp (the general path's clamp is the identity there).
+        let (fu, iu) = floor_small(uu);
+        let (fv, iv) = floor_small(vv);
+        let a = (uu - fu).to_array();
+        let b = (vv - fv).to_array();
+        return std::array::from_fn(|k| {
+            let x = (
+                S::wrap(iu[k], l.w) as usize,
+                S::wrap(iu[k] + 1, l.w) as usize,
+            );
+            let y = (
+                T::wrap(iv[k], l.h) as usize,
+                T::wrap(iv[k] + 1, l.h) as usize,
+            );
+            blend(data, l, x, y, a[k], b[k])
+        });
+    }
     let fu = uu.clamp(lo, hi).floor();
     let fv = vv.clamp(lo, hi).floor();
     let a = (uu - fu).clamp(Vec4::ZERO, Vec4::ONE).to_array();
@@ -198,6 +253,33 @@ fn trilinear1<S: Wrap, T: Wrap>(
     let size = Vec4::new(l1.wf, l1.hf, l2.wf, l2.hf);
     let inv = Vec4::new(l1.inv_wf, l1.inv_hf, l2.inv_wf, l2.inv_hf);
     let p = Vec4::new(st.x, st.y, st.x, st.y) * size - Vec4::splat(0.5);
+    if all_small(p, p) {
+        // As in `bilinear4`: integer wraps on exact floors.
+        let (fl, i) = floor_small(p);
+        let wt = (p - fl).to_array();
+        let x1 = (
+            S::wrap(i[0], l1.w) as usize,
+            S::wrap(i[0] + 1, l1.w) as usize,
+        );
+        let y1 = (
+            T::wrap(i[1], l1.h) as usize,
+            T::wrap(i[1] + 1, l1.h) as usize,
+        );
+        let a = blend(data, l1, x1, y1, wt[0], wt[1]);
+        if f == 0.0 {
+            return a;
+        }
+        let x2 = (
+            S::wrap(i[2], l2.w) as usize,
+            S::wrap(i[2] + 1, l2.w) as usize,
+        );
+        let y2 = (
+            T::wrap(i[3], l2.h) as usize,
+            T::wrap(i[3] + 1, l2.h) as usize,
+        );
+        let b = blend(data, l2, x2, y2, wt[2], wt[3]);
+        return a * (1.0 - f) + b * f;
+    }
     let fl = p.clamp(Vec4::splat(-LIM), Vec4::splat(LIM)).floor();
     let wt = (p - fl).clamp(Vec4::ZERO, Vec4::ONE).to_array();
     let (w0, w1) = wrap_st::<S, T>(fl, size, inv);
