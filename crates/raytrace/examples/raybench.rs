@@ -82,6 +82,18 @@ fn best_of<T>(k: usize, mut f: impl FnMut() -> T) -> (f64, T) {
     (best, out.expect("k > 0"))
 }
 
+/// Wall-clock best of `k` (for the all-cores table, where this thread's CPU time would
+/// leave out the worker threads).
+fn best_of_wall<T>(k: usize, mut f: impl FnMut() -> T) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..k {
+        let t = Instant::now();
+        std::hint::black_box(f());
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    best
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     // `--no-embree`: ours only (for profiling: `perf record` then sees no Python).
@@ -263,7 +275,7 @@ fn main() {
     );
     println!("|---|---|---|---|");
     let par_rate = |f: &(dyn Fn(&Ray) -> bool + Sync), rays: &[Ray]| {
-        let (t, _) = best_of(3, || rays.par_iter().filter(|r| f(r)).count());
+        let t = best_of_wall(3, || rays.par_iter().filter(|r| f(r)).count());
         rays.len() as f64 / t / 1e6
     };
     println!(
