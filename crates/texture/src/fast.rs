@@ -78,6 +78,13 @@ impl Wrap for ClampEdge {
 /// conversion, exact for integers in `[0, 2^22)`.
 const QUAD_MAX_SIDE: usize = 1 << 22;
 
+/// `[f(0), f(1), f(2), f(3)]`, written out: `std::array::from_fn` and `map` were left as
+/// out-of-line calls per element in the hot loops (seen in callgrind).
+#[inline(always)]
+fn four<T>(mut f: impl FnMut(usize) -> T) -> [T; 4] {
+    [f(0), f(1), f(2), f(3)]
+}
+
 /// Below this magnitude a texel-space coordinate takes the short path of [`floor_small`].
 const SMALL: f32 = (1u32 << 21) as f32;
 
@@ -98,9 +105,8 @@ fn floor_small(x: Vec4) -> (Vec4, [i32; 4]) {
     let m = Vec4::splat(MAGIC);
     let t = (x + m) - m;
     let fl = t - Vec4::select(t.cmpgt(x), Vec4::ONE, Vec4::ZERO);
-    let i = (fl + m)
-        .to_array()
-        .map(|v| v.to_bits().wrapping_sub(MAGIC.to_bits()) as i32);
+    let b = (fl + m).to_array();
+    let i = four(|k| b[k].to_bits().wrapping_sub(MAGIC.to_bits()) as i32);
     (fl, i)
 }
 
@@ -109,9 +115,8 @@ fn floor_small(x: Vec4) -> (Vec4, [i32; 4]) {
 #[inline(always)]
 fn lane_indices(v: Vec4) -> [usize; 4] {
     const MAGIC: f32 = 12_582_912.0;
-    (v + Vec4::splat(MAGIC))
-        .to_array()
-        .map(|x| (x.to_bits() - MAGIC.to_bits()) as usize)
+    let b = (v + Vec4::splat(MAGIC)).to_array();
+    four(|k| (b[k].to_bits() - MAGIC.to_bits()) as usize)
 }
 
 /// Which fast lookup a sampler asks for.
@@ -168,17 +173,12 @@ fn bilinear4<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, sx: Vec4, sy: Vec4) 
         let (fv, iv) = floor_small(vv);
         let a = (uu - fu).to_array();
         let b = (vv - fv).to_array();
-        return std::array::from_fn(|k| {
-            let x = (
-                S::wrap(iu[k], l.w) as usize,
-                S::wrap(iu[k] + 1, l.w) as usize,
-            );
-            let y = (
-                T::wrap(iv[k], l.h) as usize,
-                T::wrap(iv[k] + 1, l.h) as usize,
-            );
-            blend(data, l, x, y, a[k], b[k])
-        });
+        return [
+            small_pixel::<S, T>(data, l, iu[0], iv[0], a[0], b[0]),
+            small_pixel::<S, T>(data, l, iu[1], iv[1], a[1], b[1]),
+            small_pixel::<S, T>(data, l, iu[2], iv[2], a[2], b[2]),
+            small_pixel::<S, T>(data, l, iu[3], iv[3], a[3], b[3]),
+        ];
     }
     let fu = uu.clamp(lo, hi).floor();
     let fv = vv.clamp(lo, hi).floor();
@@ -193,13 +193,29 @@ fn bilinear4<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, sx: Vec4, sy: Vec4) 
         lane_indices(y1),
     );
     let w = l.w as usize;
-    std::array::from_fn(|k| {
+    four(|k| {
         let (r0, r1) = (l.offset + y0[k] * w, l.offset + y1[k] * w);
         let (x0, x1) = (x0[k], x1[k]);
         let (t00, t10, t01, t11) = (data[r0 + x0], data[r0 + x1], data[r1 + x0], data[r1 + x1]);
         let (a, b) = (a[k], b[k]);
         (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b
     })
+}
+
+/// One pixel of [`bilinear4`]'s short path: wraps of the integer floors `i`, `j`, then the
+/// blend (a named function: as a closure it stayed an out-of-line call per pixel).
+#[inline(always)]
+fn small_pixel<S: Wrap, T: Wrap>(
+    data: &[Vec4],
+    l: LevelInfo,
+    i: i32,
+    j: i32,
+    a: f32,
+    b: f32,
+) -> Vec4 {
+    let x = (S::wrap(i, l.w) as usize, S::wrap(i + 1, l.w) as usize);
+    let y = (T::wrap(j, l.h) as usize, T::wrap(j + 1, l.h) as usize);
+    blend(data, l, x, y, a, b)
 }
 
 /// `(wrap(f), wrap(f + 1))` on lanes laid out `[s, t, s, t]`: `S` on lanes 0 and 2, `T` on
@@ -385,10 +401,10 @@ fn quad_k<const K: u8, S: Wrap, T: Wrap>(
     dx: Vec2,
     dy: Vec2,
 ) -> [Vec4; 4] {
-    let st = st.map(nan_to_zero);
+    let st = four(|k| nan_to_zero(st[k]));
     let (data, l) = img.base();
     match K {
-        0 => st.map(|p| nearest1::<S, T>(data, l, p)),
+        0 => four(|k| nearest1::<S, T>(data, l, st[k])),
         1 => {
             let (sx, sy) = lanes(st);
             bilinear4::<S, T>(data, l, sx, sy)
@@ -402,7 +418,7 @@ fn quad_k<const K: u8, S: Wrap, T: Wrap>(
                 a
             } else {
                 let c = bilinear4::<S, T>(data, l2, sx, sy);
-                std::array::from_fn(|k| a[k] * (1.0 - f) + c[k] * f)
+                four(|k| a[k] * (1.0 - f) + c[k] * f)
             }
         }
     }
