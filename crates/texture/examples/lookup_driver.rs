@@ -1,6 +1,11 @@
-//! A driver for instruction counting (`valgrind --tool=callgrind`): `lookup_driver <variant>
-//! <rows>` runs the raster bench's screen-space lookups over `rows` rows of 1920 pixels, so
-//! that the difference between two row counts is the cost of the lookups alone.
+//! A driver for instruction counts and CPU time that the machine's load does not disturb:
+//! `lookup_driver <variant> <rows>` runs the raster bench's screen-space lookups (a 1024²
+//! mipmapped checkerboard, `s ∈ [0, 2]` across 1920 pixels) over `rows` rows, so that the
+//! difference between two row counts is the cost of the lookups alone, e.g.
+//! `valgrind --tool=callgrind` (instructions) or `perf stat -e task-clock` (CPU time).
+//! Variants: `{nearest,bilinear,trilinear}` (`Texture2D::sample`), `…_general`
+//! (`sample_general`), `…_quad` (`Texture2D::sample_quad`), `…_bound` / `…_boundquad`
+//! (`BoundTexture`), `…lam1…` (λ = 1: one level), `none` (the loop alone).
 
 use glam::{Vec2, Vec4};
 use infographe_texture::Sampler;
@@ -19,8 +24,15 @@ fn main() {
     .expect("checkerboard");
     tex.build_mipmaps();
     let (w, h) = (1920u32, 1080u32);
-    let dx = Vec2::new(2.0 / w as f32, 0.0);
-    let dy = Vec2::new(0.0, 1.0 / h as f32);
+    // `…lam1…` variants: a footprint of exactly two level-0 texels along x (λ = 1, one level).
+    let (dx, dy) = if variant.contains("lam1") {
+        (Vec2::new(2.0 / 1024.0, 0.0), Vec2::ZERO)
+    } else {
+        (
+            Vec2::new(2.0 / w as f32, 0.0),
+            Vec2::new(0.0, 1.0 / h as f32),
+        )
+    };
     let st = |x: u32, y: u32| {
         Vec2::new(
             (x as f32 + 0.5) / w as f32 * 2.0,

@@ -128,16 +128,34 @@ pub(crate) fn lambda_sized(dst_dx: Vec2, dst_dy: Vec2, wf: f32, hf: f32, p: &Lod
 /// Entries of the [`half_log2`] table: the top 7 mantissa bits pick `c = 1 + i/128`.
 const LOG2_TABLE_BITS: u32 = 7;
 
-/// `(1/c_i, log2 c_i)` for `c_i = 1 + i/128`, rounded to f32 once (from f64).
-fn log2_table() -> &'static [(f32, f32); 1 << LOG2_TABLE_BITS] {
-    static T: std::sync::OnceLock<[(f32, f32); 1 << LOG2_TABLE_BITS]> = std::sync::OnceLock::new();
-    T.get_or_init(|| {
-        std::array::from_fn(|i| {
-            let c = 1.0 + i as f64 / (1u32 << LOG2_TABLE_BITS) as f64;
-            ((1.0 / c) as f32, c.log2() as f32)
-        })
-    })
+/// `log2 c` for `c ∈ [1, 2]` at compile time: `(2/ln 2)·atanh z`, `z = (c − 1)/(c + 1) ≤ 1/3`,
+/// summed until the terms vanish in f64 (≤ 40 terms), i.e. to f64 rounding.
+const fn const_log2(c: f64) -> f64 {
+    let z = (c - 1.0) / (c + 1.0);
+    let z2 = z * z;
+    let mut term = z;
+    let mut sum = 0.0;
+    let mut k = 1.0;
+    while term > 1e-30 * k || term < -1e-30 * k {
+        sum += term / k;
+        term *= z2;
+        k += 2.0;
+    }
+    2.0 * std::f64::consts::LOG2_E * sum
 }
+
+/// `(1/c_i, log2 c_i)` for `c_i = 1 + i/128`, computed in f64 at compile time and rounded to
+/// f32 once (a `static` lookup on the hot path, not a lazily initialised one).
+static LOG2_TABLE: [(f32, f32); 1 << LOG2_TABLE_BITS] = {
+    let mut t = [(0.0f32, 0.0f32); 1 << LOG2_TABLE_BITS];
+    let mut i = 0;
+    while i < t.len() {
+        let c = 1.0 + i as f64 / (1u32 << LOG2_TABLE_BITS) as f64;
+        t[i] = ((1.0 / c) as f32, const_log2(c) as f32);
+        i += 1;
+    }
+    t
+};
 
 /// `½·log2 x` in f32 by table and a cubic: within 1e-7 plus one f32 rounding of the result's
 /// magnitude (≤ 1 ulp) of the exact value for every normal positive finite `x`, and exact for
@@ -159,7 +177,7 @@ pub fn half_log2(x: f32) -> f32 {
     let e = ((bits >> 23) as i32 - 127) as f32;
     let i = ((bits >> (23 - LOG2_TABLE_BITS)) & ((1 << LOG2_TABLE_BITS) - 1)) as usize;
     let m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
-    let (inv_c, log_c) = log2_table()[i];
+    let (inv_c, log_c) = LOG2_TABLE[i];
     let r = m * inv_c - 1.0;
     const K1: f32 = std::f32::consts::LOG2_E;
     const K2: f32 = -std::f32::consts::LOG2_E / 2.0;
@@ -290,6 +308,16 @@ mod tests {
                     }
                 }
             }
+        }
+        // The compile-time table against libm: each entry is f64-accurate, then rounded once
+        // to f32 (half an ulp of a value below 1, 2^-25; 1/c likewise to 2^-24 relative).
+        for (i, &(inv, log)) in LOG2_TABLE.iter().enumerate() {
+            let c = 1.0 + i as f64 / 128.0;
+            assert!(
+                (log as f64 - c.log2()).abs() <= 2f64.powi(-25) + 1e-15,
+                "{i}"
+            );
+            assert!((inv as f64 * c - 1.0).abs() <= 2f64.powi(-24), "{i}");
         }
         // Powers of four are exact: λ = k for ρ = 2^k (a 1:1 mapping is exactly λ = 0).
         for k in -63..=63 {
