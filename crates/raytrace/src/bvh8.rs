@@ -623,17 +623,27 @@ impl TriangleBvh8 {
     fn leaf_closest(&self, batch: u32, tr: &TriangleRay, t_max: &mut f32, best: &mut Closest) {
         let bt = &self.batches[batch as usize];
         let h: Hit4 = intersect_triangle4(tr, bt, *t_max);
+        if h.mask == 0 {
+            return;
+        }
+        // Arrays, not `Vec4[i]`: a lane picked by a run-time index compiled to a jump table.
+        let (t, b0, b1, b2) = (
+            h.t.to_array(),
+            h.b0.to_array(),
+            h.b1.to_array(),
+            h.b2.to_array(),
+        );
         let mut m = h.mask;
         while m != 0 {
-            let i = m.trailing_zeros() as usize;
+            let i = m.trailing_zeros() as usize & 3;
             m &= m - 1;
-            if closer(h.t[i], bt.prim[i], best.t, best.prim) {
+            if closer(t[i], bt.prim[i], best.t, best.prim) {
                 *best = Closest {
                     prim: bt.prim[i],
-                    t: h.t[i],
-                    b: [h.b0[i], h.b1[i], h.b2[i]],
+                    t: t[i],
+                    b: [b0[i], b1[i], b2[i]],
                 };
-                *t_max = h.t[i];
+                *t_max = t[i];
             }
         }
     }
