@@ -85,7 +85,7 @@ fn main() {
         ("fill", &screen, None),
         ("over", &screen, Some(BlendState::over())),
     ];
-    for format in [ColorFormat::Rgba8Unorm, ColorFormat::Rgba32F] {
+    for format in [ColorFormat::Rgba32F, ColorFormat::Rgba8Unorm] {
         let mut target =
             RenderTarget::with_format(w, h, DepthFormat::Unorm24, SamplePattern::Single, format)
                 .expect("a 1080p target");

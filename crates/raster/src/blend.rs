@@ -181,8 +181,8 @@ impl BlendState {
     }
 }
 
-/// `min` as one comparison (`a < b ? a : b`), the same in the scalar and the 16-wide blends
-/// whatever the operands (NaN included), and what SIMD `min` instructions compute.
+/// `min` as one comparison (`a < b ? a : b`): defined for NaN operands alike on every target
+/// (what SIMD `min` instructions compute).
 #[inline]
 #[allow(clippy::float_cmp)]
 fn fmin(a: f32, b: f32) -> f32 {
@@ -193,120 +193,6 @@ fn fmin(a: f32, b: f32) -> f32 {
 #[inline]
 fn fmax(a: f32, b: f32) -> f32 {
     if a > b { a } else { b }
-}
-
-/// 16 colours in structure-of-arrays layout: `c[channel][pixel]`.
-pub(crate) type Soa16 = [[f32; 16]; 4];
-
-/// One blend factor for 16 pixels, with the factor's `match` outside the pixel loops.
-#[inline]
-fn factor16(f: BlendFactor, s: &Soa16, d: &Soa16, c: Vec4, out: &mut Soa16) {
-    let splat = |out: &mut Soa16, v: [f32; 4]| {
-        for ch in 0..4 {
-            out[ch] = [v[ch]; 16];
-        }
-    };
-    let map = |out: &mut Soa16, src: &Soa16, g: fn(f32) -> f32| {
-        for ch in 0..4 {
-            for t in 0..16 {
-                out[ch][t] = g(src[ch][t]);
-            }
-        }
-    };
-    let alpha = |out: &mut Soa16, src: &Soa16, g: fn(f32) -> f32| {
-        for ch in 0..4 {
-            for t in 0..16 {
-                out[ch][t] = g(src[3][t]);
-            }
-        }
-    };
-    match f {
-        BlendFactor::Zero => splat(out, [0.0; 4]),
-        BlendFactor::One => splat(out, [1.0; 4]),
-        BlendFactor::SrcColor => *out = *s,
-        BlendFactor::OneMinusSrcColor => map(out, s, |x| 1.0 - x),
-        BlendFactor::DstColor => *out = *d,
-        BlendFactor::OneMinusDstColor => map(out, d, |x| 1.0 - x),
-        BlendFactor::SrcAlpha => alpha(out, s, |x| x),
-        BlendFactor::OneMinusSrcAlpha => alpha(out, s, |x| 1.0 - x),
-        BlendFactor::DstAlpha => alpha(out, d, |x| x),
-        BlendFactor::OneMinusDstAlpha => alpha(out, d, |x| 1.0 - x),
-        BlendFactor::ConstantColor => splat(out, c.to_array()),
-        BlendFactor::OneMinusConstantColor => splat(out, (Vec4::ONE - c).to_array()),
-        BlendFactor::ConstantAlpha => splat(out, [c.w; 4]),
-        BlendFactor::OneMinusConstantAlpha => splat(out, [1.0 - c.w; 4]),
-        BlendFactor::SrcAlphaSaturate => {
-            for t in 0..16 {
-                let f = fmin(s[3][t], 1.0 - d[3][t]);
-                out[0][t] = f;
-                out[1][t] = f;
-                out[2][t] = f;
-                out[3][t] = 1.0;
-            }
-        }
-    }
-}
-
-/// One blend equation on channels `chs` of 16 pixels, the `match` outside the loops.
-#[inline]
-fn equation16(
-    e: BlendEquation,
-    chs: std::ops::Range<usize>,
-    s: &Soa16,
-    sf: &Soa16,
-    d: &Soa16,
-    df: &Soa16,
-    out: &mut Soa16,
-) {
-    for ch in chs {
-        let (s, sf, d, df, o) = (&s[ch], &sf[ch], &d[ch], &df[ch], &mut out[ch]);
-        match e {
-            BlendEquation::Add => (0..16).for_each(|t| o[t] = s[t] * sf[t] + d[t] * df[t]),
-            BlendEquation::Subtract => (0..16).for_each(|t| o[t] = s[t] * sf[t] - d[t] * df[t]),
-            BlendEquation::ReverseSubtract => {
-                (0..16).for_each(|t| o[t] = d[t] * df[t] - s[t] * sf[t])
-            }
-            BlendEquation::Min => (0..16).for_each(|t| o[t] = fmin(s[t], d[t])),
-            BlendEquation::Max => (0..16).for_each(|t| o[t] = fmax(s[t], d[t])),
-        }
-    }
-}
-
-impl BlendState {
-    /// [`BlendState::blend`] of 16 pixels at once, `s` over `d` into `d`, bit for bit the
-    /// same (the same operations per channel; the factor and equation `match`es are hoisted
-    /// out of the pixel loops so that the loops vectorise).
-    #[inline]
-    pub(crate) fn blend16(&self, s: &Soa16, d: &mut Soa16) {
-        if self.is_over() {
-            blend_over16(s, d);
-            return;
-        }
-        let mut f = [[[0.0f32; 16]; 4]; 4];
-        let [sc, dc, sa, da] = &mut f;
-        factor16(self.src_color, s, d, self.constant, sc);
-        factor16(self.dst_color, s, d, self.constant, dc);
-        factor16(self.src_alpha, s, d, self.constant, sa);
-        factor16(self.dst_alpha, s, d, self.constant, da);
-        let mut out = *d;
-        equation16(self.color_equation, 0..3, s, sc, d, dc, &mut out);
-        equation16(self.alpha_equation, 3..4, s, sa, d, da, &mut out);
-        *d = out;
-    }
-}
-
-/// [`blend_over`] of 16 pixels, `s` over `d` into `d`, the same operations lane by lane.
-#[inline(always)]
-pub(crate) fn blend_over16(s: &Soa16, d: &mut Soa16) {
-    let a = s[3];
-    for ch in 0..3 {
-        for t in 0..16 {
-            d[ch][t] = s[ch][t] * a[t] + d[ch][t] * (1.0 - a[t]);
-        }
-    }
-    for t in 0..16 {
-        d[3][t] = s[3][t] * 1.0 + d[3][t] * 0.0;
-    }
 }
 
 /// The over operator, `S.α·S + (1 − S.α)·D` for colour and `S.α` for alpha, with the same

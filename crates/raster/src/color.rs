@@ -83,6 +83,62 @@ impl ColorFormat {
     }
 }
 
+impl ColorFormat {
+    /// [`ColorFormat::encode8`] packed little-endian in a `u32` (R in the low byte), with the
+    /// unorm channels rounded four at a time ([`unorm8_encode`]'s operations lane by lane).
+    #[inline]
+    pub fn encode_packed(self, c: Vec4) -> u32 {
+        let u = unorm8_encode4(c);
+        match self {
+            ColorFormat::Rgba8Srgb => {
+                u32::from_le_bytes([srgb8_encode(c.x), srgb8_encode(c.y), srgb8_encode(c.z), 0])
+                    | (u & 0xFF00_0000)
+            }
+            _ => u,
+        }
+    }
+
+    /// [`ColorFormat::decode8`] of a packed sample (the unorm quotients four at a time: one
+    /// correctly rounded division per lane, the same values).
+    #[inline]
+    pub fn decode_packed(self, p: u32) -> Vec4 {
+        let b = p.to_le_bytes();
+        match self {
+            ColorFormat::Rgba8Srgb => Vec4::new(
+                srgb8_decode(b[0]),
+                srgb8_decode(b[1]),
+                srgb8_decode(b[2]),
+                unorm8_decode(b[3]),
+            ),
+            _ => {
+                Vec4::new(
+                    f32::from(b[0]),
+                    f32::from(b[1]),
+                    f32::from(b[2]),
+                    f32::from(b[3]),
+                ) / 255.0
+            }
+        }
+    }
+}
+
+/// [`unorm8_encode`] of the four channels, packed little-endian (the same operations on a
+/// 4-lane vector; glam's `max`/`min` return their second operand on NaN, as `clamp01`).
+#[inline(always)]
+fn unorm8_encode4(c: Vec4) -> u32 {
+    let x = c.max(Vec4::ZERO).min(Vec4::ONE);
+    let m = Vec4::splat(ROUND_MAGIC);
+    let t = x * 255.0;
+    let rp = t + m;
+    let r = rp - m;
+    let s = (x * 256.0 - t) - x;
+    let half = Vec4::select(s.cmpgt(Vec4::ZERO), t + 0.5, t - 0.5);
+    let fix = (r - t).abs().cmpeq(Vec4::splat(0.5)) & s.cmpne(Vec4::ZERO);
+    let code = (Vec4::select(fix, half, r) + 8_388_608.0).to_array();
+    let b = code.map(|v| v.to_bits() & 0xFF);
+    b[0] | b[1] << 8 | b[2] << 16 | b[3] << 24
+}
+
 /// Clamps to [0, 1] with NaN and −0 mapped to +0, as two comparisons (`x > 0 ? x : 0`, then
 /// `x < 1 ? x : 1`), which are one SIMD max and one min.
 #[inline(always)]
@@ -220,42 +276,6 @@ pub fn srgb8_decode(b: u8) -> f32 {
     tables().decode[usize::from(b)]
 }
 
-/// 16 values of one channel, structure of arrays.
-pub(crate) type Lane16 = [f32; 16];
-
-/// Encodes 16 unorm8 values ([`unorm8_encode`] in a loop that vectorises), as u32 lanes.
-#[inline(always)]
-pub(crate) fn unorm8_encode_16(x: &Lane16, out: &mut [u32; 16]) {
-    for t in 0..16 {
-        out[t] = u32::from(unorm8_encode(x[t]));
-    }
-}
-
-/// Decodes 16 unorm8 codes held in u32 lanes (each < 256).
-#[inline(always)]
-pub(crate) fn unorm8_decode_16(b: &[u32; 16], out: &mut Lane16) {
-    for t in 0..16 {
-        out[t] = (f64::from(b[t]) * (1.0 / 255.0)) as f32;
-    }
-}
-
-/// Encodes 16 sRGB8 values as u32 lanes.
-#[inline(always)]
-pub(crate) fn srgb8_encode_16(x: &Lane16, out: &mut [u32; 16]) {
-    for t in 0..16 {
-        out[t] = u32::from(srgb8_encode(x[t]));
-    }
-}
-
-/// Decodes 16 sRGB8 codes held in u32 lanes (each < 256).
-#[inline(always)]
-pub(crate) fn srgb8_decode_16(b: &[u32; 16], out: &mut Lane16) {
-    let d = &tables().decode;
-    for t in 0..16 {
-        out[t] = d[(b[t] & 0xFF) as usize];
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -281,12 +301,15 @@ mod tests {
                 let x = f32::from_bits((m.to_bits() as i32 + d) as u32);
                 if x * 255.0 == k as f32 + 0.5 {
                     halves += 1;
-                    // The 16-wide encoder with the half in one lane.
-                    let mut a: Lane16 = std::array::from_fn(|t| t as f32 / 15.0);
-                    a[(k % 16) as usize] = x;
-                    let mut out = [0u32; 16];
-                    unorm8_encode_16(&a, &mut out);
-                    assert_eq!(out, a.map(|x| u32::from(unorm8_reference(x))), "{x:e}");
+                    // The 4-lane encoder with the half in one lane.
+                    let mut c = [0.25, 0.5, 0.75, 1.0];
+                    c[(k % 4) as usize] = x;
+                    let want = c.map(unorm8_reference);
+                    let f = ColorFormat::Rgba8Unorm;
+                    assert_eq!(
+                        f.encode_packed(Vec4::from_array(c)),
+                        u32::from_le_bytes(want)
+                    );
                 }
                 xs.push(x);
             }
@@ -305,17 +328,19 @@ mod tests {
         for x in xs {
             assert_eq!(unorm8_encode(x), unorm8_reference(x), "{x:e}");
         }
-        let mut a = [0.0f32; 16];
-        for (t, v) in a.iter_mut().enumerate() {
-            *v = (t as f32 - 1.5) / 13.0;
+        // The packed 4-lane forms against the scalar functions (NaN, −0 and out-of-range
+        // lanes included).
+        for c in [
+            [f32::NAN, -0.0, 2.0, 0.5],
+            [-1.0, 1e-40, 0.999, f32::INFINITY],
+            [0.2, 0.4, 0.6, 0.8],
+        ] {
+            let f = ColorFormat::Rgba8Unorm;
+            assert_eq!(
+                f.encode_packed(Vec4::from_array(c)),
+                u32::from_le_bytes(c.map(unorm8_encode))
+            );
         }
-        let mut out = [0u32; 16];
-        unorm8_encode_16(&a, &mut out);
-        assert_eq!(out, a.map(|x| u32::from(unorm8_encode(x))));
-        let codes: [u32; 16] = std::array::from_fn(|t| 17 * t as u32);
-        let mut dec = [0.0f32; 16];
-        unorm8_decode_16(&codes, &mut dec);
-        assert_eq!(dec, codes.map(|b| unorm8_decode(b as u8)));
         // Decoding is the correctly rounded quotient, and then encoding returns every code.
         for b in 0..=255u8 {
             assert_eq!(unorm8_decode(b), f32::from(b) / 255.0);
@@ -355,14 +380,6 @@ mod tests {
         assert_eq!(srgb8_encode(1.0), 255);
         // oetf(0.5) = 0.7354, 255·0.7354 = 187.5 → 188 (value 187.54).
         assert_eq!(srgb8_encode(0.5), 188);
-        let a: Lane16 = std::array::from_fn(|t| t as f32 / 15.0);
-        let mut out = [0u32; 16];
-        srgb8_encode_16(&a, &mut out);
-        assert_eq!(out, a.map(|x| u32::from(srgb8_encode(x))));
-        let codes: [u32; 16] = std::array::from_fn(|t| 17 * t as u32);
-        let mut dec = [0.0f32; 16];
-        srgb8_decode_16(&codes, &mut dec);
-        assert_eq!(dec, codes.map(|b| srgb8_decode(b as u8)));
     }
 
     #[test]
@@ -370,6 +387,17 @@ mod tests {
         for f in [ColorFormat::Rgba8Unorm, ColorFormat::Rgba8Srgb] {
             for b in [[0, 1, 2, 3], [128, 200, 255, 17], [255, 255, 255, 255]] {
                 assert_eq!(f.encode8(f.decode8(b)), b, "{f:?}");
+                let p = u32::from_le_bytes(b);
+                assert_eq!(f.decode_packed(p), f.decode8(b));
+                assert_eq!(f.encode_packed(f.decode8(b)), p);
+            }
+            // Every code of every channel through the packed decode.
+            for k in 0..=255u8 {
+                let b = [k, k.wrapping_add(85), k.wrapping_add(170), k];
+                let p = u32::from_le_bytes(b);
+                assert_eq!(f.decode_packed(p), f.decode8(b));
+                let c = Vec4::new(k as f32 / 200.0 - 0.1, 0.3, 1.2, k as f32 / 255.0);
+                assert_eq!(f.encode_packed(c), u32::from_le_bytes(f.encode8(c)));
             }
         }
     }

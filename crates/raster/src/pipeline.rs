@@ -14,9 +14,8 @@ use glam::{Vec2, Vec3, Vec4};
 use infographe_math::camera::ClipDepth;
 use rayon::prelude::*;
 
-use crate::blend::Soa16;
 use crate::clip::{ClipPlanes, ClipVertex, MAX_POLY, clip_triangle, frustum_outcode};
-use crate::color::{self, ColorFormat};
+use crate::color::ColorFormat;
 use crate::error::RasterError;
 use crate::setup::{
     EdgeWidth, FillConvention, PixelRect, SUBPIXEL_HALF, SUBPIXEL_ONE, TriangleSetup,
@@ -90,8 +89,6 @@ struct Ctx<'a> {
     over: bool,
     /// The target's colour format.
     color: ColorFormat,
-    /// Whether the full-block path runs its AVX2 build (the CPU has it).
-    avx2: bool,
 }
 
 /// Draws an indexed triangle list.
@@ -113,30 +110,17 @@ pub fn draw<VS: VertexShader, FS: FragmentShader>(
     vertices: &[VS::Vertex],
     indices: &[u32],
 ) -> Result<DrawStats, RasterError> {
-    draw_impl(target, state, vs, fs, vertices, indices, cpu_has_avx2())
+    draw_impl(target, state, vs, fs, vertices, indices)
 }
 
-/// Whether the CPU runs AVX2 (the full-block path has a build for it).
-fn cpu_has_avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
-
-/// [`draw`], with the AVX2 build of the full-block path allowed or not (tests compare both).
-pub(crate) fn draw_impl<VS: VertexShader, FS: FragmentShader>(
+/// [`draw`]'s body.
+fn draw_impl<VS: VertexShader, FS: FragmentShader>(
     target: &mut RenderTarget,
     state: &PipelineState,
     vs: &VS,
     fs: &FS,
     vertices: &[VS::Vertex],
     indices: &[u32],
-    avx2: bool,
 ) -> Result<DrawStats, RasterError> {
     if indices.len() % 3 != 0 {
         return Err(RasterError::IndexCount(indices.len()));
@@ -210,7 +194,6 @@ pub(crate) fn draw_impl<VS: VertexShader, FS: FragmentShader>(
         opaque_skip: state.blend.is_some_and(|b| b.opaque_passes_source()),
         over: state.blend.is_some_and(|b| b.is_over()),
         color: target.color_format(),
-        avx2,
     };
 
     // Vertex stage: each vertex once, results by index.
@@ -495,141 +478,33 @@ fn emit(
 
 /// Stores a fragment's colour: blended into the sample when the draw blends (skipped for an
 /// opaque source when the draw allows it, which is exact), written as is otherwise, and
-/// quantised by an 8-bit target. Every scalar shading path goes through here, and
-/// [`store_16`] performs the same operations lane by lane, so the paths cannot disagree on
-/// the blend rule.
-#[inline]
+/// quantised by an 8-bit target. Every shading path goes through here, so they cannot
+/// disagree on the blend rule.
+#[inline(always)]
 fn write_color(ctx: &Ctx<'_>, tile: &mut Tile, idx: usize, src: Vec4) {
-    let blend = match &ctx.state.blend {
-        Some(b) if !(ctx.opaque_skip && src.w == 1.0) => Some(b),
-        _ => None,
-    };
-    match ctx.color {
-        ColorFormat::Rgba32F => {
-            let dst = &mut tile.color[idx];
-            *dst = match blend {
-                Some(b) => blend_one(ctx, b, src, *dst),
-                None => src.to_array(),
-            };
-        }
-        f => {
-            let dst = &mut tile.color8[idx];
-            let v = match blend {
-                Some(b) => {
-                    let d = f.decode8(dst.to_le_bytes()).to_array();
-                    Vec4::from_array(blend_one(ctx, b, src, d))
-                }
-                None => src,
-            };
-            *dst = u32::from_le_bytes(f.encode8(v));
-        }
+    if ctx.color != ColorFormat::Rgba32F {
+        write_color8(ctx, tile, idx, src);
+        return;
     }
+    let dst = &mut tile.color[idx];
+    *dst = match &ctx.state.blend {
+        Some(b) if !(ctx.opaque_skip && src.w == 1.0) => blend_one(ctx, b, src, *dst),
+        _ => src.to_array(),
+    };
 }
 
-/// The colours of a 4×4 block at `base` (index of its top-left pixel in the tile) stored for
-/// the lanes set in `keep`: [`write_color`] for 16 pixels in structure-of-arrays form, with
-/// the format and blend-state `match`es outside the pixel loops.
+/// [`write_color`] into an 8-bit target: the stored sample decoded, blended in f32, encoded.
 #[inline(always)]
-fn store_16(ctx: &Ctx<'_>, tile: &mut Tile, base: usize, src: &Soa16, keep: &[bool; 16]) {
-    let row = |j: usize| base + j * TILE as usize;
-    // The blended colours are computed in place in `d`; unblended draws store `src`.
-    let mut d = [[0.0f32; 16]; 4];
-    let out: &Soa16 = if let Some(b) = &ctx.state.blend {
-        load_16(ctx.color, tile, base, &mut d);
-        if ctx.over {
-            crate::blend::blend_over16(src, &mut d);
-        } else {
-            b.blend16(src, &mut d);
+fn write_color8(ctx: &Ctx<'_>, tile: &mut Tile, idx: usize, src: Vec4) {
+    let f = ctx.color;
+    let dst = &mut tile.color8[idx];
+    let v = match &ctx.state.blend {
+        Some(b) if !(ctx.opaque_skip && src.w == 1.0) => {
+            Vec4::from_array(blend_one(ctx, b, src, f.decode_packed(*dst).to_array()))
         }
-        if ctx.opaque_skip {
-            for ch in 0..4 {
-                for t in 0..16 {
-                    d[ch][t] = if src[3][t] == 1.0 {
-                        src[ch][t]
-                    } else {
-                        d[ch][t]
-                    };
-                }
-            }
-        }
-        &d
-    } else {
-        src
+        _ => src,
     };
-    match ctx.color {
-        ColorFormat::Rgba32F => {
-            for j in 0..4 {
-                let r = row(j);
-                for (i, px) in tile.color[r..r + 4].iter_mut().enumerate() {
-                    let t = 4 * j + i;
-                    if keep[t] {
-                        *px = [out[0][t], out[1][t], out[2][t], out[3][t]];
-                    }
-                }
-            }
-        }
-        f => {
-            // Codes per channel in u32 lanes, packed with shifts (vector operations).
-            let mut codes = [[0u32; 16]; 4];
-            if f == ColorFormat::Rgba8Srgb {
-                for ch in 0..3 {
-                    color::srgb8_encode_16(&out[ch], &mut codes[ch]);
-                }
-            } else {
-                for ch in 0..3 {
-                    color::unorm8_encode_16(&out[ch], &mut codes[ch]);
-                }
-            }
-            color::unorm8_encode_16(&out[3], &mut codes[3]);
-            for j in 0..4 {
-                let r = row(j);
-                for (i, px) in tile.color8[r..r + 4].iter_mut().enumerate() {
-                    let t = 4 * j + i;
-                    let new =
-                        codes[0][t] | codes[1][t] << 8 | codes[2][t] << 16 | codes[3][t] << 24;
-                    *px = if keep[t] { new } else { *px };
-                }
-            }
-        }
-    }
-}
-
-/// Loads the linear colours of a 4×4 block (see [`store_16`]).
-#[inline(always)]
-fn load_16(format: ColorFormat, tile: &Tile, base: usize, d: &mut Soa16) {
-    match format {
-        ColorFormat::Rgba32F => {
-            for j in 0..4 {
-                let r = base + j * TILE as usize;
-                for (i, px) in tile.color[r..r + 4].iter().enumerate() {
-                    for ch in 0..4 {
-                        d[ch][4 * j + i] = px[ch];
-                    }
-                }
-            }
-        }
-        f => {
-            let mut codes = [[0u32; 16]; 4];
-            for j in 0..4 {
-                let r = base + j * TILE as usize;
-                for (i, px) in tile.color8[r..r + 4].iter().enumerate() {
-                    for ch in 0..4 {
-                        codes[ch][4 * j + i] = (px >> (8 * ch)) & 0xFF;
-                    }
-                }
-            }
-            if f == ColorFormat::Rgba8Srgb {
-                for ch in 0..3 {
-                    color::srgb8_decode_16(&codes[ch], &mut d[ch]);
-                }
-            } else {
-                for ch in 0..3 {
-                    color::unorm8_decode_16(&codes[ch], &mut d[ch]);
-                }
-            }
-            color::unorm8_decode_16(&codes[3], &mut d[3]);
-        }
-    }
+    *dst = f.encode_packed(v);
 }
 
 /// Blends a source colour into a stored sample, with the over operator's formula when the
@@ -703,11 +578,11 @@ fn raster_prim<FS: FragmentShader>(
                 let full = if m != u16::MAX {
                     None
                 } else if ctx.n == 0 {
-                    full_block::<FS, 0>(ctx, fs, tile, p, arena, format, bx, by)
+                    shade_full_block::<FS, 0>(ctx, fs, tile, p, arena, format, bx, by)
                 } else if ctx.n <= 4 {
-                    full_block::<FS, 4>(ctx, fs, tile, p, arena, format, bx, by)
+                    shade_full_block::<FS, 4>(ctx, fs, tile, p, arena, format, bx, by)
                 } else {
-                    full_block::<FS, MAX_VARYINGS>(ctx, fs, tile, p, arena, format, bx, by)
+                    shade_full_block::<FS, MAX_VARYINGS>(ctx, fs, tile, p, arena, format, bx, by)
                 };
                 count += full.unwrap_or_else(|| {
                     shade_block_single(ctx, fs, tile, p, arena, format, bx, by, m)
@@ -899,56 +774,12 @@ fn shade_block_single<FS: FragmentShader>(
     count
 }
 
-/// [`shade_full_block`] through its AVX2 build when the draw allows it. The build is the same
-/// source compiled for 8-wide vectors: IEEE operations give the same bits at any width, and
-/// Rust never contracts a multiply and an add into an FMA, so both builds agree bit for bit
-/// (a test renders with both).
-#[allow(clippy::too_many_arguments)]
-#[allow(unsafe_code)]
-#[inline]
-fn full_block<FS: FragmentShader, const NV: usize>(
-    ctx: &Ctx<'_>,
-    fs: &FS,
-    tile: &mut Tile,
-    p: &Prim,
-    arena: &[f32],
-    format: crate::target::DepthFormat,
-    bx: i32,
-    by: i32,
-) -> Option<u64> {
-    #[cfg(target_arch = "x86_64")]
-    if ctx.avx2 {
-        // SAFETY: `ctx.avx2` is true only when `is_x86_feature_detected!("avx2")` returned
-        // true for this CPU (`draw`), which is the only requirement of a
-        // `#[target_feature(enable = "avx2")]` function.
-        return unsafe { shade_full_block_avx2::<FS, NV>(ctx, fs, tile, p, arena, format, bx, by) };
-    }
-    shade_full_block::<FS, NV>(ctx, fs, tile, p, arena, format, bx, by)
-}
-
-/// The AVX2 build of [`shade_full_block`] (inlined into this function, with its callees).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
-fn shade_full_block_avx2<FS: FragmentShader, const NV: usize>(
-    ctx: &Ctx<'_>,
-    fs: &FS,
-    tile: &mut Tile,
-    p: &Prim,
-    arena: &[f32],
-    format: crate::target::DepthFormat,
-    bx: i32,
-    by: i32,
-) -> Option<u64> {
-    shade_full_block::<FS, NV>(ctx, fs, tile, p, arena, format, bx, by)
-}
-
 /// A fully covered 4×4 block, single sample, early depth: the same values as
 /// [`shade_block_single`] bit for bit, computed in arrays the compiler vectorises. The exact
 /// edge functions are summed in f64, which is exact (hence equal to the i64 sums converted)
 /// while they stay below 2^52; otherwise `None` sends the block to the scalar path.
 #[allow(clippy::too_many_arguments)]
-#[inline(always)]
+#[inline]
 fn shade_full_block<FS: FragmentShader, const NV: usize>(
     ctx: &Ctx<'_>,
     fs: &FS,
@@ -1048,9 +879,6 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     }
     let write = ctx.state.depth.is_some_and(|d| d.write);
     let mut count = 0u64;
-    // The shaded colours (structure of arrays) and which lanes were shaded and kept.
-    let mut src = [[0.0f32; 16]; 4];
-    let mut keep = [false; 16];
     for t in 0..16 {
         if !pass[t] {
             continue;
@@ -1076,26 +904,13 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         };
         count += 1;
         if let Some(out) = fs.shade(&frag) {
-            keep[t] = true;
-            let c = out.color.to_array();
-            for ch in 0..4 {
-                src[ch][t] = c[ch];
+            let idx = base + j as usize * TILE as usize + i as usize;
+            if write {
+                tile.depth[idx] = code[t];
             }
+            write_color(ctx, tile, idx, out.color);
         }
     }
-    if !keep.contains(&true) {
-        return Some(count);
-    }
-    if write {
-        for j in 0..4 {
-            let r = base + j * TILE as usize;
-            for (i, d) in tile.depth[r..r + 4].iter_mut().enumerate() {
-                let t = 4 * j + i;
-                *d = if keep[t] { code[t] } else { *d };
-            }
-        }
-    }
-    store_16(ctx, tile, base, &src, &keep);
     Some(count)
 }
 
@@ -1395,7 +1210,6 @@ mod tests {
             opaque_skip: false,
             over: false,
             color: ColorFormat::Rgba32F,
-            avx2: false,
         };
         let mut seed = 99u64;
         let mut rnd = || {

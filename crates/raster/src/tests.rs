@@ -283,10 +283,8 @@ fn single_sample_fast_path_equals_general_path() {
 }
 
 #[test]
-fn full_block_store_equals_general_path_each_format_and_blend() {
-    // The 16-wide colour store (SoA blend, quantisation, masked writes), in both builds of the
-    // full-block path, against the scalar `write_color` of the general path (`Grid(1)`), for
-    // every colour format and a spread of
+fn full_block_equals_general_path_each_format_and_blend() {
+    // The full-block path (packed 8-bit encode/decode, over formula) against the general path (`Grid(1)`), for every colour format and a spread of
     // blend states: unblended, over (its own formula), additive, and general states with
     // subtract, min/max, constant and saturate factors. Colours leave [0, 1] and some are
     // opaque (the opaque skip), some fragments discard; big triangles give full blocks.
@@ -348,7 +346,7 @@ fn full_block_store_equals_general_path_each_format_and_blend() {
         ColorFormat::Rgba8Srgb,
     ] {
         for blend in blends {
-            let render = |pattern, avx2| {
+            let render = |pattern| {
                 let mut t =
                     RenderTarget::with_format(100, 70, DepthFormat::Unorm24, pattern, format)
                         .unwrap();
@@ -370,7 +368,7 @@ fn full_block_store_equals_general_path_each_format_and_blend() {
                     Some(Vec4::new(f.varyings[0], f.varyings[1], f.varyings[2], a))
                 });
                 let vs = pass_vs(&[Interpolation::Flat; 4]);
-                let stats = pipeline::draw_impl(&mut t, &st, &vs, &fs, &verts, &idx, avx2).unwrap();
+                let stats = draw(&mut t, &st, &vs, &fs, &verts, &idx).unwrap();
                 let mut bits: Vec<u32> = t
                     .resolve()
                     .iter()
@@ -380,14 +378,10 @@ fn full_block_store_equals_general_path_each_format_and_blend() {
                 bits.extend(t.resolve_rgba8().iter().map(|b| u32::from_le_bytes(*b)));
                 (bits, stats)
             };
-            // The full-block path in its baseline and (where the CPU has it) AVX2 builds.
-            let (a, sa) = render(SamplePattern::Single, false);
-            let (a2, sa2) = render(SamplePattern::Single, true);
-            let (b, sb) = render(SamplePattern::Grid(1), false);
+            let (a, sa) = render(SamplePattern::Single);
+            let (b, sb) = render(SamplePattern::Grid(1));
             assert_eq!(sa, sb);
-            assert_eq!(sa, sa2);
             assert!(a == b, "{format:?} {blend:?}");
-            assert!(a2 == b, "AVX2 {format:?} {blend:?}");
             // Measured 11 559 fragments on the 7000 pixels: the big triangles overlap, and
             // most of their 4×4 blocks are fully covered (the fast path).
             assert!(sa.fragments > 10_000);
