@@ -308,6 +308,14 @@ fn draw_impl<VS: VertexShader, FS: FragmentShader>(
                 if rect.is_empty() {
                     return 0;
                 }
+                // Many small primitives touch a tile's samples at scattered places, each a
+                // likely cache miss (measured: half of the small-triangle shading time stalled
+                // on the depth load). Touching one word per cache line first lets the
+                // hardware fetch the tile with many misses in flight.
+                let in_tile: usize = bins.iter().map(|c| c[ti].len()).sum();
+                if in_tile >= WARM_TILE_PRIMS {
+                    warm_tile(tile);
+                }
                 for chunk in &bins {
                     for &pi in &chunk[ti] {
                         count += raster_prim(
@@ -329,6 +337,25 @@ fn draw_impl<VS: VertexShader, FS: FragmentShader>(
         stats.fragments += frags;
     }
     Ok(stats)
+}
+
+/// Primitives in a tile (per batch) from which the tile's buffers are pre-loaded.
+const WARM_TILE_PRIMS: usize = 16;
+
+/// Reads one word of every cache line of a tile's depth and colour buffers, so that they are
+/// fetched with many misses in flight rather than one at a time by the shading loop.
+fn warm_tile(tile: &Tile) {
+    let mut acc = 0u32;
+    for c in tile.depth.chunks(16) {
+        acc ^= c[0];
+    }
+    for c in tile.color8.chunks(16) {
+        acc ^= c[0];
+    }
+    for c in tile.color.chunks(4) {
+        acc ^= c[0][0].to_bits();
+    }
+    std::hint::black_box(acc);
 }
 
 /// Primitive assembly, clipping, projection, culling and setup of one input triangle.
