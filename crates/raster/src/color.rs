@@ -86,40 +86,48 @@ impl ColorFormat {
 impl ColorFormat {
     /// [`ColorFormat::encode8`] packed little-endian in a `u32` (R in the low byte), with the
     /// unorm channels rounded four at a time ([`unorm8_encode`]'s operations lane by lane).
-    #[inline]
+    #[inline(always)]
     pub fn encode_packed(self, c: Vec4) -> u32 {
-        let u = unorm8_encode4(c);
-        match self {
-            ColorFormat::Rgba8Srgb => {
-                u32::from_le_bytes([srgb8_encode(c.x), srgb8_encode(c.y), srgb8_encode(c.z), 0])
-                    | (u & 0xFF00_0000)
-            }
-            _ => u,
+        if self == ColorFormat::Rgba8Srgb {
+            return encode_packed_srgb(c);
         }
+        unorm8_encode4(c)
     }
 
     /// [`ColorFormat::decode8`] of a packed sample (the unorm quotients four at a time: one
     /// correctly rounded division per lane, the same values).
-    #[inline]
+    #[inline(always)]
     pub fn decode_packed(self, p: u32) -> Vec4 {
-        let b = p.to_le_bytes();
-        match self {
-            ColorFormat::Rgba8Srgb => Vec4::new(
-                srgb8_decode(b[0]),
-                srgb8_decode(b[1]),
-                srgb8_decode(b[2]),
-                unorm8_decode(b[3]),
-            ),
-            _ => {
-                Vec4::new(
-                    f32::from(b[0]),
-                    f32::from(b[1]),
-                    f32::from(b[2]),
-                    f32::from(b[3]),
-                ) / 255.0
-            }
+        if self == ColorFormat::Rgba8Srgb {
+            return decode_packed_srgb(p);
         }
+        let b = p.to_le_bytes();
+        Vec4::new(
+            f32::from(b[0]),
+            f32::from(b[1]),
+            f32::from(b[2]),
+            f32::from(b[3]),
+        ) / 255.0
     }
+}
+
+/// The sRGB8 arm of [`ColorFormat::encode_packed`] (out of line: table look-ups).
+#[inline(never)]
+fn encode_packed_srgb(c: Vec4) -> u32 {
+    u32::from_le_bytes([srgb8_encode(c.x), srgb8_encode(c.y), srgb8_encode(c.z), 0])
+        | (unorm8_encode4(c) & 0xFF00_0000)
+}
+
+/// The sRGB8 arm of [`ColorFormat::decode_packed`].
+#[inline(never)]
+fn decode_packed_srgb(p: u32) -> Vec4 {
+    let b = p.to_le_bytes();
+    Vec4::new(
+        srgb8_decode(b[0]),
+        srgb8_decode(b[1]),
+        srgb8_decode(b[2]),
+        unorm8_decode(b[3]),
+    )
 }
 
 /// [`unorm8_encode`] of the four channels, packed little-endian (the same operations on a

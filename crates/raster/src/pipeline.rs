@@ -536,7 +536,7 @@ fn write_color8(ctx: &Ctx<'_>, tile: &mut Tile, idx: usize, src: Vec4) {
 
 /// Blends a source colour into a stored sample, with the over operator's formula when the
 /// draw's state is over.
-#[inline]
+#[inline(always)]
 fn blend_one(ctx: &Ctx<'_>, b: &crate::blend::BlendState, src: Vec4, dst: [f32; 4]) -> [f32; 4] {
     if ctx.over {
         crate::blend::blend_over(src, Vec4::from_array(dst)).to_array()
