@@ -1,19 +1,31 @@
 //! The fast path of the common isotropic lookups on RGBA f32 textures: nearest, bilinear and
 //! trilinear (`GL_LINEAR_MIPMAP_LINEAR`) with repeat on power-of-two sizes or clamp-to-edge on
-//! any size, no anisotropy.
+//! any size (sides up to 2^22), no anisotropy. Everything else takes the general path.
 //!
-//! It computes exactly what the general path ([`crate::sampler`]) computes, operation for
-//! operation in the same order, so the results are **bit-identical** (a test compares the two
-//! on random, negative, huge, infinite and NaN coordinates and derivatives). What it saves:
+//! It computes exactly what the general path ([`crate::sampler`]) computes, the same IEEE
+//! operations on the same values, so the results are **bit-identical** (the tests compare the
+//! two on random, negative, huge, infinite and NaN coordinates and derivatives, for every
+//! kind, wrap pair and LOD clamp, on power-of-two, odd, one-texel and one-row textures). What
+//! it saves:
 //!
-//! - the wrap mode is a type parameter (monomorphised), resolved once per call instead of a
-//!   `match` per texel; repeat on a power-of-two size is a mask, the Euclidean remainder
-//!   without the integer division;
-//! - the four texels of a bilinear footprint share two row offsets;
+//! - the choice of path: a `Plan` (kind × wrap pair, 12 monomorphised kernels) made once per
+//!   sampler by [`crate::Texture2D::bind`] (or per call by `Texture2D::sample`), so a lookup
+//!   dispatches on one small integer instead of matching the sampler's enums per texel;
+//! - the coordinate arithmetic in SSE lanes (glam `Vec4`): `[s, t, s, t]` of both trilinear
+//!   levels for one lookup, or the four points of a quad; texel-space coordinates below 2^21
+//!   (every ordinary one) take an exact "magic number" floor and integer wraps (repeat on a
+//!   power of two is a mask, the Euclidean remainder without a division); larger or infinite
+//!   ones fall back to an exact float-domain wrap of the ±2^30-clamped floor;
 //! - nearest and bilinear without mipmaps skip λ entirely (with the same filter on both sides
 //!   of the switch-over point, λ cannot change the result);
-//! - [`sample_quad`] computes λ and the level choice once for a 2×2 pixel quad that shares its
-//!   derivatives (as llvmpipe does), then does four lookups.
+//! - the quad lookup ([`crate::BoundTexture::sample_quad`]) computes λ and the level choice
+//!   once for a 2×2 pixel quad that shares its derivatives (as llvmpipe does), then does four
+//!   lookups; λ itself ([`crate::lod::lambda`], shared with the general path) has no square
+//!   root, division or libm call.
+//!
+//! On the raster bench's textured quad (`benches/texture.rs`, `texture_screen_lookup`) the
+//! quad lookup is the fast one: a single trilinear lookup is bound by the latency of the chain
+//! λ → level → address → texel, which the quad shares among four pixels.
 
 use crate::lod::{self, LodParams};
 use crate::mipmap::LevelInfo;
@@ -74,9 +86,9 @@ impl Wrap for ClampEdge {
     }
 }
 
-/// Largest side the four-lane path takes: its indices go through the f32 "magic number"
+/// Largest side the fast path takes: its wrapped indices go through the f32 "magic number"
 /// conversion, exact for integers in `[0, 2^22)`.
-const QUAD_MAX_SIDE: usize = 1 << 22;
+const FAST_MAX_SIDE: usize = 1 << 22;
 
 /// `[f(0), f(1), f(2), f(3)]`, written out: `std::array::from_fn` and `map` were left as
 /// out-of-line calls per element in the hot loops (seen in callgrind).
@@ -357,7 +369,7 @@ pub(crate) struct Plan(u8);
 pub(crate) fn plan(img: &Image<Vec4>, s: &Sampler) -> Option<Plan> {
     let k = kind(s)?;
     let (w, h) = img.base_size();
-    if w > QUAD_MAX_SIDE || h > QUAD_MAX_SIDE {
+    if w > FAST_MAX_SIDE || h > FAST_MAX_SIDE {
         return None;
     }
     let (rs, rt) = (fast_wrap(s.wrap_s, w)?, fast_wrap(s.wrap_t, h)?);
