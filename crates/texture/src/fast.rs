@@ -164,14 +164,16 @@ fn fast_wrap(mode: WrapMode, n: usize) -> Option<bool> {
     }
 }
 
-/// The general path's bilinear `filter_level` at four points at once: the coordinate arithmetic (scaling, `⌊·⌋`, weights)
-/// runs in the four SSE lanes of a `Vec4`, lane `k` doing exactly the scalar operations of
-/// point `k` (IEEE operations are the same in a lane as in a scalar register), then the texel
-/// fetches and the blend are the scalar ones.
+/// The general path's bilinear `filter_level` at four points at once: the coordinate
+/// arithmetic (scaling, `⌊·⌋`, weights) runs in the four SSE lanes of a `Vec4`, lane `k`
+/// doing exactly the scalar operations of point `k` (IEEE operations are the same in a lane
+/// as in a scalar register), then the texel fetches and the blend are the scalar ones.
 ///
+/// Coordinates below 2^21 take [`floor_small`] and integer wraps. Otherwise
 /// `⌊clamp(x, ±2^30)⌋` by glam's exact SIMD floor equals `floor_index` (truncation with
-/// correction) for every non-NaN `x`; `x` is never NaN here because the coordinates had their
-/// NaNs replaced and sizes are finite and positive (`±∞·size − ½` stays `±∞`, clamped).
+/// correction) for every non-NaN `x`; `x` is never NaN here because the coordinates had
+/// their NaNs replaced and sizes are finite and positive (`±∞·size − ½` stays `±∞`,
+/// clamped).
 #[inline(always)]
 fn bilinear4<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, sx: Vec4, sy: Vec4) -> [Vec4; 4] {
     const LIM: f32 = (1u32 << 30) as f32;
@@ -267,8 +269,8 @@ fn blend(
 
 /// One trilinear lookup (levels `l1`, `l2`, weight `f` of `l2`; `f = 0` reads `l1` only) with
 /// the coordinate arithmetic of both levels in the lanes `[s₁, t₁, s₂, t₂]` of one `Vec4`:
-/// the same operations as the general path's `filter_level` per lane (see [`bilinear4`] for the floor and the
-/// index conversion).
+/// the same operations as the general path's `filter_level` per lane (see [`bilinear4`] for
+/// the floors and the index conversion).
 #[inline(always)]
 fn trilinear1<S: Wrap, T: Wrap>(
     data: &[Vec4],
