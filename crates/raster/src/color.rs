@@ -132,6 +132,8 @@ fn decode_packed_srgb(p: u32) -> Vec4 {
 
 /// [`unorm8_encode`] of the four channels, packed little-endian (the same operations on a
 /// 4-lane vector; glam's `max`/`min` return their second operand on NaN, as `clamp01`).
+/// (Measured: the f64 form of the exact rounding, fewer operations but two-lane vectors,
+/// makes the 8-bit "over" fill 25% slower.)
 #[inline(always)]
 fn unorm8_encode4(c: Vec4) -> u32 {
     let x = c.max(Vec4::ZERO).min(Vec4::ONE);

@@ -906,6 +906,8 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     }
     let write = ctx.state.depth.is_some_and(|d| d.write);
     let mut count = 0u64;
+    let plain8 = ctx.color.is_8bit() && ctx.state.blend.is_none();
+    let mut memo: Option<([u32; 4], u32)> = None;
     for t in 0..16 {
         if !pass[t] {
             continue;
@@ -935,7 +937,22 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
             if write {
                 tile.depth[idx] = code[t];
             }
-            write_color(ctx, tile, idx, out.color);
+            if plain8 {
+                // Unblended 8-bit store: the code is a function of the colour's bits, so a
+                // repeated colour reuses the previous pixel's code.
+                let key = out.color.to_array().map(f32::to_bits);
+                let packed = match memo {
+                    Some((k, c)) if k == key => c,
+                    _ => {
+                        let c = ctx.color.encode_packed(out.color);
+                        memo = Some((key, c));
+                        c
+                    }
+                };
+                tile.color8[idx] = packed;
+            } else {
+                write_color(ctx, tile, idx, out.color);
+            }
         }
     }
     Some(count)
