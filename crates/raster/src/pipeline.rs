@@ -70,6 +70,17 @@ struct Prim {
     id: u32,
 }
 
+/// The set-up primitives of one chunk of a batch, binned per tile.
+struct Part {
+    prims: Vec<Prim>,
+    /// Varyings of `prims` (their `var` offsets index this arena).
+    arena: Vec<f32>,
+    /// Tile `t`'s primitives are `list[start[t]..start[t + 1]]`, in submission order.
+    start: Vec<u32>,
+    list: Vec<u32>,
+    stats: DrawStats,
+}
+
 /// Per-draw constants used by the setup and raster stages.
 struct Ctx<'a> {
     kinds: &'a [Interpolation],
@@ -228,20 +239,23 @@ fn draw_impl<VS: VertexShader, FS: FragmentShader>(
     let single = target.pattern() == crate::sample::SamplePattern::Single;
     for (bi, batch) in indices.chunks(3 * BATCH).enumerate() {
         let base_id = (bi * BATCH) as u32;
-        // Setup, in parallel chunks, concatenated in order.
+        // Setup and binning, in parallel chunks: each chunk sets up its triangles and bins
+        // them per tile (a compressed list: `start[t]..start[t + 1]` indexes `list`). The
+        // tiles then read the chunks in order, so no serial merge copies the primitives.
         const SCHUNK: usize = 2048;
-        let parts: Vec<(Vec<Prim>, Vec<f32>, DrawStats)> = batch
+        let t = TILE as i32;
+        let parts: Vec<Part> = batch
             .par_chunks(3 * SCHUNK)
             .enumerate()
             .map(|(ci, tris)| {
                 let mut prims = Vec::with_capacity(tris.len() / 3);
                 let mut arena = Vec::new();
                 let mut st = DrawStats::default();
-                for (k, t) in tris.chunks_exact(3).enumerate() {
+                for (k, tri) in tris.chunks_exact(3).enumerate() {
                     let id = base_id + (ci * SCHUNK + k) as u32;
                     assemble(
                         &ctx,
-                        [t[0], t[1], t[2]],
+                        [tri[0], tri[1], tri[2]],
                         id,
                         &pos,
                         &var,
@@ -250,47 +264,53 @@ fn draw_impl<VS: VertexShader, FS: FragmentShader>(
                         &mut st,
                     );
                 }
-                (prims, arena, st)
+                let tiles_of = |p: &Prim| {
+                    let r = p.setup.bbox.intersect(&scissor);
+                    (!r.is_empty()).then(|| (r.x0 / t, r.y0 / t, r.x1 / t, r.y1 / t))
+                };
+                let mut start = vec![0u32; ntiles + 1];
+                for p in &prims {
+                    if let Some((x0, y0, x1, y1)) = tiles_of(p) {
+                        for ty in y0..=y1 {
+                            for tx in x0..=x1 {
+                                start[(ty as u32 * tiles_x + tx as u32) as usize + 1] += 1;
+                            }
+                        }
+                    }
+                }
+                for i in 0..ntiles {
+                    start[i + 1] += start[i];
+                }
+                let mut fill = start.clone();
+                let mut list = vec![0u32; start[ntiles] as usize];
+                for (k, p) in prims.iter().enumerate() {
+                    if let Some((x0, y0, x1, y1)) = tiles_of(p) {
+                        for ty in y0..=y1 {
+                            for tx in x0..=x1 {
+                                let f = &mut fill[(ty as u32 * tiles_x + tx as u32) as usize];
+                                list[*f as usize] = k as u32;
+                                *f += 1;
+                            }
+                        }
+                    }
+                }
+                Part {
+                    prims,
+                    arena,
+                    start,
+                    list,
+                    stats: st,
+                }
             })
             .collect();
-        let mut prims = Vec::new();
-        let mut arena = Vec::new();
-        for (p, a, st) in parts {
-            let off = arena.len() as u32;
-            prims.extend(p.into_iter().map(|mut q| {
-                q.var += off;
-                q
-            }));
-            arena.extend_from_slice(&a);
+        for part in &parts {
+            let st = &part.stats;
             stats.trivially_rejected += st.trivially_rejected;
             stats.clipped += st.clipped;
             stats.degenerate += st.degenerate;
             stats.culled += st.culled;
             stats.rasterized += st.rasterized;
         }
-        // Binning: per chunk of primitives, per tile, in order.
-        const BCHUNK: usize = 4096;
-        let bins: Vec<Vec<Vec<u32>>> = prims
-            .par_chunks(BCHUNK)
-            .enumerate()
-            .map(|(ci, chunk)| {
-                let mut b: Vec<Vec<u32>> = vec![Vec::new(); ntiles];
-                for (k, p) in chunk.iter().enumerate() {
-                    let r = p.setup.bbox.intersect(&scissor);
-                    if r.is_empty() {
-                        continue;
-                    }
-                    let t = TILE as i32;
-                    for ty in r.y0 / t..=r.y1 / t {
-                        for tx in r.x0 / t..=r.x1 / t {
-                            b[(ty as u32 * tiles_x + tx as u32) as usize]
-                                .push((ci * BCHUNK + k) as u32);
-                        }
-                    }
-                }
-                b
-            })
-            .collect();
         // Rasterization: each tile alone, its primitives in order.
         let frags: u64 = target
             .tiles
@@ -312,19 +332,20 @@ fn draw_impl<VS: VertexShader, FS: FragmentShader>(
                 // likely cache miss (measured: half of the small-triangle shading time stalled
                 // on the depth load). Touching one word per cache line first lets the
                 // hardware fetch the tile with many misses in flight.
-                let in_tile: usize = bins.iter().map(|c| c[ti].len()).sum();
-                if in_tile >= WARM_TILE_PRIMS {
+                let in_tile: u32 = parts.iter().map(|c| c.start[ti + 1] - c.start[ti]).sum();
+                if in_tile as usize >= WARM_TILE_PRIMS {
                     warm_tile(tile);
                 }
-                for chunk in &bins {
-                    for &pi in &chunk[ti] {
+                for part in &parts {
+                    let range = part.start[ti] as usize..part.start[ti + 1] as usize;
+                    for &pi in &part.list[range] {
                         count += raster_prim(
                             &ctx,
                             fs,
                             tile,
                             rect,
-                            &prims[pi as usize],
-                            &arena,
+                            &part.prims[pi as usize],
+                            &part.arena,
                             &offsets,
                             format,
                             single,
