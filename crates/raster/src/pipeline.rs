@@ -2,9 +2,9 @@
 //! viewport → culling → setup → binning into 64×64 tiles → per-tile rasterization, depth test,
 //! shading and blending, tiles rendered in parallel by rayon.
 //!
-//! **Determinism.** Every stage writes its results by input index (vertex stage, setup) or
-//! concatenates per-chunk results in chunk order (binning), and each tile processes its
-//! triangles in submission order, alone. The framebuffer is therefore bit-identical whatever
+//! **Determinism.** The vertex stage writes its results by input index; setup and binning run
+//! per chunk of triangles, and each tile reads the chunks' per-tile lists in chunk order, so
+//! it processes its triangles in submission order, alone. The framebuffer is therefore bit-identical whatever
 //! the number of threads; a test renders with 1 and 2 threads and compares bits.
 //!
 //! **Batches.** Triangles are processed in batches of [`BATCH`] so that memory stays bounded
