@@ -4,27 +4,32 @@
 //! - `small_tris`: 1M triangles of ~10 px each, depth test (unorm24, LESS), flat colour.
 //! - `fill_depth`: screen-sized triangles (each half the screen), depth test, every fragment
 //!   passing (drawn far to near), flat colour: fill rate.
-//! - `fill_over`: the same with the course's "over" blending (α = 0.5).
+//! - `fill_over`: the same with the course's "over" blending (α = 0.5), depth test without
+//!   depth writes.
 //! - `textured_trilinear`: a full-screen quad sampling a 1024² mipmapped checkerboard with
 //!   trilinear filtering, derivatives from 2×2 quads.
 //!
-//! Throughput is reported per triangle (`small_tris`) or per pixel (the others). Mesa
-//! llvmpipe on this machine (issue 7), 2 threads (1 thread): 2.0 M tri/s (1.37), 0.92 Gpx/s
-//! (0.54), 0.62 Gpx/s (0.36), 125 Mpx/s (61).
+//! Each runs twice: into an RGBA8 unorm target (`ColorFormat::Rgba8Unorm`, what llvmpipe
+//! writes: the names without suffix) and into the default linear f32 RGBA target (the
+//! `_rgba32f` names). Throughput is per triangle (`small_tris`) or per pixel (the others).
 //!
 //! Side by side (`crates/raster/reference/side_by_side.sh`: llvmpipe 22.3.6 through OSMesa,
-//! RGBA8 + 24-bit depth, then this bench; 2-core VM shared with other jobs, load ≈ 2.6),
-//! 1 thread / 2 threads:
+//! RGBA8 + 24-bit depth, then this bench; 2-core VM shared with other jobs, load 1.4–1.6
+//! during the run), 1 thread / 2 threads:
 //!
-//! | workload | llvmpipe | infographe-raster | ratio |
-//! | --- | --- | --- | --- |
-//! | small_tris (M tri/s) | 1.41 / 2.38 | 1.13 / 1.56 | 0.80 / 0.65 |
-//! | fill_depth (Gpx/s) | 0.37 / 0.55 | 0.26 / 0.39 | 0.70 / 0.71 |
-//! | fill_over (Gpx/s) | 0.87 / 1.60 | 0.17 / 0.27 | 0.19 / 0.17 |
-//! | textured_trilinear (Mpx/s) | 69 / 161 | 7.8 / 11.5 | 0.11 / 0.07 |
+//! | workload | llvmpipe | ours, RGBA8 | ratio | ours, f32 | ratio |
+//! | --- | --- | --- | --- | --- | --- |
+//! | small_tris (M tri/s) | 1.66 / 2.61 | 1.63 / 2.46 | 0.98 / 0.94 | 1.52 / 2.22 | 0.92 / 0.85 |
+//! | fill_depth (Gpx/s) | 0.376 / 0.551 | 0.196 / 0.371 | 0.52 / 0.67 | 0.201 / 0.286 | 0.53 / 0.52 |
+//! | fill_over (Gpx/s) | 0.961 / 1.87 | 0.088 / 0.153 | 0.09 / 0.08 | 0.187 / 0.353 | 0.19 / 0.19 |
+//! | textured_trilinear (Mpx/s) | 77 / 153 | 11.4 / 22.3 | 0.15 / 0.15 | 9.7 / 17.7 | 0.13 / 0.12 |
 //!
-//! (Our colour buffer is linear f32 RGBA, 16 bytes per pixel against llvmpipe's 4; the
-//! textured case spends ~70% of its time in `infographe_texture`'s sampler.)
+//! Not yet faster than llvmpipe except near parity on small triangles. Where the time goes
+//! (perf, `crates/raster/examples/raster_profile.rs`): fills spend it per pixel in the exact
+//! barycentrics and depth code (f64, to stay bit-identical to the general path) and, for
+//! RGBA8, in the exact unorm8 rounding (~30 vector instructions per pixel, against
+//! llvmpipe's approximate 8-bit fixed-point blend); the textured case in
+//! `infographe_texture`'s sampler.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Vec2, Vec4};
