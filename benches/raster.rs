@@ -34,7 +34,7 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Vec2, Vec4};
 use infographe_raster::*;
-use infographe_texture::{Sampler, Texture2D};
+use infographe_texture::{BoundTexture, Sampler};
 
 const W: u32 = 1920;
 const H: u32 = 1080;
@@ -210,39 +210,80 @@ fn bench_format(c: &mut Criterion, format: ColorFormat, suffix: &str) {
             v.0
         },
     );
-    let tfs = FragmentFn::with_derivatives(|f: &FragmentInput<'_>| {
-        let st = Vec2::new(f.varyings[0], f.varyings[1]);
-        Some(tex_sample(
-            &tex,
-            &sampler,
-            st,
-            Vec2::new(f.ddx[0], f.ddx[1]),
-            Vec2::new(f.ddy[0], f.ddy[1]),
-        ))
-    });
-    let mut g = c.benchmark_group(format!("textured_trilinear{suffix}"));
-    g.sample_size(10);
-    g.throughput(Throughput::Elements(u64::from(W * H)));
-    for (n, pool) in pools() {
-        g.bench_function(format!("{n}_threads"), |b| {
-            b.iter(|| {
-                pool.install(|| {
-                    let st = PipelineState {
-                        depth: None,
-                        ..PipelineState::default()
-                    };
-                    draw(&mut target, &st, &tvs, &tfs, &quad, &[0, 1, 2, 0, 2, 3]).unwrap()
+    // The shader samples per 2×2 quad (one λ per quad, `BoundTexture::sample_quad`); the
+    // per-pixel variant (`BoundTexture::sample` from `shade`) is the baseline, same bits.
+    let quad_fs = Textured {
+        tex: tex.bind(&sampler),
+        per_quad: true,
+    };
+    let pixel_fs = Textured {
+        per_quad: false,
+        ..quad_fs
+    };
+    for (name, tfs) in [("", &quad_fs), ("_per_pixel", &pixel_fs)] {
+        let mut g = c.benchmark_group(format!("textured_trilinear{name}{suffix}"));
+        g.sample_size(10);
+        g.throughput(Throughput::Elements(u64::from(W * H)));
+        for (n, pool) in pools() {
+            g.bench_function(format!("{n}_threads"), |b| {
+                b.iter(|| {
+                    pool.install(|| {
+                        let st = PipelineState {
+                            depth: None,
+                            ..PipelineState::default()
+                        };
+                        draw(&mut target, &st, &tvs, tfs, &quad, &[0, 1, 2, 0, 2, 3]).unwrap()
+                    })
                 })
-            })
-        });
+            });
+        }
+        g.finish();
     }
-    g.finish();
 }
 
-/// The texture lookup (GLSL `textureGrad`).
-#[inline]
-fn tex_sample(t: &Texture2D, s: &Sampler, st: Vec2, dx: Vec2, dy: Vec2) -> Vec4 {
-    t.sample(s, st, dx, dy)
+/// The textured quad's fragment shader (GLSL `textureGrad` with the quad's derivatives), per
+/// quad or per pixel.
+#[derive(Clone, Copy)]
+struct Textured<'a> {
+    tex: BoundTexture<'a>,
+    per_quad: bool,
+}
+
+impl Textured<'_> {
+    fn grads(f: &FragmentInput<'_>) -> (Vec2, Vec2) {
+        (Vec2::new(f.ddx[0], f.ddx[1]), Vec2::new(f.ddy[0], f.ddy[1]))
+    }
+}
+
+impl FragmentShader for Textured<'_> {
+    fn uses_derivatives(&self) -> bool {
+        true
+    }
+    fn shade(&self, f: &FragmentInput<'_>) -> Option<FragmentOutput> {
+        let (dx, dy) = Self::grads(f);
+        let st = Vec2::new(f.varyings[0], f.varyings[1]);
+        Some(FragmentOutput {
+            color: self.tex.sample(st, dx, dy),
+            depth: None,
+        })
+    }
+    fn shade_quad(&self, f: &[FragmentInput<'_>; 4]) -> [Option<FragmentOutput>; 4] {
+        if !self.per_quad {
+            return [
+                self.shade(&f[0]),
+                self.shade(&f[1]),
+                self.shade(&f[2]),
+                self.shade(&f[3]),
+            ];
+        }
+        // Coarse derivatives: the four fragments share them. (Arrays built element by
+        // element: `array::map` is not inlined here.)
+        let (dx, dy) = Self::grads(&f[0]);
+        let st = |k: usize| Vec2::new(f[k].varyings[0], f[k].varyings[1]);
+        let c = self.tex.sample_quad([st(0), st(1), st(2), st(3)], dx, dy);
+        let out = |color| Some(FragmentOutput { color, depth: None });
+        [out(c[0]), out(c[1]), out(c[2]), out(c[3])]
+    }
 }
 
 criterion_group!(benches, bench);

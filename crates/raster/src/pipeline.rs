@@ -21,7 +21,9 @@ use crate::setup::{
     EdgeWidth, FillConvention, PixelRect, SUBPIXEL_HALF, SUBPIXEL_ONE, TriangleSetup,
     for_each_block, signed_area2, snap,
 };
-use crate::shader::{FragmentInput, FragmentShader, Interpolation, MAX_VARYINGS, VertexShader};
+use crate::shader::{
+    FragmentInput, FragmentOutput, FragmentShader, Interpolation, MAX_VARYINGS, VertexShader,
+};
 use crate::state::{
     CompareFunc, CullMode, FrontFace, PipelineState, ProvokingVertex, ViewportMatrix,
 };
@@ -602,6 +604,52 @@ fn interpolate(kinds: &[Interpolation], p: &Prim, arena: &[f32], l: [f32; 3], ou
     }
 }
 
+/// [`interpolate`] for the 16 pixels of a 4×4 block (`lam` per pixel, SoA): the same
+/// operations per pixel in the same order, hence the same bits, but each varying's loop runs
+/// over the pixels with its kind decided once, so that it vectorises. Pixels that failed the
+/// depth test are interpolated too: sixteen lanes cost less than a branch per pixel.
+#[inline]
+fn interpolate_16<const NV: usize>(
+    kinds: &[Interpolation],
+    p: &Prim,
+    arena: &[f32],
+    lam: &[[f32; 16]; 3],
+    out: &mut [[f32; NV]; 16],
+) {
+    let n = kinds.len().min(NV);
+    let base = p.var as usize;
+    let v0 = &arena[base..base + n];
+    let v1 = &arena[base + n..base + 2 * n];
+    let v2 = &arena[base + 2 * n..base + 3 * n];
+    let (mut p1, mut p2) = ([0.0f32; 16], [0.0f32; 16]);
+    for t in 0..16 {
+        let b = [lam[0][t] * p.q[0], lam[1][t] * p.q[1], lam[2][t] * p.q[2]];
+        let inv = 1.0 / (b[0] + b[1] + b[2]);
+        p1[t] = b[1] * inv;
+        p2[t] = b[2] * inv;
+    }
+    for k in 0..n {
+        let (a, d1, d2) = (v0[k], v1[k] - v0[k], v2[k] - v0[k]);
+        match kinds[k] {
+            Interpolation::Perspective => {
+                for t in 0..16 {
+                    out[t][k] = a + p1[t] * d1 + p2[t] * d2;
+                }
+            }
+            Interpolation::NoPerspective => {
+                for t in 0..16 {
+                    out[t][k] = a + lam[1][t] * d1 + lam[2][t] * d2;
+                }
+            }
+            Interpolation::Flat => {
+                for row in out.iter_mut() {
+                    row[k] = a;
+                }
+            }
+        }
+    }
+}
+
 /// Rasterizes one primitive into one tile; returns the number of fragments shaded.
 #[allow(clippy::too_many_arguments)]
 fn raster_prim<FS: FragmentShader>(
@@ -904,17 +952,7 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     let mut ddx = [[0.0f32; NV]; 4];
     let mut ddy = [[0.0f32; NV]; 4];
     if n > 0 {
-        for t in 0..16 {
-            if pass[t] || derivs {
-                interpolate(
-                    ctx.kinds,
-                    p,
-                    arena,
-                    [lam[0][t], lam[1][t], lam[2][t]],
-                    &mut vary[t][..n],
-                );
-            }
-        }
+        interpolate_16(ctx.kinds, p, arena, &lam, &mut vary);
         if derivs {
             for q in 0..4 {
                 let t0 = 8 * (q >> 1) + 2 * (q & 1);
@@ -929,10 +967,7 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     let mut count = 0u64;
     let plain8 = ctx.color.is_8bit() && ctx.state.blend.is_none();
     let mut memo: Option<([u32; 4], u32)> = None;
-    for t in 0..16 {
-        if !pass[t] {
-            continue;
-        }
+    let frag_at = |t: usize| {
         let (i, j) = ((t & 3) as i32, (t >> 2) as i32);
         let (x, y) = (bx + i, by + j);
         let q = ((t >> 3) << 1) | ((t & 3) >> 1);
@@ -940,7 +975,7 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         for k in 0..3 {
             b[p.order[k] as usize] = lam[k][t];
         }
-        let frag = FragmentInput {
+        FragmentInput {
             x: x as u32,
             y: y as u32,
             position: Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
@@ -951,28 +986,65 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
             barycentric: Vec3::from_array(b),
             front_facing: p.front,
             primitive: p.id,
-        };
-        count += 1;
-        if let Some(out) = fs.shade(&frag) {
-            let idx = base + j as usize * TILE as usize + i as usize;
-            if write {
-                tile.depth[idx] = code[t];
+        }
+    };
+    // Depth write and colour store of one shaded fragment.
+    let mut store = |t: usize, out: FragmentOutput| {
+        let idx = base + (t >> 2) * TILE as usize + (t & 3);
+        if write {
+            tile.depth[idx] = code[t];
+        }
+        if plain8 {
+            // Unblended 8-bit store: the code is a function of the colour's bits, so a
+            // repeated colour reuses the previous pixel's code.
+            let key = out.color.to_array().map(f32::to_bits);
+            let packed = match memo {
+                Some((k, c)) if k == key => c,
+                _ => {
+                    let c = ctx.color.encode_packed(out.color);
+                    memo = Some((key, c));
+                    c
+                }
+            };
+            tile.color8[idx] = packed;
+        } else {
+            write_color(ctx, tile, idx, out.color);
+        }
+    };
+    if derivs {
+        // Whole quads go to the shader at once (its per-quad work shared); a quad none of
+        // whose fragments passed is skipped. Each pixel is stored once, so the order of the
+        // stores does not change the result: it equals the per-fragment loop's.
+        for q in 0..4 {
+            let t0 = 8 * (q >> 1) + 2 * (q & 1);
+            let ts = [t0, t0 + 1, t0 + 4, t0 + 5];
+            if !ts.iter().any(|&t| pass[t]) {
+                continue;
             }
-            if plain8 {
-                // Unblended 8-bit store: the code is a function of the colour's bits, so a
-                // repeated colour reuses the previous pixel's code.
-                let key = out.color.to_array().map(f32::to_bits);
-                let packed = match memo {
-                    Some((k, c)) if k == key => c,
-                    _ => {
-                        let c = ctx.color.encode_packed(out.color);
-                        memo = Some((key, c));
-                        c
+            // Built element by element: `array::map` over this large struct is not inlined.
+            let frags = [
+                frag_at(ts[0]),
+                frag_at(ts[1]),
+                frag_at(ts[2]),
+                frag_at(ts[3]),
+            ];
+            let out = fs.shade_quad(&frags);
+            for (k, &t) in ts.iter().enumerate() {
+                if pass[t] {
+                    count += 1;
+                    if let Some(o) = out[k] {
+                        store(t, o);
                     }
-                };
-                tile.color8[idx] = packed;
-            } else {
-                write_color(ctx, tile, idx, out.color);
+                }
+            }
+        }
+    } else {
+        for t in 0..16 {
+            if pass[t] {
+                count += 1;
+                if let Some(o) = fs.shade(&frag_at(t)) {
+                    store(t, o);
+                }
             }
         }
     }
@@ -1166,7 +1238,7 @@ fn shade_block<FS: FragmentShader>(
                     continue;
                 }
                 let per_sample = ctx.state.sample_shading && ns > 1;
-                let mut shaded_once: Option<Option<crate::shader::FragmentOutput>> = None;
+                let mut shaded_once: Option<Option<FragmentOutput>> = None;
                 for k in 0..ns {
                     if pass & (1 << k) == 0 {
                         continue;

@@ -114,6 +114,23 @@ pub trait FragmentShader: Sync {
     }
     /// Shades one fragment.
     fn shade(&self, frag: &FragmentInput<'_>) -> Option<FragmentOutput>;
+    /// Shades the four fragments of a 2×2 quad — top-left, top-right, bottom-left,
+    /// bottom-right in storage rows — which share their derivatives. The pipeline calls it
+    /// for the quads of fully covered blocks when the shader [uses
+    /// derivatives](Self::uses_derivatives), and keeps the results of the fragments that
+    /// passed the depth test (the others are helper invocations, as on a GPU). The default
+    /// shades them one by one; a shader with per-quad work to share (one texture λ per quad:
+    /// `infographe_texture::BoundTexture::sample_quad`) overrides it, and must return what
+    /// four [`shade`](Self::shade) calls would, so that the image does not depend on which
+    /// path a block took.
+    fn shade_quad(&self, frags: &[FragmentInput<'_>; 4]) -> [Option<FragmentOutput>; 4] {
+        [
+            self.shade(&frags[0]),
+            self.shade(&frags[1]),
+            self.shade(&frags[2]),
+            self.shade(&frags[3]),
+        ]
+    }
 }
 
 /// A fragment shader made of a closure returning a colour (or `None` to discard).

@@ -234,6 +234,76 @@ fn render_busy_with(threads: usize, pattern: SamplePattern, derivs: bool) -> (Ve
     })
 }
 
+/// A derivative-using shader that overrides [`FragmentShader::shade_quad`] (with the same
+/// formula, computed per quad) and counts the quads it was handed.
+struct QuadShader {
+    quads: std::sync::atomic::AtomicUsize,
+}
+
+impl QuadShader {
+    fn colour(f: &FragmentInput<'_>) -> Vec4 {
+        Vec4::from_slice(f.varyings) + Vec4::new(f.ddx[0], f.ddy[1], f.ddx[2], 0.0)
+    }
+}
+
+impl FragmentShader for QuadShader {
+    fn uses_derivatives(&self) -> bool {
+        true
+    }
+    fn shade(&self, f: &FragmentInput<'_>) -> Option<FragmentOutput> {
+        Some(FragmentOutput {
+            color: Self::colour(f),
+            depth: None,
+        })
+    }
+    fn shade_quad(&self, f: &[FragmentInput<'_>; 4]) -> [Option<FragmentOutput>; 4] {
+        self.quads
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        // The quad shares its derivatives: read them once.
+        let d = Vec4::new(f[0].ddx[0], f[0].ddy[1], f[0].ddx[2], 0.0);
+        f.each_ref().map(|f| {
+            Some(FragmentOutput {
+                color: Vec4::from_slice(f.varyings) + d,
+                depth: None,
+            })
+        })
+    }
+}
+
+#[test]
+fn quad_shading_is_used_and_equals_per_fragment_shading() {
+    let (verts, idx) = busy_scene();
+    let vs = pass_vs(&[Interpolation::Perspective; 4]);
+    let st = PipelineState {
+        blend: Some(BlendState::over()),
+        depth: Some(DepthState {
+            func: CompareFunc::LessEqual,
+            write: true,
+        }),
+        ..PipelineState::default()
+    };
+    let render = |fs: &dyn Fn(&mut RenderTarget) -> DrawStats| {
+        let mut t = RenderTarget::new(150, 130, DepthFormat::Unorm24).unwrap();
+        let stats = fs(&mut t);
+        let mut bits: Vec<u32> = t
+            .resolve()
+            .iter()
+            .flat_map(|c| c.to_array().map(f32::to_bits))
+            .collect();
+        bits.extend(t.depth_image().iter().map(|d| d.to_bits()));
+        (bits, stats)
+    };
+    let quad = QuadShader { quads: 0.into() };
+    let per_fragment = FragmentFn::with_derivatives(|f| Some(QuadShader::colour(f)));
+    let (a, sa) = render(&|t| draw(t, &st, &vs, &quad, &verts, &idx).unwrap());
+    let (b, sb) = render(&|t| draw(t, &st, &vs, &per_fragment, &verts, &idx).unwrap());
+    assert!(a == b, "quad shading changed the image");
+    assert_eq!(sa, sb);
+    // 9000 small triangles over 150×130 px: many fully covered 4×4 blocks take the quad path.
+    let quads = quad.quads.load(std::sync::atomic::Ordering::Relaxed);
+    assert!(quads > 100, "{quads} quads shaded per quad");
+}
+
 #[test]
 fn single_sample_fast_path_equals_general_path() {
     // `Grid(1)` has the same single centre sample but runs the general per-sample path; the
