@@ -650,6 +650,19 @@ fn interpolate_16<const NV: usize>(
     }
 }
 
+/// Barycentrics in the input vertex order from those of the oriented vertices, `l(k)` for
+/// oriented vertex `k`. `order` is the identity or the swap of 1 and 2, its own inverse, so
+/// input vertex `j` reads `l(order[j])`: a gather (scattering into a stack array by a
+/// run-time index and reading it back whole stalls store-to-load forwarding; perf showed it).
+#[inline]
+fn input_barycentrics(order: &[u8; 3], l: impl Fn(usize) -> f32) -> Vec3 {
+    Vec3::new(
+        l(order[0] as usize),
+        l(order[1] as usize),
+        l(order[2] as usize),
+    )
+}
+
 /// Rasterizes one primitive into one tile; returns the number of fragments shaded.
 #[allow(clippy::too_many_arguments)]
 fn raster_prim<FS: FragmentShader>(
@@ -768,10 +781,7 @@ fn shade_block_single<FS: FragmentShader>(
             let l = [(e(0) as f64 * inv_area) as f32, l1, l2];
             interpolate(ctx.kinds, p, arena, l, &mut quad[0][..n]);
             let (x, y) = (bx + i as i32, by + j as i32);
-            let mut b = [0.0f32; 3];
-            for k in 0..3 {
-                b[p.order[k] as usize] = l[k];
-            }
+            let b = input_barycentrics(&p.order, |k| l[k]);
             let frag = FragmentInput {
                 x: x as u32,
                 y: y as u32,
@@ -780,7 +790,7 @@ fn shade_block_single<FS: FragmentShader>(
                 varyings: &quad[0][..n],
                 ddx: &zero[..n],
                 ddy: &zero[..n],
-                barycentric: Vec3::from_array(b),
+                barycentric: b,
                 front_facing: p.front,
                 primitive: p.id,
             };
@@ -839,10 +849,7 @@ fn shade_block_single<FS: FragmentShader>(
                 }
                 let x = bx + i as i32;
                 let y = by + j as i32;
-                let mut b = [0.0f32; 3];
-                for k in 0..3 {
-                    b[p.order[k] as usize] = l[k];
-                }
+                let b = input_barycentrics(&p.order, |k| l[k]);
                 let frag = FragmentInput {
                     x: x as u32,
                     y: y as u32,
@@ -851,7 +858,7 @@ fn shade_block_single<FS: FragmentShader>(
                     varyings: &quad[d][..n],
                     ddx: if derivs { &ddx[..n] } else { &zero[..n] },
                     ddy: if derivs { &ddy[..n] } else { &zero[..n] },
-                    barycentric: Vec3::from_array(b),
+                    barycentric: b,
                     front_facing: p.front,
                     primitive: p.id,
                 };
@@ -971,10 +978,7 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         let (i, j) = ((t & 3) as i32, (t >> 2) as i32);
         let (x, y) = (bx + i, by + j);
         let q = ((t >> 3) << 1) | ((t & 3) >> 1);
-        let mut b = [0.0f32; 3];
-        for k in 0..3 {
-            b[p.order[k] as usize] = lam[k][t];
-        }
+        let b = input_barycentrics(&p.order, |k| lam[k][t]);
         FragmentInput {
             x: x as u32,
             y: y as u32,
@@ -983,7 +987,7 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
             varyings: &vary[t][..n],
             ddx: &ddx[if derivs { q } else { 0 }][..n],
             ddy: &ddy[if derivs { q } else { 0 }][..n],
-            barycentric: Vec3::from_array(b),
+            barycentric: b,
             front_facing: p.front,
             primitive: p.id,
         }
@@ -1167,13 +1171,7 @@ fn shade_block<FS: FragmentShader>(
     let mut ddy = [0.0f32; MAX_VARYINGS];
     let mut vary = [0.0f32; MAX_VARYINGS];
     let zero = [0.0f32; MAX_VARYINGS];
-    let input_bary = |l: [f32; 3]| {
-        let mut b = [0.0f32; 3];
-        for k in 0..3 {
-            b[p.order[k] as usize] = l[k];
-        }
-        Vec3::from_array(b)
-    };
+    let input_bary = |l: [f32; 3]| input_barycentrics(&p.order, |k| l[k]);
     for qj in 0..2 {
         for qi in 0..2 {
             let qmask = [0, 1, 4, 5].map(|d| masks[(8 * qj + 2 * qi + d) as usize]);
