@@ -973,40 +973,113 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     let write = ctx.state.depth.is_some_and(|d| d.write);
     let mut count = 0u64;
     let plain8 = ctx.color.is_8bit() && ctx.state.blend.is_none();
-    let mut memo: Option<([u32; 4], u32)> = None;
-    let frag_at = |t: usize| {
+    let blk = Block {
+        p,
+        bx,
+        by,
+        n,
+        derivs,
+        lam: &lam,
+        z: &z,
+        vary: &vary,
+        ddx: &ddx,
+        ddy: &ddy,
+    };
+    let mut out = BlockStore {
+        base,
+        write,
+        plain8,
+        memo: None,
+    };
+    if derivs {
+        count = shade_quads(ctx, fs, tile, &blk, &pass, &code, &mut out);
+    } else {
+        for t in 0..16 {
+            if pass[t] {
+                count += 1;
+                if let Some(o) = fs.shade(&blk.frag(t)) {
+                    out.store(ctx, tile, &code, t, o);
+                }
+            }
+        }
+    }
+    Some(count)
+}
+
+/// The per-pixel values of a fully covered 4×4 block, from which its fragments are built.
+struct Block<'a, const NV: usize> {
+    p: &'a Prim,
+    bx: i32,
+    by: i32,
+    n: usize,
+    derivs: bool,
+    lam: &'a [[f32; 16]; 3],
+    z: &'a [f32; 16],
+    vary: &'a [[f32; NV]; 16],
+    ddx: &'a [[f32; NV]; 4],
+    ddy: &'a [[f32; NV]; 4],
+}
+
+impl<'a, const NV: usize> Block<'a, NV> {
+    /// The fragment of pixel `t` (row-major in the block). Always inlined: as a closure the
+    /// compiler kept it out of line, a call per pixel on the fill paths (perf).
+    #[inline(always)]
+    fn frag(&self, t: usize) -> FragmentInput<'a> {
         let (i, j) = ((t & 3) as i32, (t >> 2) as i32);
-        let (x, y) = (bx + i, by + j);
-        let q = ((t >> 3) << 1) | ((t & 3) >> 1);
-        let b = input_barycentrics(&p.order, |k| lam[k][t]);
+        let (x, y) = (self.bx + i, self.by + j);
+        let q = if self.derivs {
+            ((t >> 3) << 1) | ((t & 3) >> 1)
+        } else {
+            0
+        };
+        let n = self.n;
         FragmentInput {
             x: x as u32,
             y: y as u32,
             position: Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
-            depth: z[t],
-            varyings: &vary[t][..n],
-            ddx: &ddx[if derivs { q } else { 0 }][..n],
-            ddy: &ddy[if derivs { q } else { 0 }][..n],
-            barycentric: b,
-            front_facing: p.front,
-            primitive: p.id,
+            depth: self.z[t],
+            varyings: &self.vary[t][..n],
+            ddx: &self.ddx[q][..n],
+            ddy: &self.ddy[q][..n],
+            barycentric: input_barycentrics(&self.p.order, |k| self.lam[k][t]),
+            front_facing: self.p.front,
+            primitive: self.p.id,
         }
-    };
-    // Depth write and colour store of one shaded fragment.
-    let mut store = |t: usize, out: FragmentOutput| {
-        let idx = base + (t >> 2) * TILE as usize + (t & 3);
-        if write {
+    }
+}
+
+/// Depth write and colour store of a block's shaded fragments.
+struct BlockStore {
+    base: usize,
+    write: bool,
+    plain8: bool,
+    /// The last unblended 8-bit colour and its code.
+    memo: Option<([u32; 4], u32)>,
+}
+
+impl BlockStore {
+    #[inline(always)]
+    fn store(
+        &mut self,
+        ctx: &Ctx<'_>,
+        tile: &mut Tile,
+        code: &[u32; 16],
+        t: usize,
+        out: FragmentOutput,
+    ) {
+        let idx = self.base + (t >> 2) * TILE as usize + (t & 3);
+        if self.write {
             tile.depth[idx] = code[t];
         }
-        if plain8 {
+        if self.plain8 {
             // Unblended 8-bit store: the code is a function of the colour's bits, so a
             // repeated colour reuses the previous pixel's code.
             let key = out.color.to_array().map(f32::to_bits);
-            let packed = match memo {
+            let packed = match self.memo {
                 Some((k, c)) if k == key => c,
                 _ => {
                     let c = ctx.color.encode_packed(out.color);
-                    memo = Some((key, c));
+                    self.memo = Some((key, c));
                     c
                 }
             };
@@ -1014,45 +1087,48 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         } else {
             write_color(ctx, tile, idx, out.color);
         }
-    };
-    if derivs {
-        // Whole quads go to the shader at once (its per-quad work shared); a quad none of
-        // whose fragments passed is skipped. Each pixel is stored once, so the order of the
-        // stores does not change the result: it equals the per-fragment loop's.
-        for q in 0..4 {
-            let t0 = 8 * (q >> 1) + 2 * (q & 1);
-            let ts = [t0, t0 + 1, t0 + 4, t0 + 5];
-            if !ts.iter().any(|&t| pass[t]) {
-                continue;
-            }
-            // Built element by element: `array::map` over this large struct is not inlined.
-            let frags = [
-                frag_at(ts[0]),
-                frag_at(ts[1]),
-                frag_at(ts[2]),
-                frag_at(ts[3]),
-            ];
-            let out = fs.shade_quad(&frags);
-            for (k, &t) in ts.iter().enumerate() {
-                if pass[t] {
-                    count += 1;
-                    if let Some(o) = out[k] {
-                        store(t, o);
-                    }
-                }
-            }
+    }
+}
+
+/// The quads of a full block through [`FragmentShader::shade_quad`] (the shader's per-quad
+/// work shared); a quad none of whose fragments passed is skipped. Each pixel is stored once,
+/// so the order of the stores does not change the result: it equals the per-fragment loop's.
+/// Kept out of line so that the fill paths, which never take it, stay compact.
+#[inline(never)]
+fn shade_quads<FS: FragmentShader, const NV: usize>(
+    ctx: &Ctx<'_>,
+    fs: &FS,
+    tile: &mut Tile,
+    blk: &Block<'_, NV>,
+    pass: &[bool; 16],
+    code: &[u32; 16],
+    out: &mut BlockStore,
+) -> u64 {
+    let mut count = 0;
+    for q in 0..4 {
+        let t0 = 8 * (q >> 1) + 2 * (q & 1);
+        let ts = [t0, t0 + 1, t0 + 4, t0 + 5];
+        if !ts.iter().any(|&t| pass[t]) {
+            continue;
         }
-    } else {
-        for t in 0..16 {
+        // Built element by element: `array::map` over this large struct is not inlined.
+        let frags = [
+            blk.frag(ts[0]),
+            blk.frag(ts[1]),
+            blk.frag(ts[2]),
+            blk.frag(ts[3]),
+        ];
+        let shaded = fs.shade_quad(&frags);
+        for (k, &t) in ts.iter().enumerate() {
             if pass[t] {
                 count += 1;
-                if let Some(o) = fs.shade(&frag_at(t)) {
-                    store(t, o);
+                if let Some(o) = shaded[k] {
+                    out.store(ctx, tile, code, t, o);
                 }
             }
         }
     }
-    Some(count)
+    count
 }
 
 /// The multi-sample coverage walk: 4×4 blocks of `rect` with per-pixel sample masks.
