@@ -13,23 +13,30 @@
 //! writes: the names without suffix) and into the default linear f32 RGBA target (the
 //! `_rgba32f` names). Throughput is per triangle (`small_tris`) or per pixel (the others).
 //!
+//! `textured_trilinear` samples per 2×2 quad (`FragmentShader::shade_quad` with
+//! `BoundTexture::sample_quad`); `textured_trilinear_per_pixel` is the per-fragment baseline
+//! (same bits).
+//!
 //! Side by side (`crates/raster/reference/side_by_side.sh`: llvmpipe 22.3.6 through OSMesa,
-//! RGBA8 + 24-bit depth, then this bench; 2-core VM shared with other jobs, load 1.4–1.6
-//! during the run), 1 thread / 2 threads:
+//! RGBA8 + 24-bit depth, then this bench; 2-core VM, load ≈ 1 during the run, 2026-12-14
+//! 21:45 UTC), 1 thread / 2 threads:
 //!
 //! | workload | llvmpipe | ours, RGBA8 | ratio | ours, f32 | ratio |
 //! | --- | --- | --- | --- | --- | --- |
-//! | small_tris (M tri/s) | 1.66 / 2.61 | 1.63 / 2.46 | 0.98 / 0.94 | 1.52 / 2.22 | 0.92 / 0.85 |
-//! | fill_depth (Gpx/s) | 0.376 / 0.551 | 0.196 / 0.371 | 0.52 / 0.67 | 0.201 / 0.286 | 0.53 / 0.52 |
-//! | fill_over (Gpx/s) | 0.961 / 1.87 | 0.088 / 0.153 | 0.09 / 0.08 | 0.187 / 0.353 | 0.19 / 0.19 |
-//! | textured_trilinear (Mpx/s) | 77 / 153 | 11.4 / 22.3 | 0.15 / 0.15 | 9.7 / 17.7 | 0.13 / 0.12 |
+//! | small_tris (M tri/s) | 1.63 / 2.31 | 1.44 / 2.49 | 0.89 / 1.08 | 1.45 / 2.77 | 0.89 / 1.20 |
+//! | fill_depth (Gpx/s) | 0.371 / 0.515 | 0.188 / 0.351 | 0.51 / 0.68 | 0.155 / 0.316 | 0.42 / 0.61 |
+//! | fill_over (Gpx/s) | 0.903 / 1.88 | 0.083 / 0.120 | 0.09 / 0.06 | 0.151 / 0.293 | 0.17 / 0.16 |
+//! | textured_trilinear (Mpx/s) | 73.8 / 147 | 28.7 / 50.2 | 0.39 / 0.34 | 21.6 / 42.5 | 0.29 / 0.29 |
+//! | textured, per pixel (Mpx/s) | | 15.1 / 25.6 | 0.20 / 0.17 | 14.2 / 23.5 | 0.19 / 0.16 |
 //!
-//! Not yet faster than llvmpipe except near parity on small triangles. Where the time goes
-//! (perf, `crates/raster/examples/raster_profile.rs`): fills spend it per pixel in the exact
+//! An earlier run of the same script (load 1.5, before quad shading) gave within ±25% of
+//! these for the first three rows: the machine's run-to-run spread. Not yet faster than
+//! llvmpipe except on small triangles with two threads. Where the time goes (perf,
+//! `crates/raster/examples/raster_profile.rs`): fills spend it per pixel in the exact
 //! barycentrics and depth code (f64, to stay bit-identical to the general path) and, for
 //! RGBA8, in the exact unorm8 rounding (~30 vector instructions per pixel, against
-//! llvmpipe's approximate 8-bit fixed-point blend); the textured case in
-//! `infographe_texture`'s sampler.
+//! llvmpipe's approximate 8-bit fixed-point blend); the textured quad half in
+//! `infographe_texture`'s sampler, half in the pipeline.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Vec2, Vec4};
