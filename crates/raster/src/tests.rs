@@ -169,6 +169,29 @@ fn fill_rule_mesh_across_near_plane_exactly_once() {
 }
 
 /// A busy scene: overlapping random triangles with depth, colour varyings and "over".
+/// The resolved colours and the depth image of `t`, as bits (for bit-identity checks).
+fn target_bits(t: &RenderTarget) -> Vec<u32> {
+    let mut bits: Vec<u32> = t
+        .resolve()
+        .iter()
+        .flat_map(|c| c.to_array().map(f32::to_bits))
+        .collect();
+    bits.extend(t.depth_image().iter().map(|d| d.to_bits()));
+    bits
+}
+
+/// The busy scene's state: "over" blending with a LEQUAL depth test that writes.
+fn busy_state() -> PipelineState {
+    PipelineState {
+        blend: Some(BlendState::over()),
+        depth: Some(DepthState {
+            func: CompareFunc::LessEqual,
+            write: true,
+        }),
+        ..PipelineState::default()
+    }
+}
+
 fn busy_scene() -> (Vec<V>, Vec<u32>) {
     let mut r = Rng(21);
     let mut verts = Vec::new();
@@ -199,14 +222,7 @@ fn render_busy_with(threads: usize, pattern: SamplePattern, derivs: bool) -> (Ve
         .unwrap();
     pool.install(|| {
         let mut t = RenderTarget::with_samples(150, 130, DepthFormat::Unorm24, pattern).unwrap();
-        let st = PipelineState {
-            blend: Some(BlendState::over()),
-            depth: Some(DepthState {
-                func: CompareFunc::LessEqual,
-                write: true,
-            }),
-            ..PipelineState::default()
-        };
+        let st = busy_state();
         let vs = pass_vs(&[Interpolation::Perspective; 4]);
         let shade = |f: &FragmentInput<'_>| {
             Some(Vec4::from_slice(f.varyings) + Vec4::new(f.ddx[0], f.ddy[1], f.ddx[2], 0.0))
@@ -224,12 +240,7 @@ fn render_busy_with(threads: usize, pattern: SamplePattern, derivs: bool) -> (Ve
         } else {
             draw(&mut t, &st, &vs, &FragmentFn::new(shade), &verts, &idx).unwrap()
         };
-        let mut bits: Vec<u32> = t
-            .resolve()
-            .iter()
-            .flat_map(|c| c.to_array().map(f32::to_bits))
-            .collect();
-        bits.extend(t.depth_image().iter().map(|d| d.to_bits()));
+        let bits = target_bits(&t);
         (bits, stats)
     })
 }
@@ -274,23 +285,11 @@ impl FragmentShader for QuadShader {
 fn quad_shading_is_used_and_equals_per_fragment_shading() {
     let (verts, idx) = busy_scene();
     let vs = pass_vs(&[Interpolation::Perspective; 4]);
-    let st = PipelineState {
-        blend: Some(BlendState::over()),
-        depth: Some(DepthState {
-            func: CompareFunc::LessEqual,
-            write: true,
-        }),
-        ..PipelineState::default()
-    };
+    let st = busy_state();
     let render = |fs: &dyn Fn(&mut RenderTarget) -> DrawStats| {
         let mut t = RenderTarget::new(150, 130, DepthFormat::Unorm24).unwrap();
         let stats = fs(&mut t);
-        let mut bits: Vec<u32> = t
-            .resolve()
-            .iter()
-            .flat_map(|c| c.to_array().map(f32::to_bits))
-            .collect();
-        bits.extend(t.depth_image().iter().map(|d| d.to_bits()));
+        let bits = target_bits(&t);
         (bits, stats)
     };
     let quad = QuadShader { quads: 0.into() };
@@ -341,13 +340,7 @@ fn single_sample_fast_path_equals_general_path() {
             ))
         });
         draw(&mut t, &st, &pass_vs(&[]), &fs, &verts, &idx).unwrap();
-        let mut bits: Vec<u32> = t
-            .resolve()
-            .iter()
-            .flat_map(|c| c.to_array().map(f32::to_bits))
-            .collect();
-        bits.extend(t.depth_image().iter().map(|d| d.to_bits()));
-        bits
+        target_bits(&t)
     };
     assert!(render(SamplePattern::Single) == render(SamplePattern::Grid(1)));
 }
@@ -439,12 +432,7 @@ fn full_block_equals_general_path_each_format_and_blend() {
                 });
                 let vs = pass_vs(&[Interpolation::Flat; 4]);
                 let stats = draw(&mut t, &st, &vs, &fs, &verts, &idx).unwrap();
-                let mut bits: Vec<u32> = t
-                    .resolve()
-                    .iter()
-                    .flat_map(|c| c.to_array().map(f32::to_bits))
-                    .collect();
-                bits.extend(t.depth_image().iter().map(|d| d.to_bits()));
+                let mut bits = target_bits(&t);
                 bits.extend(t.resolve_rgba8().iter().map(|b| u32::from_le_bytes(*b)));
                 (bits, stats)
             };
