@@ -651,16 +651,16 @@ fn interpolate_16<const NV: usize>(
 }
 
 /// Barycentrics in the input vertex order from those of the oriented vertices, `l(k)` for
-/// oriented vertex `k`. `order` is the identity or the swap of 1 and 2, its own inverse, so
-/// input vertex `j` reads `l(order[j])`: a gather (scattering into a stack array by a
-/// run-time index and reading it back whole stalls store-to-load forwarding; perf showed it).
+/// oriented vertex `k` (`order[k]` is its input position). A scatter: the equivalent gather
+/// (`order` is its own inverse) measured 5–10% slower on the fill paths, where the shader
+/// never reads the result, and no faster on the textured one.
 #[inline]
 fn input_barycentrics(order: &[u8; 3], l: impl Fn(usize) -> f32) -> Vec3 {
-    Vec3::new(
-        l(order[0] as usize),
-        l(order[1] as usize),
-        l(order[2] as usize),
-    )
+    let mut b = [0.0f32; 3];
+    for k in 0..3 {
+        b[order[k] as usize] = l(k);
+    }
+    Vec3::from_array(b)
 }
 
 /// Rasterizes one primitive into one tile; returns the number of fragments shaded.
