@@ -99,9 +99,10 @@ fn round_to_u32(x: f64) -> u32 {
     (x + 4_503_599_627_370_496.0).to_bits() as u32
 }
 
-/// One 64×64 tile: samples of pixel `(lx, ly)` at `(ly·64 + lx)·samples + s`.
+/// One 64×64 tile: samples of pixel `(lx, ly)` at `(ly·64 + lx)·samples + s`. Crate-private:
+/// its layout is the pipeline's business, users read pixels through [`RenderTarget`].
 #[derive(Debug, Clone)]
-pub struct Tile {
+pub(crate) struct Tile {
     /// Column of the tile's first pixel.
     pub x0: u32,
     /// Row of the tile's first pixel.
