@@ -1,6 +1,6 @@
 //! The ray-tracing workloads shared by the crate's tests, `benches/raytrace.rs` and the
-//! `raybench` example (each includes this file with `#[path]`), so that the three measure and
-//! check the same mesh and the same camera rays.
+//! `raybench` and `rayprofile` examples (each includes this file with `#[path]`), so that
+//! they measure and check the same mesh, camera rays and random rays.
 //!
 //! Not part of the library: OBJ loading proper belongs to the scene crate, and the embedded
 //! bunny (110 KB) should not be linked into every user's binary.
@@ -9,6 +9,7 @@
 #![allow(dead_code)]
 
 use glam::Vec3;
+use infographe_math::random::SplitMix64;
 use infographe_raytrace::camera::{Camera, Projection};
 use infographe_raytrace::mesh::TriangleMesh;
 use infographe_raytrace::ray::Ray;
@@ -63,4 +64,23 @@ pub fn camera_rays(lo: Vec3, hi: Vec3, n: u32) -> Vec<Ray> {
     )
     .expect("a valid camera for a non-empty box");
     (0..n * n).map(|k| cam.pixel_ray(k % n, k / n)).collect()
+}
+
+/// `n` random rays: origins uniform in the box `[lo, hi]`, directions uniform on the sphere
+/// (rejection from the cube), from the project's generator with seed 12345 — the stream of
+/// the tables in `reference/README.md`.
+pub fn random_rays(lo: Vec3, hi: Vec3, n: usize) -> Vec<Ray> {
+    let mut rng = SplitMix64::new(12345);
+    (0..n)
+        .map(|_| {
+            let o = lo + (hi - lo) * Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
+            let d = loop {
+                let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - Vec3::ONE;
+                if v.length_squared() > 1e-4 && v.length_squared() <= 1.0 {
+                    break v.normalize();
+                }
+            };
+            Ray::new(o, d)
+        })
+        .collect()
 }

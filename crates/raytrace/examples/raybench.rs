@@ -17,7 +17,6 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use glam::Vec3;
-use infographe_math::random::SplitMix64;
 use infographe_raytrace::bvh::BuildQuality;
 use infographe_raytrace::kdtree::KdTree;
 use infographe_raytrace::mesh::{MeshGeometry, TriangleMesh};
@@ -25,24 +24,7 @@ use infographe_raytrace::ray::Ray;
 
 #[path = "../workload.rs"]
 mod workload;
-use workload::camera_rays;
-
-fn random_rays(lo: Vec3, hi: Vec3, n: usize) -> Vec<Ray> {
-    // The project's generator: the same stream as the table in reference/README.md.
-    let mut rng = SplitMix64::new(12345);
-    (0..n)
-        .map(|_| {
-            let o = lo + (hi - lo) * Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
-            let d = loop {
-                let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - Vec3::ONE;
-                if v.length_squared() > 1e-4 && v.length_squared() <= 1.0 {
-                    break v.normalize();
-                }
-            };
-            Ray::new(o, d)
-        })
-        .collect()
-}
+use workload::{camera_rays, random_rays};
 
 fn write_u32s(path: &Path, header: &[u32], floats: &[f32], ints: &[u32]) {
     let mut f = std::io::BufWriter::new(std::fs::File::create(path).expect("create"));

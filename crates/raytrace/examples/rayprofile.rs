@@ -12,31 +12,11 @@
 // A measurement tool: its output is the count.
 #![allow(clippy::print_stdout)]
 
-use glam::Vec3;
-use infographe_math::random::SplitMix64;
 use infographe_raytrace::bvh::BuildQuality;
 use infographe_raytrace::mesh::MeshGeometry;
-use infographe_raytrace::ray::Ray;
 
 #[path = "../workload.rs"]
 mod workload;
-
-/// The random rays of `raybench` (same generator and seed).
-fn random_rays(lo: Vec3, hi: Vec3, n: usize) -> Vec<Ray> {
-    let mut rng = SplitMix64::new(12345);
-    (0..n)
-        .map(|_| {
-            let o = lo + (hi - lo) * Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32());
-            let d = loop {
-                let v = Vec3::new(rng.next_f32(), rng.next_f32(), rng.next_f32()) * 2.0 - Vec3::ONE;
-                if v.length_squared() > 1e-4 && v.length_squared() <= 1.0 {
-                    break v.normalize();
-                }
-            };
-            Ray::new(o, d)
-        })
-        .collect()
-}
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -57,7 +37,7 @@ fn main() {
     let (lo, hi) = g.bounds().expect("non-empty");
     let side = (n as f64).sqrt().ceil() as u32;
     let rays = if arg(1, "camera") == "random" {
-        random_rays(lo, hi, n)
+        workload::random_rays(lo, hi, n)
     } else {
         workload::camera_rays(lo, hi, side)
     };
