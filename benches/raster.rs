@@ -46,56 +46,9 @@ use infographe_texture::{BoundTexture, Sampler};
 const W: u32 = 1920;
 const H: u32 = 1080;
 
-/// SplitMix64 as a seeded uniform generator.
-struct Rng(u64);
-impl Rng {
-    fn f(&mut self) -> f32 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32
-    }
-}
-
-/// 1M right triangles with legs of 4.5 px (area ≈ 10 px), random position, depth, rotation.
-fn small_triangles() -> Vec<Vec4> {
-    let mut r = Rng(1);
-    let mut v = Vec::with_capacity(3_000_000);
-    for _ in 0..1_000_000 {
-        let (cx, cy, z) = (r.f() * W as f32, r.f() * H as f32, 2.0 * r.f() - 1.0);
-        let a = r.f() * std::f32::consts::TAU;
-        let (s, c) = a.sin_cos();
-        for (dx, dy) in [(0.0, 0.0), (4.5, 0.0), (0.0, 4.5)] {
-            let (x, y) = (cx + c * dx - s * dy, cy + s * dx + c * dy);
-            v.push(Vec4::new(
-                2.0 * x / W as f32 - 1.0,
-                1.0 - 2.0 * y / H as f32,
-                z,
-                1.0,
-            ));
-        }
-    }
-    v
-}
-
-/// `n` screen-sized triangles: quads covering the screen, from far (z = 0.9) to near.
-fn screen_triangles(n: usize) -> Vec<Vec4> {
-    let mut v = Vec::new();
-    for k in 0..n / 2 {
-        let z = 0.9 - 1.8 * k as f32 / (n / 2) as f32;
-        let q = [
-            (-1.0, -1.0),
-            (1.0, -1.0),
-            (1.0, 1.0),
-            (-1.0, -1.0),
-            (1.0, 1.0),
-            (-1.0, 1.0),
-        ];
-        v.extend(q.iter().map(|(x, y)| Vec4::new(*x, *y, z, 1.0)));
-    }
-    v
-}
+#[path = "../crates/raster/workload.rs"]
+mod workload;
+use workload::{screen_triangles, small_triangles};
 
 fn pools() -> Vec<(usize, rayon::ThreadPool)> {
     [1usize, 2]
@@ -131,7 +84,7 @@ fn bench_format(c: &mut Criterion, format: ColorFormat, suffix: &str) {
         RenderTarget::with_format(W, H, DepthFormat::Unorm24, SamplePattern::Single, format)
             .unwrap();
 
-    let small = small_triangles();
+    let small = small_triangles(W, H);
     let small_idx: Vec<u32> = (0..small.len() as u32).collect();
     let mut g = c.benchmark_group(format!("small_tris{suffix}"));
     g.sample_size(10);

@@ -22,48 +22,9 @@ fn cpu_seconds() -> f64 {
     ticks / 100.0
 }
 
-fn small_triangles(w: u32, h: u32) -> Vec<Vec4> {
-    let mut s = 1u64;
-    let mut f = || {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (s >> 40) as f32 / (1u64 << 24) as f32
-    };
-    let mut tris = Vec::new();
-    for _ in 0..1_000_000 {
-        let (cx, cy, z) = (f() * w as f32, f() * h as f32, 2.0 * f() - 1.0);
-        let (sn, c) = (f() * std::f32::consts::TAU).sin_cos();
-        for (dx, dy) in [(0.0, 0.0), (4.5, 0.0), (0.0, 4.5)] {
-            let (x, y) = (cx + c * dx - sn * dy, cy + sn * dx + c * dy);
-            tris.push(Vec4::new(
-                2.0 * x / w as f32 - 1.0,
-                1.0 - 2.0 * y / h as f32,
-                z,
-                1.0,
-            ));
-        }
-    }
-    tris
-}
-
-fn screen_triangles() -> Vec<Vec4> {
-    let mut tris = Vec::new();
-    for k in 0..50 {
-        let z = 0.9 - 1.8 * k as f32 / 50.0;
-        for (x, y) in [
-            (-1.0, -1.0),
-            (1.0, -1.0),
-            (1.0, 1.0),
-            (-1.0, -1.0),
-            (1.0, 1.0),
-            (-1.0, 1.0),
-        ] {
-            tris.push(Vec4::new(x, y, z, 1.0));
-        }
-    }
-    tris
-}
+#[path = "../workload.rs"]
+mod workload;
+use workload::{screen_triangles, small_triangles};
 
 fn main() {
     let (w, h) = (1920u32, 1080u32);
@@ -79,7 +40,7 @@ fn main() {
     let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
     let fs = FragmentFn::new(|_| Some(Vec4::new(0.2, 0.5, 0.8, 0.5)));
     let small = small_triangles(w, h);
-    let screen = screen_triangles();
+    let screen = screen_triangles(100);
     let cases: [(&str, &[Vec4], Option<BlendState>); 3] = [
         ("small", &small, None),
         ("fill", &screen, None),
