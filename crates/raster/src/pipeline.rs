@@ -663,6 +663,40 @@ fn input_barycentrics(order: &[u8; 3], l: impl Fn(usize) -> f32) -> Vec3 {
     Vec3::from_array(b)
 }
 
+/// The centre of pixel `(x, y)` in window (row) coordinates.
+#[inline(always)]
+fn pixel_centre(x: i32, y: i32) -> Vec2 {
+    Vec2::new(x as f32 + 0.5, y as f32 + 0.5)
+}
+
+/// What the fragment shader sees at pixel `(x, y)` of `p`: the shading `position`, `depth`,
+/// the oriented barycentrics `l` (handed over in input order), the interpolated `varyings`
+/// and their derivatives `(ddx, ddy)`. Every shading path builds its input here. Always
+/// inlined: the fill paths' shaders read none of it, and inlined it costs them nothing.
+#[inline(always)]
+fn fragment_input<'a>(
+    p: &Prim,
+    (x, y): (i32, i32),
+    position: Vec2,
+    depth: f32,
+    l: [f32; 3],
+    varyings: &'a [f32],
+    (ddx, ddy): (&'a [f32], &'a [f32]),
+) -> FragmentInput<'a> {
+    FragmentInput {
+        x: x as u32,
+        y: y as u32,
+        position,
+        depth,
+        varyings,
+        ddx,
+        ddy,
+        barycentric: input_barycentrics(&p.order, |k| l[k]),
+        front_facing: p.front,
+        primitive: p.id,
+    }
+}
+
 /// Rasterizes one primitive into one tile; returns the number of fragments shaded.
 #[allow(clippy::too_many_arguments)]
 fn raster_prim<FS: FragmentShader>(
@@ -781,19 +815,15 @@ fn shade_block_single<FS: FragmentShader>(
             let l = [(e(0) as f64 * inv_area) as f32, l1, l2];
             interpolate(ctx.kinds, p, arena, l, &mut quad[0][..n]);
             let (x, y) = (bx + i as i32, by + j as i32);
-            let b = input_barycentrics(&p.order, |k| l[k]);
-            let frag = FragmentInput {
-                x: x as u32,
-                y: y as u32,
-                position: Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
-                depth: z,
-                varyings: &quad[0][..n],
-                ddx: &zero[..n],
-                ddy: &zero[..n],
-                barycentric: b,
-                front_facing: p.front,
-                primitive: p.id,
-            };
+            let frag = fragment_input(
+                p,
+                (x, y),
+                pixel_centre(x, y),
+                z,
+                l,
+                &quad[0][..n],
+                (&zero[..n], &zero[..n]),
+            );
             count += 1;
             if let Some(out) = fs.shade(&frag) {
                 if let Some(ds) = depth {
@@ -847,21 +877,14 @@ fn shade_block_single<FS: FragmentShader>(
                 if !derivs {
                     interpolate(ctx.kinds, p, arena, l, &mut quad[d][..n]);
                 }
-                let x = bx + i as i32;
-                let y = by + j as i32;
-                let b = input_barycentrics(&p.order, |k| l[k]);
-                let frag = FragmentInput {
-                    x: x as u32,
-                    y: y as u32,
-                    position: Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
-                    depth: z,
-                    varyings: &quad[d][..n],
-                    ddx: if derivs { &ddx[..n] } else { &zero[..n] },
-                    ddy: if derivs { &ddy[..n] } else { &zero[..n] },
-                    barycentric: b,
-                    front_facing: p.front,
-                    primitive: p.id,
+                let (x, y) = (bx + i as i32, by + j as i32);
+                let grads = if derivs {
+                    (&ddx[..n], &ddy[..n])
+                } else {
+                    (&zero[..n], &zero[..n])
                 };
+                let frag =
+                    fragment_input(p, (x, y), pixel_centre(x, y), z, l, &quad[d][..n], grads);
                 count += 1;
                 if let Some(out) = fs.shade(&frag) {
                     if let Some(ds) = depth {
@@ -1033,18 +1056,15 @@ impl<'a, const NV: usize> Block<'a, NV> {
             0
         };
         let n = self.n;
-        FragmentInput {
-            x: x as u32,
-            y: y as u32,
-            position: Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
-            depth: self.z[t],
-            varyings: &self.vary[t][..n],
-            ddx: &self.ddx[q][..n],
-            ddy: &self.ddy[q][..n],
-            barycentric: input_barycentrics(&self.p.order, |k| self.lam[k][t]),
-            front_facing: self.p.front,
-            primitive: self.p.id,
-        }
+        fragment_input(
+            self.p,
+            (x, y),
+            pixel_centre(x, y),
+            self.z[t],
+            [self.lam[0][t], self.lam[1][t], self.lam[2][t]],
+            &self.vary[t][..n],
+            (&self.ddx[q][..n], &self.ddy[q][..n]),
+        )
     }
 }
 
@@ -1247,7 +1267,6 @@ fn shade_block<FS: FragmentShader>(
     let mut ddy = [0.0f32; MAX_VARYINGS];
     let mut vary = [0.0f32; MAX_VARYINGS];
     let zero = [0.0f32; MAX_VARYINGS];
-    let input_bary = |l: [f32; 3]| input_barycentrics(&p.order, |k| l[k]);
     for qj in 0..2 {
         for qi in 0..2 {
             let qmask = [0, 1, 4, 5].map(|d| masks[(8 * qj + 2 * qi + d) as usize]);
@@ -1337,21 +1356,16 @@ fn shade_block<FS: FragmentShader>(
                         };
                         interpolate(ctx.kinds, p, arena, l, &mut vary[..n]);
                         let zc = p.z[0] + l[1] * (p.z[1] - p.z[0]) + l[2] * (p.z[2] - p.z[0]);
-                        let frag = FragmentInput {
-                            x: x as u32,
-                            y: y as u32,
-                            position: Vec2::new(
-                                (i64::from(x) * SUBPIXEL_ONE + sxy[0]) as f32 / SUBPIXEL_ONE as f32,
-                                (i64::from(y) * SUBPIXEL_ONE + sxy[1]) as f32 / SUBPIXEL_ONE as f32,
-                            ),
-                            depth: zc,
-                            varyings: &vary[..n],
-                            ddx: if derivs { &ddx[..n] } else { &zero[..n] },
-                            ddy: if derivs { &ddy[..n] } else { &zero[..n] },
-                            barycentric: input_bary(l),
-                            front_facing: p.front,
-                            primitive: p.id,
+                        let position = Vec2::new(
+                            (i64::from(x) * SUBPIXEL_ONE + sxy[0]) as f32 / SUBPIXEL_ONE as f32,
+                            (i64::from(y) * SUBPIXEL_ONE + sxy[1]) as f32 / SUBPIXEL_ONE as f32,
+                        );
+                        let grads = if derivs {
+                            (&ddx[..n], &ddy[..n])
+                        } else {
+                            (&zero[..n], &zero[..n])
                         };
+                        let frag = fragment_input(p, (x, y), position, zc, l, &vary[..n], grads);
                         count += 1;
                         let o = fs.shade(&frag);
                         shaded_once = Some(o);
