@@ -30,9 +30,58 @@
 use crate::lod::{self, LodParams};
 use crate::mipmap::LevelInfo;
 use crate::sampler::{Anisotropy, Filter, Levels, MipFilter, Sampler, nan_to_zero};
+use crate::texel::{SRGB8_TO_LINEAR, Srgb8, StoredTexel, Unorm8};
 use crate::texture::Image;
 use crate::wrap::WrapMode;
 use glam::{Vec2, Vec4};
+
+/// A stored RGBA texel type the fast kernels read, decoding in registers: exactly
+/// [`StoredTexel::decode`], a test compares the two on every code.
+pub(crate) trait FastTexel: StoredTexel<Value = Vec4> {
+    /// The decoded texel.
+    fn texel(self) -> Vec4;
+}
+
+impl FastTexel for Vec4 {
+    #[inline(always)]
+    fn texel(self) -> Vec4 {
+        self
+    }
+}
+
+/// `b/255` correctly rounded, on four byte lanes, without a division: `y = b·65793·2^-24`
+/// is exact (`b·65793 < 2^24`, then a power-of-two scaling), and `b/255 = y/(1 − 2^-24)`
+/// exceeds `y` by `y·2^-24·(1 + 2^-24 + …)`, strictly more than half an ulp of `y` and less
+/// than one: the correctly rounded quotient is the float after `y` (or 0 for `b = 0`).
+/// `y + y·1.5·2^-24` lands there: the rounded product is in `[¾, 1½)` ulps of `y`, so the
+/// rounded sum is `y` plus one ulp. (A test checks all 256 codes against the division.)
+#[inline(always)]
+fn unorm8x4(t: [u8; 4]) -> Vec4 {
+    const SCALE: f32 = 65793.0 / 16_777_216.0;
+    const NUDGE: f32 = 1.5 / 16_777_216.0;
+    let y = Vec4::new(t[0] as f32, t[1] as f32, t[2] as f32, t[3] as f32) * SCALE;
+    y + y * NUDGE
+}
+
+impl FastTexel for Unorm8 {
+    #[inline(always)]
+    fn texel(self) -> Vec4 {
+        unorm8x4(self.0)
+    }
+}
+
+impl FastTexel for Srgb8 {
+    #[inline(always)]
+    fn texel(self) -> Vec4 {
+        let [r, g, b, a] = self.0;
+        Vec4::new(
+            SRGB8_TO_LINEAR[r as usize],
+            SRGB8_TO_LINEAR[g as usize],
+            SRGB8_TO_LINEAR[b as usize],
+            unorm8x4([a, 0, 0, 0]).x,
+        )
+    }
+}
 
 /// A wrap mode known at compile time.
 trait Wrap {
@@ -175,7 +224,12 @@ fn fast_wrap(mode: WrapMode, n: usize) -> Option<bool> {
 /// their NaNs replaced and sizes are finite and positive (`±∞·size − ½` stays `±∞`,
 /// clamped).
 #[inline(always)]
-fn bilinear4<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, sx: Vec4, sy: Vec4) -> [Vec4; 4] {
+fn bilinear4<S: Wrap, T: Wrap, D: FastTexel>(
+    data: &[D],
+    l: LevelInfo,
+    sx: Vec4,
+    sy: Vec4,
+) -> [Vec4; 4] {
     const LIM: f32 = (1u32 << 30) as f32;
     let (lo, hi) = (Vec4::splat(-LIM), Vec4::splat(LIM));
     let uu = sx * l.wf - Vec4::splat(0.5);
@@ -188,10 +242,10 @@ fn bilinear4<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, sx: Vec4, sy: Vec4) 
         let a = (uu - fu).to_array();
         let b = (vv - fv).to_array();
         return [
-            small_pixel::<S, T>(data, l, iu[0], iv[0], a[0], b[0]),
-            small_pixel::<S, T>(data, l, iu[1], iv[1], a[1], b[1]),
-            small_pixel::<S, T>(data, l, iu[2], iv[2], a[2], b[2]),
-            small_pixel::<S, T>(data, l, iu[3], iv[3], a[3], b[3]),
+            small_pixel::<S, T, _>(data, l, iu[0], iv[0], a[0], b[0]),
+            small_pixel::<S, T, _>(data, l, iu[1], iv[1], a[1], b[1]),
+            small_pixel::<S, T, _>(data, l, iu[2], iv[2], a[2], b[2]),
+            small_pixel::<S, T, _>(data, l, iu[3], iv[3], a[3], b[3]),
         ];
     }
     let fu = uu.clamp(lo, hi).floor();
@@ -210,7 +264,12 @@ fn bilinear4<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, sx: Vec4, sy: Vec4) 
     four(|k| {
         let (r0, r1) = (l.offset + y0[k] * w, l.offset + y1[k] * w);
         let (x0, x1) = (x0[k], x1[k]);
-        let (t00, t10, t01, t11) = (data[r0 + x0], data[r0 + x1], data[r1 + x0], data[r1 + x1]);
+        let (t00, t10, t01, t11) = (
+            data[r0 + x0].texel(),
+            data[r0 + x1].texel(),
+            data[r1 + x0].texel(),
+            data[r1 + x1].texel(),
+        );
         let (a, b) = (a[k], b[k]);
         (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b
     })
@@ -219,8 +278,8 @@ fn bilinear4<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, sx: Vec4, sy: Vec4) 
 /// One pixel of [`bilinear4`]'s short path: wraps of the integer floors `i`, `j`, then the
 /// blend (a named function: as a closure it stayed an out-of-line call per pixel).
 #[inline(always)]
-fn small_pixel<S: Wrap, T: Wrap>(
-    data: &[Vec4],
+fn small_pixel<S: Wrap, T: Wrap, D: FastTexel>(
+    data: &[D],
     l: LevelInfo,
     i: i32,
     j: i32,
@@ -248,8 +307,8 @@ fn wrap_st<S: Wrap, T: Wrap>(f: Vec4, size: Vec4, inv: Vec4) -> (Vec4, Vec4) {
 /// The bilinear blend of the four texels at columns `x0, x1` and rows `y0, y1` of level `l`
 /// with weights `a` (along s) and `b` (along t), as the general path writes it.
 #[inline(always)]
-fn blend(
-    data: &[Vec4],
+fn blend<D: FastTexel>(
+    data: &[D],
     l: LevelInfo,
     x: (usize, usize),
     y: (usize, usize),
@@ -259,10 +318,10 @@ fn blend(
     let w = l.w as usize;
     let (r0, r1) = (l.offset + y.0 * w, l.offset + y.1 * w);
     let (t00, t10, t01, t11) = (
-        data[r0 + x.0],
-        data[r0 + x.1],
-        data[r1 + x.0],
-        data[r1 + x.1],
+        data[r0 + x.0].texel(),
+        data[r0 + x.1].texel(),
+        data[r1 + x.0].texel(),
+        data[r1 + x.1].texel(),
     );
     (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b
 }
@@ -272,8 +331,8 @@ fn blend(
 /// the same operations as the general path's `filter_level` per lane (see [`bilinear4`] for
 /// the floors and the index conversion).
 #[inline(always)]
-fn trilinear1<S: Wrap, T: Wrap>(
-    data: &[Vec4],
+fn trilinear1<S: Wrap, T: Wrap, D: FastTexel>(
+    data: &[D],
     l1: LevelInfo,
     l2: LevelInfo,
     f: f32,
@@ -326,14 +385,14 @@ fn trilinear1<S: Wrap, T: Wrap>(
 /// The general path's nearest `filter_level`, both coordinates in SSE lanes (as in
 /// [`trilinear1`], without the −½).
 #[inline(always)]
-fn nearest1<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, st: Vec2) -> Vec4 {
+fn nearest1<S: Wrap, T: Wrap, D: FastTexel>(data: &[D], l: LevelInfo, st: Vec2) -> Vec4 {
     const LIM: f32 = (1u32 << 30) as f32;
     let size = Vec4::new(l.wf, l.hf, l.wf, l.hf);
     let inv = Vec4::new(l.inv_wf, l.inv_hf, l.inv_wf, l.inv_hf);
     let p = Vec4::new(st.x, st.y, st.x, st.y) * size;
     let fl = p.clamp(Vec4::splat(-LIM), Vec4::splat(LIM)).floor();
     let i = lane_indices(wrap_st::<S, T>(fl, size, inv).0);
-    data[l.offset + i[1] * l.w as usize + i[0]]
+    data[l.offset + i[1] * l.w as usize + i[0]].texel()
 }
 
 /// What a trilinear lookup at λ reads (the general `filter_lambda` with mag = min = Linear,
@@ -341,7 +400,10 @@ fn nearest1<S: Wrap, T: Wrap>(data: &[Vec4], l: LevelInfo, st: Vec2) -> Vec4 {
 /// λ ≤ 0 (the switch-over point c is 0 for a linear magnification filter) is the base level,
 /// which never builds the pyramid.
 #[inline(always)]
-fn trilinear_levels(img: &Image<Vec4>, lambda: f32) -> (&[Vec4], LevelInfo, LevelInfo, f32) {
+fn trilinear_levels<D: FastTexel>(
+    img: &Image<D>,
+    lambda: f32,
+) -> (&[D], LevelInfo, LevelInfo, f32) {
     if lambda <= 0.0 {
         let (data, l) = img.base();
         return (data, l, l, 0.0);
@@ -368,7 +430,7 @@ pub(crate) struct Plan(u8);
 
 /// The fast path of `s` on `img` (see the module doc), or `None` when the general one runs.
 #[inline]
-pub(crate) fn plan(img: &Image<Vec4>, s: &Sampler) -> Option<Plan> {
+pub(crate) fn plan<D: FastTexel>(img: &Image<D>, s: &Sampler) -> Option<Plan> {
     let k = kind(s)?;
     let (w, h) = img.base_size();
     if w > FAST_MAX_SIDE || h > FAST_MAX_SIDE {
@@ -385,8 +447,8 @@ pub(crate) fn plan(img: &Image<Vec4>, s: &Sampler) -> Option<Plan> {
 
 /// The lookup kind `K` (0 nearest, 1 bilinear, 2 trilinear), monomorphised on the wraps.
 #[inline(always)]
-fn sample_k<const K: u8, S: Wrap, T: Wrap>(
-    img: &Image<Vec4>,
+fn sample_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
+    img: &Image<D>,
     lod: &LodParams,
     st: Vec2,
     dx: Vec2,
@@ -395,12 +457,12 @@ fn sample_k<const K: u8, S: Wrap, T: Wrap>(
     let st = nan_to_zero(st);
     let (data, l) = img.base();
     match K {
-        0 => nearest1::<S, T>(data, l, st),
-        1 => trilinear1::<S, T>(data, l, l, 0.0, st),
+        0 => nearest1::<S, T, _>(data, l, st),
+        1 => trilinear1::<S, T, _>(data, l, l, 0.0, st),
         _ => {
             let lambda = lod::lambda_sized(dx, dy, l.wf, l.hf, lod);
             let (data, l1, l2, f) = trilinear_levels(img, lambda);
-            trilinear1::<S, T>(data, l1, l2, f, st)
+            trilinear1::<S, T, _>(data, l1, l2, f, st)
         }
     }
 }
@@ -408,8 +470,8 @@ fn sample_k<const K: u8, S: Wrap, T: Wrap>(
 /// [`sample_k`] for the four points of a quad sharing derivatives: λ and the levels once, the
 /// coordinates of the four points in the SSE lanes.
 #[inline(always)]
-fn quad_k<const K: u8, S: Wrap, T: Wrap>(
-    img: &Image<Vec4>,
+fn quad_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
+    img: &Image<D>,
     lod: &LodParams,
     st: [Vec2; 4],
     dx: Vec2,
@@ -418,20 +480,20 @@ fn quad_k<const K: u8, S: Wrap, T: Wrap>(
     let st = four(|k| nan_to_zero(st[k]));
     let (data, l) = img.base();
     match K {
-        0 => four(|k| nearest1::<S, T>(data, l, st[k])),
+        0 => four(|k| nearest1::<S, T, _>(data, l, st[k])),
         1 => {
             let (sx, sy) = lanes(st);
-            bilinear4::<S, T>(data, l, sx, sy)
+            bilinear4::<S, T, _>(data, l, sx, sy)
         }
         _ => {
             let lambda = lod::lambda_sized(dx, dy, l.wf, l.hf, lod);
             let (data, l1, l2, f) = trilinear_levels(img, lambda);
             let (sx, sy) = lanes(st);
-            let a = bilinear4::<S, T>(data, l1, sx, sy);
+            let a = bilinear4::<S, T, _>(data, l1, sx, sy);
             if f == 0.0 {
                 a
             } else {
-                let c = bilinear4::<S, T>(data, l2, sx, sy);
+                let c = bilinear4::<S, T, _>(data, l2, sx, sy);
                 four(|k| a[k] * (1.0 - f) + c[k] * f)
             }
         }
@@ -442,34 +504,41 @@ fn quad_k<const K: u8, S: Wrap, T: Wrap>(
 macro_rules! dispatch {
     ($plan:expr, $f:ident, $($arg:expr),*) => {
         match $plan.0 {
-            0 => $f::<0, ClampEdge, ClampEdge>($($arg),*),
-            1 => $f::<0, ClampEdge, RepeatPow2>($($arg),*),
-            2 => $f::<0, RepeatPow2, ClampEdge>($($arg),*),
-            3 => $f::<0, RepeatPow2, RepeatPow2>($($arg),*),
-            4 => $f::<1, ClampEdge, ClampEdge>($($arg),*),
-            5 => $f::<1, ClampEdge, RepeatPow2>($($arg),*),
-            6 => $f::<1, RepeatPow2, ClampEdge>($($arg),*),
-            7 => $f::<1, RepeatPow2, RepeatPow2>($($arg),*),
-            8 => $f::<2, ClampEdge, ClampEdge>($($arg),*),
-            9 => $f::<2, ClampEdge, RepeatPow2>($($arg),*),
-            10 => $f::<2, RepeatPow2, ClampEdge>($($arg),*),
+            0 => $f::<0, ClampEdge, ClampEdge, _>($($arg),*),
+            1 => $f::<0, ClampEdge, RepeatPow2, _>($($arg),*),
+            2 => $f::<0, RepeatPow2, ClampEdge, _>($($arg),*),
+            3 => $f::<0, RepeatPow2, RepeatPow2, _>($($arg),*),
+            4 => $f::<1, ClampEdge, ClampEdge, _>($($arg),*),
+            5 => $f::<1, ClampEdge, RepeatPow2, _>($($arg),*),
+            6 => $f::<1, RepeatPow2, ClampEdge, _>($($arg),*),
+            7 => $f::<1, RepeatPow2, RepeatPow2, _>($($arg),*),
+            8 => $f::<2, ClampEdge, ClampEdge, _>($($arg),*),
+            9 => $f::<2, ClampEdge, RepeatPow2, _>($($arg),*),
+            10 => $f::<2, RepeatPow2, ClampEdge, _>($($arg),*),
             // `plan` builds codes 0..=11 only.
-            _ => $f::<2, RepeatPow2, RepeatPow2>($($arg),*),
+            _ => $f::<2, RepeatPow2, RepeatPow2, _>($($arg),*),
         }
     };
 }
 
 /// One lookup along a plan made by [`plan`] for this image and sampler.
 #[inline]
-pub(crate) fn run(p: Plan, img: &Image<Vec4>, s: &Sampler, st: Vec2, dx: Vec2, dy: Vec2) -> Vec4 {
+pub(crate) fn run<D: FastTexel>(
+    p: Plan,
+    img: &Image<D>,
+    s: &Sampler,
+    st: Vec2,
+    dx: Vec2,
+    dy: Vec2,
+) -> Vec4 {
     dispatch!(p, sample_k, img, &s.lod, st, dx, dy)
 }
 
 /// Four lookups of a quad sharing `dx`, `dy` along a plan made by [`plan`].
 #[inline]
-pub(crate) fn run_quad(
+pub(crate) fn run_quad<D: FastTexel>(
     p: Plan,
-    img: &Image<Vec4>,
+    img: &Image<D>,
     s: &Sampler,
     st: [Vec2; 4],
     dx: Vec2,
@@ -478,16 +547,63 @@ pub(crate) fn run_quad(
     dispatch!(p, quad_k, img, &s.lod, st, dx, dy)
 }
 
+/// An image the fast path reads, whatever its stored texel type (bound once by
+/// [`crate::Texture2D::bind`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum FastImage<'a> {
+    F32(&'a Image<Vec4>),
+    Unorm8(&'a Image<Unorm8>),
+    Srgb8(&'a Image<Srgb8>),
+}
+
+/// `$body` with `$img` bound to the [`FastImage`]'s typed image.
+macro_rules! each_fast {
+    ($fast:expr, $img:ident => $body:expr) => {
+        match $fast {
+            FastImage::F32($img) => $body,
+            FastImage::Unorm8($img) => $body,
+            FastImage::Srgb8($img) => $body,
+        }
+    };
+}
+
+impl FastImage<'_> {
+    /// [`run`] on the typed image.
+    #[inline]
+    pub(crate) fn run(self, p: Plan, s: &Sampler, st: Vec2, dx: Vec2, dy: Vec2) -> Vec4 {
+        each_fast!(self, img => run(p, img, s, st, dx, dy))
+    }
+
+    /// [`run_quad`] on the typed image.
+    #[inline]
+    pub(crate) fn run_quad(
+        self,
+        p: Plan,
+        s: &Sampler,
+        st: [Vec2; 4],
+        dx: Vec2,
+        dy: Vec2,
+    ) -> [Vec4; 4] {
+        each_fast!(self, img => run_quad(p, img, s, st, dx, dy))
+    }
+}
+
 /// The fast lookup when `s` and the image allow one, else `None`.
 #[inline]
-pub(crate) fn sample(img: &Image<Vec4>, s: &Sampler, st: Vec2, dx: Vec2, dy: Vec2) -> Option<Vec4> {
+pub(crate) fn sample<D: FastTexel>(
+    img: &Image<D>,
+    s: &Sampler,
+    st: Vec2,
+    dx: Vec2,
+    dy: Vec2,
+) -> Option<Vec4> {
     Some(run(plan(img, s)?, img, s, st, dx, dy))
 }
 
 /// [`sample`] for a 2×2 quad sharing `dx`, `dy`, else `None`.
 #[inline]
-pub(crate) fn sample_quad(
-    img: &Image<Vec4>,
+pub(crate) fn sample_quad<D: FastTexel>(
+    img: &Image<D>,
     s: &Sampler,
     st: [Vec2; 4],
     dx: Vec2,
@@ -500,6 +616,7 @@ pub(crate) fn sample_quad(
 mod tests {
     use super::*;
     use crate::Texture2D;
+    use crate::io::ColorSpace;
     use crate::lod::LodParams;
     use infographe_math::random::SplitMix64;
 
@@ -662,6 +779,102 @@ mod tests {
                 bits(tex.sample(&s, st, dx, dy))
             );
         }
+    }
+
+    fn random_texture8(w: usize, h: usize, seed: u64, encoding: ColorSpace) -> Texture2D {
+        let mut rng = SplitMix64::new(seed);
+        let texels = (0..w * h)
+            .map(|_| rng.next_u64().to_le_bytes()[..4].try_into().unwrap())
+            .collect();
+        Texture2D::from_rgba8(w, h, texels, encoding).unwrap()
+    }
+
+    #[test]
+    fn fast_decode8_equals_decode() {
+        // Every code in every lane: the register decoders are the module rule exactly.
+        for b in 0..=255u8 {
+            for lane in 0..4 {
+                let mut t = [0u8; 4];
+                t[lane] = b;
+                assert_eq!(
+                    bits(Unorm8(t).texel()),
+                    bits(Unorm8(t).decode()),
+                    "unorm {t:?}"
+                );
+                assert_eq!(
+                    bits(Srgb8(t).texel()),
+                    bits(Srgb8(t).decode()),
+                    "srgb {t:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn fast_rgba8_bit_identical_to_decoded_f32() {
+        // The defining property of 8-bit storage: every lookup (fast and general paths, single
+        // and quad, textureLod and per-level) of an 8-bit texture returns the bits of the same
+        // lookup on the f32 texture whose levels hold the decoded 8-bit levels.
+        let mut rng = SplitMix64::new(21);
+        let mut samplers = samplers();
+        samplers.push(Sampler::trilinear().with_wrap(WrapMode::MirroredRepeat));
+        samplers.push(Sampler {
+            border: Vec4::new(0.25, 0.5, 0.75, 1.0),
+            ..Sampler::trilinear().with_wrap(WrapMode::ClampToBorder)
+        });
+        samplers.push(Sampler {
+            mip: MipFilter::Nearest,
+            ..Sampler::trilinear()
+        });
+        samplers.push(Sampler::anisotropic(4));
+        samplers.push(Sampler::ewa(8.0));
+        let mut fast_hits = 0;
+        for encoding in [ColorSpace::Linear, ColorSpace::Srgb] {
+            for (w, h) in [(64, 16), (37, 20), (1, 1), (128, 1)] {
+                let t8 = random_texture8(w, h, rng.next_u64(), encoding);
+                let reference = t8.decoded_reference().unwrap();
+                for s in &samplers {
+                    let b8 = t8.bind(s);
+                    let bf = reference.bind(s);
+                    // Same path choice for both storages; counted to make sure the 8-bit
+                    // kernels ran.
+                    assert_eq!(b8.is_fast(), bf.is_fast());
+                    fast_hits += usize::from(b8.is_fast());
+                    for _ in 0..60 {
+                        let st = [(); 4].map(|_| Vec2::new(coord(&mut rng), coord(&mut rng)));
+                        let (dx, dy) = (derivative(&mut rng), derivative(&mut rng));
+                        let what = format!("{encoding:?} {w}×{h} {s:?} {st:?} {dx} {dy}");
+                        let want = st.map(|p| bits(reference.sample_general(s, p, dx, dy)));
+                        assert_eq!(bits(t8.sample(s, st[0], dx, dy)), want[0], "{what}");
+                        assert_eq!(bits(t8.sample_general(s, st[0], dx, dy)), want[0]);
+                        assert_eq!(bits(b8.sample(st[0], dx, dy)), want[0], "{what}");
+                        assert_eq!(bits(bf.sample(st[0], dx, dy)), want[0], "{what}");
+                        assert_eq!(t8.sample_quad(s, st, dx, dy).map(bits), want, "{what}");
+                        assert_eq!(b8.sample_quad(st, dx, dy).map(bits), want, "{what}");
+                        let lod = dx.x.clamp(-4.0, 12.0);
+                        assert_eq!(
+                            bits(t8.sample_lod(s, st[1], lod)),
+                            bits(reference.sample_lod(s, st[1], lod)),
+                            "{what}"
+                        );
+                        let d = (rng.next_u64() % 8) as u32;
+                        assert_eq!(
+                            bits(t8.sample_level(s, st[2], d, Filter::Linear)),
+                            bits(reference.sample_level(s, st[2], d, Filter::Linear)),
+                        );
+                    }
+                }
+                for d in 0..t8.level_count() as u32 {
+                    let (lw, lh) = t8.level_size(d);
+                    for (i, j) in [(0, 0), (lw - 1, lh - 1), (lw / 2, lh / 3)] {
+                        assert_eq!(t8.fetch(d, i, j), reference.fetch(d, i, j));
+                    }
+                }
+            }
+        }
+        // All 36 of `samplers()` are fast on the three power-of-two sizes, the 9 clamp-both
+        // ones on 37×20; per encoding.
+        assert_eq!(fast_hits, 2 * (3 * 36 + 9));
     }
 
     #[test]

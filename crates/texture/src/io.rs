@@ -5,6 +5,8 @@
 //!   any filtering (a 256-entry LUT built from `infographe_color::rgb::srgb_decode_f32` for
 //!   8 bits, the function itself for 16), unless [`ColorSpace::Linear`] is asked for (normal
 //!   maps, height maps, masks). Alpha is always linear.
+//! - With [`LoadOptions::keep_8bit`], 8-bit RGBA files keep their bytes (an 8-bit texture,
+//!   decoded by the same rule at lookup time; see [`crate::texel`]).
 //! - EXR is linear by definition; [`ColorSpace`] is ignored for it.
 //! - Rows are flipped so that texel row 0 is the bottom of the picture (`t = 0`).
 //! - Every error names the file.
@@ -13,7 +15,6 @@ use crate::error::{Origin, TextureError};
 use crate::texture::Texture2D;
 use glam::Vec4;
 use std::path::Path;
-use std::sync::OnceLock;
 
 /// The transfer function of stored 8/16-bit colour channels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -43,14 +44,18 @@ pub struct LoadOptions {
     pub color_space: ColorSpace,
     /// Target storage.
     pub channels: Channels,
+    /// Keep 8-bit RGBA files 8-bit (GL `RGBA8` for [`ColorSpace::Linear`], `SRGB8_ALPHA8`
+    /// for [`ColorSpace::Srgb`]; see [`Texture2D::from_rgba8`]): a quarter of the memory of
+    /// f32 texels, the same lookups on the decoded values. Applies to 8-bit PNG/JPEG with
+    /// [`Channels::Rgba`]; 16-bit files, EXR and one-channel loads stay f32.
+    pub keep_8bit: bool,
 }
 
-/// The 8-bit sRGB → linear table, from the colour crate's transfer function.
+/// The 8-bit sRGB → linear table: [`crate::texel::SRGB8_TO_LINEAR`] (the colour crate's f64
+/// transfer function rounded once to f32), so that a file loaded to f32 and the same file
+/// kept 8-bit hold the same decoded base texels.
 pub fn srgb_u8_lut() -> &'static [f32; 256] {
-    static LUT: OnceLock<[f32; 256]> = OnceLock::new();
-    LUT.get_or_init(|| {
-        std::array::from_fn(|i| infographe_color::rgb::srgb_decode_f32(i as f32 / 255.0))
-    })
+    &crate::texel::SRGB8_TO_LINEAR
 }
 
 enum Format {
@@ -157,6 +162,11 @@ fn decode_ldr(
     };
     match opts.channels {
         Channels::Rgba => {
+            if opts.keep_8bit && !sixteen {
+                let mut texels: Vec<[u8; 4]> = img.into_rgba8().pixels().map(|p| p.0).collect();
+                flip_rows(&mut texels, w);
+                return Texture2D::from_rgba8_with_origin(origin, w, h, texels, opts.color_space);
+            }
             let mut texels: Vec<Vec4> = if sixteen {
                 img.into_rgba16()
                     .pixels()
@@ -294,6 +304,7 @@ fn decode_exr(origin: Origin, bytes: &[u8], opts: LoadOptions) -> Result<Texture
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::texture::TexelFormat;
     use std::path::PathBuf;
 
     /// A fresh temporary directory for one test (unique per test name and process).
@@ -340,6 +351,34 @@ mod tests {
         )
         .unwrap();
         assert_eq!(lin.fetch(0, 1, 1).unwrap().x, 128.0 / 255.0);
+        // Kept 8-bit: the same bytes, flipped alike, decoded by the 8-bit rule on lookup.
+        for (color_space, format) in [
+            (ColorSpace::Srgb, TexelFormat::Rgba8Srgb),
+            (ColorSpace::Linear, TexelFormat::Rgba8Unorm),
+        ] {
+            let opts = LoadOptions {
+                color_space,
+                keep_8bit: true,
+                ..Default::default()
+            };
+            let t8 = load_with(&path, opts).unwrap();
+            assert_eq!(t8.format(), format);
+            // Base texels as the f32 load decodes them (the one 8-bit decoding rule).
+            if color_space == ColorSpace::Srgb {
+                assert_eq!(t8.fetch(0, 1, 1), t.fetch(0, 1, 1));
+            }
+            let texels = vec![[255, 0, 0, 64], [255, 0, 0, 64], [128; 4], [128; 4]];
+            let want = Texture2D::from_rgba8(2, 2, texels, color_space).unwrap();
+            for (i, j) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                let mut expect = want.fetch(0, i, j).unwrap();
+                expect.w = if j == 0 { 64.0 / 255.0 } else { 1.0 };
+                assert_eq!(
+                    t8.fetch(0, i, j).unwrap(),
+                    expect,
+                    "{color_space:?} ({i}, {j})"
+                );
+            }
+        }
     }
 
     #[test]
@@ -350,6 +389,7 @@ mod tests {
         let opts = LoadOptions {
             color_space: ColorSpace::Linear,
             channels: Channels::R,
+            keep_8bit: false,
         };
         let t = load_with(&grey, opts).unwrap();
         assert_eq!(t.channels(), 1);

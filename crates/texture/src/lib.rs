@@ -4,9 +4,11 @@
 //! MIPMAPPING, BUMP/NORMAL MAPPING, DISPLACEMENT MAPPING, CUBE MAPPING) as a sampler with GPU
 //! semantics that measures its own error:
 //!
-//! - [`Texture2D`]: linear f32 RGBA or one-channel texels; PNG/JPEG (sRGB decoded to linear
-//!   before any filtering) and OpenEXR loading ([`io`]); procedural checkerboard, grid, value
-//!   and Perlin noise ([`procedural`]).
+//! - [`Texture2D`]: linear f32 RGBA or one-channel texels, or 8-bit RGBA texels (GL `RGBA8`
+//!   and `SRGB8_ALPHA8`, [`Texture2D::from_rgba8`], 8-bit mip levels, decoded exactly on
+//!   lookup: [`texel`]); PNG/JPEG (sRGB decoded to linear before any filtering, or kept
+//!   8-bit) and OpenEXR loading ([`io`]); procedural checkerboard, grid, value and Perlin
+//!   noise ([`procedural`]).
 //! - [`WrapMode`]s and [`Sampler`]s: nearest, bilinear, mipmapped (nearest/linear level),
 //!   trilinear, GL-style anisotropic probes and EWA, with λ exactly per OpenGL 4.6 §8.14
 //!   ([`lod`]) and the pyramid in one contiguous block built lazily ([`mipmap`]); the common
@@ -41,7 +43,8 @@ pub mod wrap;
 
 pub use cube::{CubeFace, CubeMap};
 pub use error::{Origin, TextureError};
+pub use io::ColorSpace;
 pub use mesh::{MeshError, TriangleMesh};
 pub use sampler::{Anisotropy, Filter, MipFilter, Sampler};
-pub use texture::{BoundTexture, Texture2D};
+pub use texture::{BoundTexture, TexelFormat, Texture2D};
 pub use wrap::WrapMode;

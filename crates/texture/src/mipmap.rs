@@ -9,7 +9,7 @@
 //! two-tap average. Each source texel's weights over its outputs sum to `m/n` of the total, so
 //! the level mean is preserved exactly (up to rounding) and a constant stays constant.
 
-use crate::texel::Texel;
+use crate::texel::{StoredTexel, Texel};
 
 /// One level of a pyramid: size and a view of its texels (row-major, row 0 = `t` near 0).
 #[derive(Clone, Copy, Debug)]
@@ -22,11 +22,11 @@ pub struct Level<'a, T> {
     pub texels: &'a [T],
 }
 
-impl<T: Texel> Level<'_, T> {
-    /// The texel at column `i`, row `j` (both in range).
+impl<T: StoredTexel> Level<'_, T> {
+    /// The decoded texel at column `i`, row `j` (both in range).
     #[inline]
-    pub fn get(&self, i: usize, j: usize) -> T {
-        self.texels[j * self.width + i]
+    pub fn get(&self, i: usize, j: usize) -> T::Value {
+        self.texels[j * self.width + i].decode()
     }
 }
 
@@ -108,7 +108,7 @@ fn taps(n: usize, i: usize) -> ([usize; 3], [f32; 3], usize) {
 
 /// One downsampling step from `src` (`w×h`) into `dst` (`max(1,w/2) × max(1,h/2)`),
 /// separably: rows first into `tmp`, then columns.
-fn downsample<T: Texel>(src: &[T], w: usize, h: usize, dst: &mut [T], tmp: &mut Vec<T>) {
+pub(crate) fn downsample<T: Texel>(src: &[T], w: usize, h: usize, dst: &mut [T], tmp: &mut Vec<T>) {
     let (w2, h2) = ((w / 2).max(1), (h / 2).max(1));
     tmp.clear();
     tmp.resize(w2 * h, T::ZERO);
@@ -136,8 +136,10 @@ fn downsample<T: Texel>(src: &[T], w: usize, h: usize, dst: &mut [T], tmp: &mut 
     }
 }
 
-impl<T: Texel> MipChain<T> {
-    /// Builds the whole pyramid of a `w×h` base (`w, h ≥ 1`, `base.len() == w·h`).
+impl<T: StoredTexel> MipChain<T> {
+    /// Builds the whole pyramid of a `w×h` base (`w, h ≥ 1`, `base.len() == w·h`), each level
+    /// by [`StoredTexel::downsample`] of the one above (8-bit levels from the 8-bit level
+    /// above, as GL's `glGenerateMipmap` does in the texture's format).
     pub fn build(base: &[T], w: usize, h: usize) -> Self {
         debug_assert_eq!(base.len(), w * h);
         let q = last_level(w, h);
@@ -149,21 +151,15 @@ impl<T: Texel> MipChain<T> {
             total += lw * lh;
         }
         // The one block: allocated once at its final size, then filled level by level.
-        let mut data = vec![T::ZERO; total];
-        data[..w * h].copy_from_slice(base);
-        let mut tmp = Vec::new();
+        let mut data = Vec::with_capacity(total);
+        data.extend_from_slice(base);
+        data.resize(total, base[0]);
         for d in 1..levels.len() {
             let (pw, ph, po) = levels[d - 1];
             let (_, _, o) = levels[d];
             let (head, tail) = data.split_at_mut(o);
             let (lw, lh, _) = levels[d];
-            downsample(
-                &head[po..po + pw * ph],
-                pw,
-                ph,
-                &mut tail[..lw * lh],
-                &mut tmp,
-            );
+            T::downsample(&head[po..po + pw * ph], pw, ph, &mut tail[..lw * lh]);
         }
         let info = levels
             .iter()
@@ -196,6 +192,16 @@ impl<T: Texel> MipChain<T> {
             width: w,
             height: h,
             texels: &self.data[o..o + w * h],
+        }
+    }
+
+    /// The same pyramid with every texel mapped by `f` (the 8-bit tests' decoded reference).
+    #[cfg(test)]
+    pub(crate) fn map<U>(&self, f: impl Fn(T) -> U) -> MipChain<U> {
+        MipChain {
+            data: self.data.iter().map(|&t| f(t)).collect(),
+            levels: self.levels.clone(),
+            info: self.info.clone(),
         }
     }
 
@@ -258,6 +264,82 @@ mod tests {
         for &v in m.as_slice() {
             assert!((v - 0.7).abs() < 4e-7, "{v}");
         }
+    }
+
+    /// The code nearest to linear `v` in the channel's encoding, by brute force over all 256
+    /// codes (the colour crate's f64 OETF for sRGB), an exact tie going to the even code
+    /// (it happens: the box of codes 127 and 128 is exactly ½ = 127.5/255): the quantisation
+    /// rule, independently.
+    fn nearest_code(v: f32, srgb: bool) -> u8 {
+        let target = if srgb {
+            infographe_color::rgb::srgb_encode(v as f64) * 255.0
+        } else {
+            v as f64 * 255.0
+        };
+        (0..=255u8)
+            .min_by(|&a, &b| {
+                (a as f64 - target)
+                    .abs()
+                    .total_cmp(&(b as f64 - target).abs())
+                    .then((a % 2).cmp(&(b % 2)))
+            })
+            .unwrap()
+    }
+
+    #[test]
+    fn mipchain_rgba8_levels_quantise_the_box_of_the_level_above() {
+        // An even-sized level shrinks by the two-tap box in both directions: the row sums
+        // `t·½ + t'·½` first, then the column sum of those, in f32 (the f32 pyramid's exact
+        // operations), then each channel is rounded to its nearest code. Level d + 1 of an
+        // 8-bit pyramid must be that of the *decoded 8-bit* level d.
+        use crate::texel::{Srgb8, StoredTexel, Unorm8};
+        let (w, h) = (16usize, 8usize);
+        let bytes: Vec<[u8; 4]> = (0..w * h)
+            .map(|k| {
+                let x = (k as u32).wrapping_mul(2_654_435_761).to_le_bytes();
+                [x[0], x[1], x[2], x[3]]
+            })
+            .collect();
+        fn check<T: StoredTexel<Value = glam::Vec4>>(chain: &MipChain<T>, srgb: bool) {
+            for d in 0..chain.len() as u32 - 1 {
+                let (a, b) = (chain.level(d), chain.level(d + 1));
+                for j in 0..b.height {
+                    for i in 0..b.width {
+                        let (i2, j2) = (2 * i, 2 * j.min(a.height / 2));
+                        let (x1, y1) = ((i2 + 1).min(a.width - 1), (j2 + 1).min(a.height - 1));
+                        let (t00, t10) = (a.get(i2, j2), a.get(x1, j2));
+                        let (t01, t11) = (a.get(i2, y1), a.get(x1, y1));
+                        // Rows of one texel (the 1-row levels of 16×8) keep their single row.
+                        let r0 = t00 * 0.5 + t10 * 0.5;
+                        let r1 = t01 * 0.5 + t11 * 0.5;
+                        let v = if a.height == 1 {
+                            r0
+                        } else {
+                            r0 * 0.5 + r1 * 0.5
+                        };
+                        let got = b.get(i, j);
+                        for c in 0..4 {
+                            let code = nearest_code(v[c], srgb && c < 3);
+                            let want = if srgb && c < 3 {
+                                crate::texel::SRGB8_TO_LINEAR[code as usize]
+                            } else {
+                                crate::texel::unorm8_to_f32(code)
+                            };
+                            assert_eq!(got[c], want, "level {} ({i}, {j}) channel {c}", d + 1);
+                        }
+                    }
+                }
+            }
+        }
+        let unorm: Vec<Unorm8> = bytes.iter().map(|&b| Unorm8(b)).collect();
+        check(&MipChain::build(&unorm, w, h), false);
+        let srgb: Vec<Srgb8> = bytes.iter().map(|&b| Srgb8(b)).collect();
+        check(&MipChain::build(&srgb, w, h), true);
+        // A constant 8-bit texture stays the same code at every level (decode then quantise
+        // is the identity on codes, and the box of equal values is that value).
+        let flat = vec![Srgb8([200, 13, 77, 128]); 12 * 7];
+        let m = MipChain::build(&flat, 12, 7);
+        assert!(m.as_slice().iter().all(|&t| t == flat[0]));
     }
 
     #[test]

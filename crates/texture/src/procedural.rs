@@ -7,6 +7,7 @@
 //! [`perlin_texture`]/[`value_noise_texture`].
 
 use crate::error::TextureError;
+use crate::io::ColorSpace;
 use crate::texture::Texture2D;
 use glam::{Vec2, Vec4};
 
@@ -105,6 +106,26 @@ pub fn checkerboard_texture(
     Texture2D::from_fn(size, size, |st| checkerboard(st, checks, a, b))
 }
 
+/// A baked 8-bit checkerboard texture (`size × size`, `checks` squares per side, texel
+/// values `a` and `b` stored as bytes in `encoding`; see [`Texture2D::from_rgba8`]): the same
+/// squares as [`checkerboard_texture`].
+pub fn checkerboard_texture_rgba8(
+    size: usize,
+    checks: u32,
+    a: [u8; 4],
+    b: [u8; 4],
+    encoding: ColorSpace,
+) -> Result<Texture2D, TextureError> {
+    Texture2D::from_fn_rgba8(size, size, encoding, |st| {
+        // The f32 checkerboard picks the square; 1 and 0 only select `a` or `b`.
+        if checkerboard(st, checks, Vec4::ONE, Vec4::ZERO).x == 1.0 {
+            a
+        } else {
+            b
+        }
+    })
+}
+
 /// A baked grid texture.
 pub fn grid_texture(
     size: usize,
@@ -143,6 +164,24 @@ mod tests {
         assert_eq!(checkerboard(Vec2::new(-0.01, 0.01), 4, a, b), b);
         let t = checkerboard_texture(64, 8, a, b).unwrap();
         assert_eq!(t.mean(), Vec4::splat(0.5));
+    }
+
+    #[test]
+    fn checkerboard_rgba8_has_the_f32_squares() {
+        let (a, b) = ([230u8, 230, 230, 255], [26u8, 51, 77, 255]);
+        let t8 = checkerboard_texture_rgba8(64, 8, a, b, ColorSpace::Linear).unwrap();
+        let f = checkerboard_texture(64, 8, Vec4::ONE, Vec4::ZERO).unwrap();
+        for j in 0..64 {
+            for i in 0..64 {
+                let want = if f.fetch(0, i, j).unwrap().x == 1.0 {
+                    a
+                } else {
+                    b
+                };
+                let got = t8.fetch(0, i, j).unwrap();
+                assert_eq!(got, Vec4::from_array(want.map(crate::texel::unorm8_to_f32)));
+            }
+        }
     }
 
     #[test]

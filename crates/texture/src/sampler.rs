@@ -21,7 +21,7 @@
 
 use crate::lod::{self, LodParams};
 use crate::mipmap::Level;
-use crate::texel::Texel;
+use crate::texel::{StoredTexel, Texel};
 use crate::wrap::{WrapMode, floor_index, wrap_index};
 use glam::{Vec2, Vec4};
 use std::sync::OnceLock;
@@ -189,7 +189,7 @@ pub(crate) fn nan_to_zero(st: Vec2) -> Vec2 {
 }
 
 /// Access to the levels of one image; level 0 never forces the pyramid to be built.
-pub(crate) trait Levels<T> {
+pub(crate) trait Levels<T: StoredTexel> {
     /// Base width and height.
     fn base_size(&self) -> (usize, usize);
     /// Level `d` (clamped to the last); builds the pyramid on first use when `d > 0`.
@@ -199,19 +199,24 @@ pub(crate) trait Levels<T> {
 }
 
 #[inline]
-fn fetch<T: Texel>(l: &Level<'_, T>, s: &Sampler, i: i32, j: i32) -> T {
+fn fetch<T: StoredTexel>(l: &Level<'_, T>, s: &Sampler, i: i32, j: i32) -> T::Value {
     match (
         wrap_index(s.wrap_s, i, l.width as i32),
         wrap_index(s.wrap_t, j, l.height as i32),
     ) {
         (Some(i), Some(j)) => l.get(i as usize, j as usize),
-        _ => T::from_vec4(s.border),
+        _ => T::Value::from_vec4(s.border),
     }
 }
 
 /// Nearest or bilinear reconstruction of one level at `st`.
 #[inline]
-pub(crate) fn filter_level<T: Texel>(l: &Level<'_, T>, s: &Sampler, st: Vec2, f: Filter) -> T {
+pub(crate) fn filter_level<T: StoredTexel>(
+    l: &Level<'_, T>,
+    s: &Sampler,
+    st: Vec2,
+    f: Filter,
+) -> T::Value {
     let st = nan_to_zero(st);
     let u = st.x * l.width as f32;
     let v = st.y * l.height as f32;
@@ -233,12 +238,12 @@ pub(crate) fn filter_level<T: Texel>(l: &Level<'_, T>, s: &Sampler, st: Vec2, f:
 }
 
 /// The isotropic lookup at a given (already biased and clamped) λ.
-pub(crate) fn filter_lambda<T: Texel, L: Levels<T>>(
+pub(crate) fn filter_lambda<T: StoredTexel, L: Levels<T>>(
     img: &L,
     s: &Sampler,
     st: Vec2,
     lambda: f32,
-) -> T {
+) -> T::Value {
     if lambda <= s.switch_over() {
         return filter_level(&img.level(0), s, st, s.mag);
     }
@@ -259,13 +264,13 @@ pub(crate) fn filter_lambda<T: Texel, L: Levels<T>>(
 }
 
 /// The full lookup with derivatives (GLSL `textureGrad`).
-pub(crate) fn sample_grad<T: Texel, L: Levels<T>>(
+pub(crate) fn sample_grad<T: StoredTexel, L: Levels<T>>(
     img: &L,
     s: &Sampler,
     st: Vec2,
     dst_dx: Vec2,
     dst_dy: Vec2,
-) -> T {
+) -> T::Value {
     let st = nan_to_zero(st);
     let (w, h) = img.base_size();
     match s.anisotropy {
@@ -280,7 +285,7 @@ pub(crate) fn sample_grad<T: Texel, L: Levels<T>>(
             let (px, py) = lod::footprint_lengths(dst_dx, dst_dy, w, h);
             let major = if px >= py { dst_dx } else { dst_dy };
             let inv = 1.0 / (n + 1) as f32;
-            let mut acc = T::ZERO;
+            let mut acc = T::Value::ZERO;
             for k in 1..=n {
                 let off = k as f32 * inv - 0.5;
                 acc = acc + filter_lambda(img, s, st + major * off, lambda);
@@ -305,14 +310,14 @@ fn ewa_lut() -> &'static [f32; EWA_LUT_SIZE] {
 }
 
 /// pbrt-v4 `MIPMap::Filter` for EWA; the lod bias and clamps apply to the chosen level.
-fn ewa<T: Texel, L: Levels<T>>(
+fn ewa<T: StoredTexel, L: Levels<T>>(
     img: &L,
     s: &Sampler,
     st: Vec2,
     dst0: Vec2,
     dst1: Vec2,
     max_aniso: f32,
-) -> T {
+) -> T::Value {
     let (w, h) = img.base_size();
     let scale = Vec2::new(w as f32, h as f32);
     // Major axis first, lengths measured in level-0 texels.
@@ -352,14 +357,14 @@ fn ewa<T: Texel, L: Levels<T>>(
 }
 
 /// pbrt-v4 `MIPMap::EWA` on one level.
-fn ewa_level<T: Texel, L: Levels<T>>(
+fn ewa_level<T: StoredTexel, L: Levels<T>>(
     img: &L,
     s: &Sampler,
     level: u32,
     st: Vec2,
     d0: Vec2,
     d1: Vec2,
-) -> T {
+) -> T::Value {
     let l = img.level(level);
     let res = Vec2::new(l.width as f32, l.height as f32);
     let c = st * res - Vec2::splat(0.5);
@@ -389,7 +394,7 @@ fn ewa_level<T: Texel, L: Levels<T>>(
         return filter_lambda(img, s, st, level as f32);
     }
     let lut = ewa_lut();
-    let mut sum = T::ZERO;
+    let mut sum = T::Value::ZERO;
     let mut sum_w = 0.0f32;
     for it in t0..=t1 {
         let tt = it as f32 - c.y;

@@ -11,9 +11,10 @@
 
 use crate::error::{Origin, TextureError};
 use crate::fast;
+use crate::io::ColorSpace;
 use crate::mipmap::{Level, LevelInfo, MipChain, last_level};
 use crate::sampler::{self, Levels, Sampler};
-use crate::texel::Texel;
+use crate::texel::{Srgb8, StoredTexel, Texel, Unorm8};
 use glam::{Vec2, Vec4};
 use std::sync::OnceLock;
 
@@ -38,7 +39,7 @@ pub(crate) struct Image<T> {
     mips: OnceLock<MipChain<T>>,
 }
 
-impl<T: Texel> Image<T> {
+impl<T: StoredTexel> Image<T> {
     /// An image of checked size (`w·h == texels.len()`, sides ≤ [`MAX_SIDE`]).
     fn new(width: usize, height: usize, texels: Vec<T>) -> Self {
         Self {
@@ -74,7 +75,7 @@ impl<T: Clone> Clone for Image<T> {
     }
 }
 
-impl<T: Texel> Levels<T> for Image<T> {
+impl<T: StoredTexel> Levels<T> for Image<T> {
     #[inline]
     fn base_size(&self) -> (usize, usize) {
         (self.width, self.height)
@@ -101,9 +102,37 @@ impl<T: Texel> Levels<T> for Image<T> {
 enum Storage {
     Rgba(Image<Vec4>),
     R(Image<f32>),
+    Unorm8(Image<Unorm8>),
+    Srgb8(Image<Srgb8>),
 }
 
-/// A 2D texture of linear f32 texels.
+/// `$body` with `$img` bound to the storage's image, whatever its texel type.
+macro_rules! each_image {
+    ($storage:expr, $img:ident => $body:expr) => {
+        match $storage {
+            Storage::Rgba($img) => $body,
+            Storage::R($img) => $body,
+            Storage::Unorm8($img) => $body,
+            Storage::Srgb8($img) => $body,
+        }
+    };
+}
+
+/// How a texture stores its texels (GL's internal format).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TexelFormat {
+    /// Four linear f32 channels (`RGBA32F`).
+    RgbaF32,
+    /// One linear f32 channel (`R32F`).
+    RF32,
+    /// Four 8-bit unorm channels (`RGBA8`).
+    Rgba8Unorm,
+    /// Three 8-bit sRGB-encoded colour channels and 8-bit unorm alpha (`SRGB8_ALPHA8`).
+    Rgba8Srgb,
+}
+
+/// A 2D texture: linear f32 texels (RGBA or one channel) or 8-bit RGBA texels (unorm or
+/// sRGB colour), each with its lazy pyramid in the same format.
 #[derive(Clone, Debug)]
 pub struct Texture2D {
     origin: Origin,
@@ -216,6 +245,68 @@ impl Texture2D {
         )
     }
 
+    /// An 8-bit RGBA texture (GL `RGBA8` for [`ColorSpace::Linear`], `SRGB8_ALPHA8` for
+    /// [`ColorSpace::Srgb`]) from `width·height` texels `[r, g, b, a]`, row 0 at `t = 0`.
+    /// The texels stay 8-bit, and so do the mip levels: each is the quantisation of the box
+    /// filter of the decoded level above ([`crate::texel`] gives the decoding and rounding
+    /// rules). Every lookup returns exactly what the same lookup returns on an RGBA f32
+    /// texture whose levels hold the decoded values of these 8-bit levels.
+    pub fn from_rgba8(
+        width: usize,
+        height: usize,
+        texels: Vec<[u8; 4]>,
+        encoding: ColorSpace,
+    ) -> Result<Self, TextureError> {
+        Self::from_rgba8_with_origin(Origin::Memory, width, height, texels, encoding)
+    }
+
+    /// [`Texture2D::from_rgba8`] recording where the texels came from.
+    pub fn from_rgba8_with_origin(
+        origin: Origin,
+        width: usize,
+        height: usize,
+        texels: Vec<[u8; 4]>,
+        encoding: ColorSpace,
+    ) -> Result<Self, TextureError> {
+        check_size(&origin, width, height)?;
+        if texels.len() != width * height {
+            return Err(TextureError::ChannelCount {
+                origin,
+                expected: width * height * 4,
+                found: texels.len() * 4,
+            });
+        }
+        // Same layout: the maps below reuse the allocation.
+        let storage = match encoding {
+            ColorSpace::Linear => Storage::Unorm8(Image::new(
+                width,
+                height,
+                texels.into_iter().map(Unorm8).collect(),
+            )),
+            ColorSpace::Srgb => Storage::Srgb8(Image::new(
+                width,
+                height,
+                texels.into_iter().map(Srgb8).collect(),
+            )),
+        };
+        Ok(Self { origin, storage })
+    }
+
+    /// An 8-bit RGBA texture from a function of the texel centre `(s, t)`.
+    pub fn from_fn_rgba8(
+        width: usize,
+        height: usize,
+        encoding: ColorSpace,
+        f: impl Fn(Vec2) -> [u8; 4],
+    ) -> Result<Self, TextureError> {
+        Self::from_rgba8(
+            width,
+            height,
+            sample_texel_centres(width, height, f)?,
+            encoding,
+        )
+    }
+
     /// A texture from a function of the texel centre `(s, t)`.
     pub fn from_fn(
         width: usize,
@@ -241,25 +332,29 @@ impl Texture2D {
 
     /// Base width in texels.
     pub fn width(&self) -> usize {
-        match &self.storage {
-            Storage::Rgba(i) => i.width,
-            Storage::R(i) => i.width,
-        }
+        each_image!(&self.storage, i => i.width)
     }
 
     /// Base height in texels.
     pub fn height(&self) -> usize {
-        match &self.storage {
-            Storage::Rgba(i) => i.height,
-            Storage::R(i) => i.height,
-        }
+        each_image!(&self.storage, i => i.height)
     }
 
     /// Stored channels: 4 (RGBA) or 1.
     pub fn channels(&self) -> usize {
         match &self.storage {
-            Storage::Rgba(_) => 4,
             Storage::R(_) => 1,
+            _ => 4,
+        }
+    }
+
+    /// The texel storage format.
+    pub fn format(&self) -> TexelFormat {
+        match &self.storage {
+            Storage::Rgba(_) => TexelFormat::RgbaF32,
+            Storage::R(_) => TexelFormat::RF32,
+            Storage::Unorm8(_) => TexelFormat::Rgba8Unorm,
+            Storage::Srgb8(_) => TexelFormat::Rgba8Srgb,
         }
     }
 
@@ -270,22 +365,14 @@ impl Texture2D {
 
     /// Whether the pyramid has been built (by a minified lookup or [`Texture2D::build_mipmaps`]).
     pub fn has_mipmaps(&self) -> bool {
-        match &self.storage {
-            Storage::Rgba(i) => i.mips.get().is_some(),
-            Storage::R(i) => i.mips.get().is_some(),
-        }
+        each_image!(&self.storage, i => i.mips.get().is_some())
     }
 
     /// Builds the pyramid now (otherwise it is built by the first minified lookup).
     pub fn build_mipmaps(&self) {
-        match &self.storage {
-            Storage::Rgba(i) => {
-                i.chain();
-            }
-            Storage::R(i) => {
-                i.chain();
-            }
-        }
+        each_image!(&self.storage, i => {
+            i.chain();
+        })
     }
 
     /// Size of level `d` (clamped to the last level).
@@ -299,14 +386,11 @@ impl Texture2D {
         if d > last_level(self.width(), self.height()) {
             return None;
         }
-        fn get<T: Texel>(img: &Image<T>, d: u32, i: usize, j: usize) -> Option<Vec4> {
+        fn get<T: StoredTexel>(img: &Image<T>, d: u32, i: usize, j: usize) -> Option<Vec4> {
             let l = img.level(d);
             (i < l.width && j < l.height).then(|| l.get(i, j).to_vec4())
         }
-        match &self.storage {
-            Storage::Rgba(img) => get(img, d, i, j),
-            Storage::R(img) => get(img, d, i, j),
-        }
+        each_image!(&self.storage, img => get(img, d, i, j))
     }
 
     /// The RGBA image, if the texture stores RGBA (for the fast path's tests).
@@ -314,8 +398,31 @@ impl Texture2D {
     pub(crate) fn rgba_image(&self) -> Option<&Image<Vec4>> {
         match &self.storage {
             Storage::Rgba(img) => Some(img),
-            Storage::R(_) => None,
+            _ => None,
         }
+    }
+
+    /// For the 8-bit tests: the RGBA f32 texture whose levels (the whole pyramid, built here
+    /// if needed) hold the decoded values of this texture's levels; `None` for f32 storage.
+    #[cfg(test)]
+    pub(crate) fn decoded_reference(&self) -> Option<Texture2D> {
+        fn decode<T: StoredTexel<Value = Vec4>>(img: &Image<T>) -> Image<Vec4> {
+            let chain = img.chain().map(|t| t.decode());
+            let base = chain.level(0).texels.to_vec();
+            let out = Image::new(img.width, img.height, base);
+            // A fresh OnceLock: `set` cannot fail.
+            let _ = out.mips.set(chain);
+            out
+        }
+        let img = match &self.storage {
+            Storage::Unorm8(img) => decode(img),
+            Storage::Srgb8(img) => decode(img),
+            _ => return None,
+        };
+        Some(Texture2D {
+            origin: self.origin.clone(),
+            storage: Storage::Rgba(img),
+        })
     }
 
     /// GLSL `textureGrad`: a filtered lookup at `st` with the derivatives of `st` along window
@@ -328,12 +435,13 @@ impl Texture2D {
     /// The path is chosen per call; [`Texture2D::bind`] chooses it once for many lookups.
     #[inline]
     pub fn sample(&self, s: &Sampler, st: Vec2, dst_dx: Vec2, dst_dy: Vec2) -> Vec4 {
-        if let Storage::Rgba(img) = &self.storage
-            && let Some(v) = fast::sample(img, s, st, dst_dx, dst_dy)
-        {
-            return v;
-        }
-        self.sample_general(s, st, dst_dx, dst_dy)
+        let fast = match &self.storage {
+            Storage::Rgba(img) => fast::sample(img, s, st, dst_dx, dst_dy),
+            Storage::Unorm8(img) => fast::sample(img, s, st, dst_dx, dst_dy),
+            Storage::Srgb8(img) => fast::sample(img, s, st, dst_dx, dst_dy),
+            Storage::R(_) => None,
+        };
+        fast.unwrap_or_else(|| self.sample_general(s, st, dst_dx, dst_dy))
     }
 
     /// This texture with sampler `s` bound to it (a GL texture unit): the lookup path
@@ -342,7 +450,9 @@ impl Texture2D {
     /// integer. Results are bit-identical to [`Texture2D::sample`] with the same sampler.
     pub fn bind(&self, s: &Sampler) -> BoundTexture<'_> {
         let fast = match &self.storage {
-            Storage::Rgba(img) => fast::plan(img, s).map(|p| (img, p)),
+            Storage::Rgba(img) => fast::plan(img, s).map(|p| (fast::FastImage::F32(img), p)),
+            Storage::Unorm8(img) => fast::plan(img, s).map(|p| (fast::FastImage::Unorm8(img), p)),
+            Storage::Srgb8(img) => fast::plan(img, s).map(|p| (fast::FastImage::Srgb8(img), p)),
             Storage::R(_) => None,
         };
         BoundTexture {
@@ -358,73 +468,59 @@ impl Texture2D {
     /// once. Order of `st` is the caller's; the results come back in the same order.
     #[inline]
     pub fn sample_quad(&self, s: &Sampler, st: [Vec2; 4], dst_dx: Vec2, dst_dy: Vec2) -> [Vec4; 4] {
-        if let Storage::Rgba(img) = &self.storage
-            && let Some(v) = fast::sample_quad(img, s, st, dst_dx, dst_dy)
-        {
-            return v;
-        }
-        st.map(|p| self.sample_general(s, p, dst_dx, dst_dy))
+        let fast = match &self.storage {
+            Storage::Rgba(img) => fast::sample_quad(img, s, st, dst_dx, dst_dy),
+            Storage::Unorm8(img) => fast::sample_quad(img, s, st, dst_dx, dst_dy),
+            Storage::Srgb8(img) => fast::sample_quad(img, s, st, dst_dx, dst_dy),
+            Storage::R(_) => None,
+        };
+        fast.unwrap_or_else(|| st.map(|p| self.sample_general(s, p, dst_dx, dst_dy)))
     }
 
     /// The general lookup every sampler state goes through when the fast path does not apply:
     /// the reference [`Texture2D::sample`]'s fast path is tested against (and the baseline of
     /// the benches).
     pub fn sample_general(&self, s: &Sampler, st: Vec2, dst_dx: Vec2, dst_dy: Vec2) -> Vec4 {
-        match &self.storage {
-            Storage::Rgba(img) => sampler::sample_grad(img, s, st, dst_dx, dst_dy),
-            Storage::R(img) => sampler::sample_grad(img, s, st, dst_dx, dst_dy).to_vec4(),
-        }
+        each_image!(&self.storage, img => {
+            sampler::sample_grad(img, s, st, dst_dx, dst_dy).to_vec4()
+        })
     }
 
     /// GLSL `textureLod`: λ_base given explicitly (the sampler's bias and clamps still apply);
     /// isotropic.
     pub fn sample_lod(&self, s: &Sampler, st: Vec2, lod: f32) -> Vec4 {
         let lambda = crate::lod::apply_lod_params(lod, &s.lod);
-        match &self.storage {
-            Storage::Rgba(img) => sampler::filter_lambda(img, s, st, lambda),
-            Storage::R(img) => sampler::filter_lambda(img, s, st, lambda).to_vec4(),
-        }
+        each_image!(&self.storage, img => sampler::filter_lambda(img, s, st, lambda).to_vec4())
     }
 
     /// The filter of one chosen level (the course's "minification on a chosen level").
     pub fn sample_level(&self, s: &Sampler, st: Vec2, level: u32, filter: sampler::Filter) -> Vec4 {
-        match &self.storage {
-            Storage::Rgba(img) => sampler::filter_level(&img.level(level), s, st, filter),
-            Storage::R(img) => sampler::filter_level(&img.level(level), s, st, filter).to_vec4(),
-        }
+        each_image!(&self.storage, img => {
+            sampler::filter_level(&img.level(level), s, st, filter).to_vec4()
+        })
     }
 
     /// One-channel lookup (the red channel of [`Texture2D::sample`]), for height maps.
     pub fn sample_r(&self, s: &Sampler, st: Vec2, dst_dx: Vec2, dst_dy: Vec2) -> f32 {
-        match &self.storage {
-            Storage::Rgba(img) => sampler::sample_grad(img, s, st, dst_dx, dst_dy).x,
-            Storage::R(img) => sampler::sample_grad(img, s, st, dst_dx, dst_dy),
-        }
+        each_image!(&self.storage, img => {
+            sampler::sample_grad(img, s, st, dst_dx, dst_dy).to_vec4().x
+        })
     }
 
     /// The mean of the base level (f64 accumulation), e.g. the limit of extreme minification.
     pub fn mean(&self) -> Vec4 {
-        let n = (self.width() * self.height()) as f64;
-        match &self.storage {
-            Storage::Rgba(img) => {
-                let mut acc = [0.0f64; 4];
-                for t in &img.texels {
-                    for c in 0..4 {
-                        acc[c] += t[c] as f64;
-                    }
+        fn mean_of<T: StoredTexel>(texels: &[T]) -> Vec4 {
+            let mut acc = [0.0f64; 4];
+            for t in texels {
+                let v = t.decode().to_vec4();
+                for c in 0..4 {
+                    acc[c] += v[c] as f64;
                 }
-                Vec4::new(
-                    (acc[0] / n) as f32,
-                    (acc[1] / n) as f32,
-                    (acc[2] / n) as f32,
-                    (acc[3] / n) as f32,
-                )
             }
-            Storage::R(img) => {
-                let m = img.texels.iter().map(|&v| v as f64).sum::<f64>() / n;
-                (m as f32).to_vec4()
-            }
+            let n = texels.len() as f64;
+            Vec4::from_array(acc.map(|a| (a / n) as f32))
         }
+        each_image!(&self.storage, img => mean_of(&img.texels))
     }
 }
 
@@ -435,7 +531,7 @@ impl Texture2D {
 pub struct BoundTexture<'a> {
     texture: &'a Texture2D,
     sampler: Sampler,
-    fast: Option<(&'a Image<Vec4>, fast::Plan)>,
+    fast: Option<(fast::FastImage<'a>, fast::Plan)>,
 }
 
 impl BoundTexture<'_> {
@@ -449,11 +545,17 @@ impl BoundTexture<'_> {
         &self.sampler
     }
 
+    /// Whether the lookups take the fast path (for the tests).
+    #[cfg(test)]
+    pub(crate) fn is_fast(&self) -> bool {
+        self.fast.is_some()
+    }
+
     /// [`Texture2D::sample`] with the bound sampler (bit-identical).
     #[inline]
     pub fn sample(&self, st: Vec2, dst_dx: Vec2, dst_dy: Vec2) -> Vec4 {
         match self.fast {
-            Some((img, p)) => fast::run(p, img, &self.sampler, st, dst_dx, dst_dy),
+            Some((img, p)) => img.run(p, &self.sampler, st, dst_dx, dst_dy),
             None => self
                 .texture
                 .sample_general(&self.sampler, st, dst_dx, dst_dy),
@@ -465,7 +567,7 @@ impl BoundTexture<'_> {
     #[inline]
     pub fn sample_quad(&self, st: [Vec2; 4], dst_dx: Vec2, dst_dy: Vec2) -> [Vec4; 4] {
         match self.fast {
-            Some((img, p)) => fast::run_quad(p, img, &self.sampler, st, dst_dx, dst_dy),
+            Some((img, p)) => img.run_quad(p, &self.sampler, st, dst_dx, dst_dy),
             None => st.map(|q| {
                 self.texture
                     .sample_general(&self.sampler, q, dst_dx, dst_dy)
