@@ -61,10 +61,11 @@ fn main() {
         hits += rays.iter().filter(|r| g.occluded(r, f32::INFINITY)).count();
     }
     println!(
-        "{} rays, {hits} hits, depths {:?}, 8-wide nodes and batches {:?} for {} triangles",
+        "{} rays, {hits} hits, depths {:?}, 8-wide nodes and batches {:?}, SAH cost {:.2}, for {} triangles",
         rays.len(),
         g.depths(),
         g.wide_sizes(),
+        g.wide_sah_cost(),
         g.triangle_count()
     );
 }

@@ -48,6 +48,111 @@ thread_local! {
 /// 940k-triangle tree (85 MB) gained ~30% on random rays. 2 MiB is half this CPU's L2.
 const PREFETCH_ABOVE: usize = 2 << 20;
 
+/// SAH price of visiting an 8-wide node (one [`TriangleBvh8::slab8`] per unit of area).
+const COST_NODE: f32 = 1.0;
+
+/// SAH price of testing a leaf batch (one [`intersect_triangle4`]), relative to
+/// [`COST_NODE`].
+const COST_LEAF: f32 = 1.5;
+
+/// The collapse decisions of [`TriangleBvh8::build`], per binary node `n`:
+/// `cost[n][k-1]` is the least cost of covering subtree `n` by at most `k` children of an
+/// 8-wide node, reached by `n` itself (`split[n][k-1] == 0`: a leaf when `leaf[n]`, else an
+/// 8-wide node) or by `split[n][k-1]` children from `n`'s left subtree and the rest from its
+/// right one.
+struct Plan {
+    count: Vec<u32>,
+    cost: Vec<[f32; 8]>,
+    split: Vec<[u8; 8]>,
+    /// The split of `n`'s children over the eight lanes when `n` is an 8-wide node.
+    split_children: Vec<u8>,
+    leaf: Vec<bool>,
+}
+
+impl Plan {
+    fn new(b: &Bvh) -> Self {
+        let len = b.nodes.len();
+        let mut p = Plan {
+            count: vec![0; len],
+            cost: vec![[f32::INFINITY; 8]; len],
+            split: vec![[0; 8]; len],
+            split_children: vec![0; len],
+            leaf: vec![false; len],
+        };
+        // Children before parents: a post-order walk (children follow their parent in
+        // obvhs's layout, but do not rely on it).
+        let mut order = Vec::with_capacity(len);
+        let mut stack = vec![0usize];
+        while let Some(i) = stack.pop() {
+            order.push(i);
+            if b.nodes[i].count == 0 {
+                stack.push(b.nodes[i].first as usize);
+                stack.push(b.nodes[i].first as usize + 1);
+            }
+        }
+        let area = |k: usize| {
+            let n = &b.nodes[k];
+            let e = Vec3::from(n.max) - Vec3::from(n.min);
+            e.x * e.y + e.y * e.z + e.z * e.x
+        };
+        for &i in order.iter().rev() {
+            let n = &b.nodes[i];
+            let a = area(i);
+            if n.count > 0 {
+                // A binary leaf (obvhs holds at most two triangles in one, see `bvh.rs`).
+                p.count[i] = n.count;
+                p.leaf[i] = true;
+                p.cost[i] = [COST_LEAF * a; 8];
+                continue;
+            }
+            let (l, r) = (n.first as usize, n.first as usize + 1);
+            p.count[i] = p.count[l] + p.count[r];
+            // Covering by at most k roots taken from both children (k ≥ 2).
+            let mut spread = [f32::INFINITY; 8];
+            let mut spread_at = [0u8; 8];
+            for k in 2..=8 {
+                for j in 1..k {
+                    let c = p.cost[l][j - 1] + p.cost[r][k - j - 1];
+                    if c < spread[k - 1] {
+                        spread[k - 1] = c;
+                        spread_at[k - 1] = j as u8;
+                    }
+                }
+            }
+            let as_node = COST_NODE * a + spread[7];
+            let as_leaf = if p.count[i] <= LEAF_MAX {
+                COST_LEAF * a
+            } else {
+                f32::INFINITY
+            };
+            p.leaf[i] = as_leaf <= as_node;
+            let itself = as_leaf.min(as_node);
+            p.split_children[i] = spread_at[7];
+            for k in 1..=8 {
+                if k >= 2 && spread[k - 1] < itself {
+                    p.cost[i][k - 1] = spread[k - 1];
+                    p.split[i][k - 1] = spread_at[k - 1];
+                } else {
+                    p.cost[i][k - 1] = itself;
+                }
+            }
+        }
+        p
+    }
+
+    /// Appends the children that cover subtree `i` with at most `k` roots (see [`Plan`]).
+    fn roots(&self, b: &Bvh, i: usize, k: usize, out: &mut Vec<usize>) {
+        let j = self.split[i][k - 1] as usize;
+        if j == 0 {
+            out.push(i);
+        } else {
+            let l = b.nodes[i].first as usize;
+            self.roots(b, l, j, out);
+            self.roots(b, l + 1, k - j, out);
+        }
+    }
+}
+
 /// Child tag: set for a leaf (the rest is its batch index), clear for an inner node.
 const LEAF_BIT: u32 = 1 << 31;
 
@@ -150,40 +255,23 @@ fn prefetch_line(p: *const u8) {
 }
 
 impl TriangleBvh8 {
-    /// Collapses `b` (whose leaf slots index `tris`, `tris[slot] = (triangle index, vertices)`):
-    /// each node takes the binary children and repeatedly opens the one with the largest
-    /// surface area until it has eight; subtrees of at most four triangles become leaves.
+    /// Collapses `b` (whose leaf slots index `tris`, `tris[slot] = (triangle index, vertices)`)
+    /// into the 8-wide tree of least SAH cost that keeps `b`'s subtrees: the dynamic programme
+    /// of Ylitie, Karras & Laine (HPG 2017, "Efficient incoherent ray traversal on GPUs through
+    /// compressed wide BVHs") with our two kinds of children, an 8-wide node and a leaf batch of
+    /// at most four triangles, priced [`COST_NODE`] and [`COST_LEAF`] per unit of area.
     pub fn build(b: &Bvh, tris: &[(u32, [[f32; 3]; 3])]) -> Self {
         let mut out = Self::default();
         if b.nodes.is_empty() {
             return out;
         }
-        // Triangles per binary subtree (children follow their parent in obvhs's layout, but
-        // do not rely on it: a post-order walk).
-        let mut count = vec![0u32; b.nodes.len()];
-        let mut order = Vec::with_capacity(b.nodes.len());
-        let mut stack = vec![0usize];
-        while let Some(i) = stack.pop() {
-            order.push(i);
-            if b.nodes[i].count == 0 {
-                stack.push(b.nodes[i].first as usize);
-                stack.push(b.nodes[i].first as usize + 1);
-            }
-        }
-        for &i in order.iter().rev() {
-            let n = &b.nodes[i];
-            count[i] = if n.count > 0 {
-                n.count
-            } else {
-                count[n.first as usize] + count[n.first as usize + 1]
-            };
-        }
-        if count[0] <= LEAF_MAX {
+        let plan = Plan::new(b);
+        if plan.count[0] <= LEAF_MAX {
             out.root_leaf = Some(out.leaf(b, 0, tris));
             out.depth = 1;
             return out;
         }
-        out.inner(b, 0, &count, tris, 1);
+        out.inner(b, &plan, 0, tris, 1);
         let bytes =
             out.nodes.len() * size_of::<Node8>() + out.batches.len() * size_of::<Triangle4>();
         out.prefetch = bytes > PREFETCH_ABOVE;
@@ -213,31 +301,18 @@ impl TriangleBvh8 {
     fn inner(
         &mut self,
         b: &Bvh,
+        plan: &Plan,
         i: usize,
-        count: &[u32],
         tris: &[(u32, [[f32; 3]; 3])],
         depth: usize,
     ) -> u32 {
         self.depth = self.depth.max(depth);
-        let area = |k: usize| {
-            let n = &b.nodes[k];
-            let e = Vec3::from(n.max) - Vec3::from(n.min);
-            e.x * e.y + e.y * e.z + e.z * e.x
-        };
         let n = &b.nodes[i];
-        let mut kids = vec![n.first as usize, n.first as usize + 1];
-        while kids.len() < 8 {
-            let open = kids
-                .iter()
-                .enumerate()
-                .filter(|(_, k)| count[**k] > LEAF_MAX)
-                .max_by(|a, c| area(*a.1).total_cmp(&area(*c.1)))
-                .map(|(j, _)| j);
-            let Some(j) = open else { break };
-            let k = kids.swap_remove(j);
-            kids.push(b.nodes[k].first as usize);
-            kids.push(b.nodes[k].first as usize + 1);
-        }
+        let (l, r) = (n.first as usize, n.first as usize + 1);
+        let split = plan.split_children[i] as usize;
+        let mut kids = Vec::with_capacity(8);
+        plan.roots(b, l, split, &mut kids);
+        plan.roots(b, r, 8 - split, &mut kids);
         let index = self.nodes.len();
         self.nodes.push(Node8 {
             b: [[[Vec4::INFINITY; 2], [Vec4::NEG_INFINITY; 2]]; 3],
@@ -250,14 +325,57 @@ impl TriangleBvh8 {
                 node.b[a][0][lane / 4][lane % 4] = c.min[a];
                 node.b[a][1][lane / 4][lane % 4] = c.max[a];
             }
-            node.child[lane] = if count[k] <= LEAF_MAX {
+            node.child[lane] = if plan.leaf[k] {
                 LEAF_BIT | self.leaf(b, k, tris)
             } else {
-                self.inner(b, k, count, tris, depth + 1)
+                self.inner(b, plan, k, tris, depth + 1)
             };
         }
         self.nodes[index] = node;
         index as u32
+    }
+
+    /// The SAH cost of the tree relative to its root box: `Σ A(node)·COST_NODE +
+    /// Σ A(leaf)·COST_LEAF` over `A(root)`, `A` the surface area (statistics).
+    pub fn sah_cost(&self) -> f64 {
+        let area = |lo: [f32; 3], hi: [f32; 3]| {
+            let e = [0, 1, 2].map(|a| f64::from(hi[a] - lo[a]).max(0.0));
+            e[0] * e[1] + e[1] * e[2] + e[2] * e[0]
+        };
+        let lane_box = |n: &Node8, lane: usize| {
+            let lo = [0, 1, 2].map(|a| n.b[a][0][lane / 4][lane % 4]);
+            let hi = [0, 1, 2].map(|a| n.b[a][1][lane / 4][lane % 4]);
+            (lo[0] <= hi[0]).then_some((lo, hi))
+        };
+        let mut total = 0.0;
+        for n in &self.nodes {
+            for lane in 0..8 {
+                if let Some((lo, hi)) = lane_box(n, lane) {
+                    let cost = if n.child[lane] & LEAF_BIT != 0 {
+                        COST_LEAF
+                    } else {
+                        COST_NODE
+                    };
+                    total += f64::from(cost) * area(lo, hi);
+                }
+            }
+        }
+        let Some(root) = self.nodes.first() else {
+            return 0.0;
+        };
+        let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+        for (l, h) in (0..8).filter_map(|lane| lane_box(root, lane)) {
+            for a in 0..3 {
+                lo[a] = lo[a].min(l[a]);
+                hi[a] = hi[a].max(h[a]);
+            }
+        }
+        let a_root = area(lo, hi);
+        if a_root > 0.0 {
+            f64::from(COST_NODE) + total / a_root
+        } else {
+            0.0
+        }
     }
 
     /// Depth of the tree (root = 1).
@@ -854,5 +972,18 @@ mod tests {
         assert!(seen.iter().all(|&n| n == 1), "{:?}", seen.iter().max());
         // Leaves of at most four: at least a quarter as many batches as triangles.
         assert!(wide.batches.len() * 4 >= tris.len());
+        // The tree built is the one the collapse priced: its SAH cost, recomputed from the
+        // nodes in f64, equals the programme's f32 optimum. The programme adds ~2·10³ positive
+        // terms along a tree of depth ≤ 30 (binary tree here) and 8 per level, each sum
+        // rounding once: relative error ≤ ~40·2⁻²⁴ ≈ 2.4·10⁻⁶; 10⁻⁵ leaves room.
+        let plan = Plan::new(&bin);
+        let r = &bin.nodes[0];
+        let e = Vec3::from(r.max) - Vec3::from(r.min);
+        let optimum = f64::from(plan.cost[0][0]) / f64::from(e.x * e.y + e.y * e.z + e.z * e.x);
+        let cost = wide.sah_cost();
+        assert!(
+            (cost - optimum).abs() <= 1e-5 * optimum,
+            "{cost} vs {optimum}"
+        );
     }
 }

@@ -224,6 +224,11 @@ impl MeshGeometry {
         self.bvh8.sizes()
     }
 
+    /// The SAH cost of the 8-wide tree ([`TriangleBvh8::sah_cost`], statistics).
+    pub fn wide_sah_cost(&self) -> f64 {
+        self.bvh8.sah_cost()
+    }
+
     /// The number of triangles in the BVH.
     pub fn triangle_count(&self) -> usize {
         self.packed.len()
