@@ -40,12 +40,19 @@ use glam::{Vec2, Vec4};
 pub(crate) trait FastTexel: StoredTexel<Value = Vec4> {
     /// The decoded texel.
     fn texel(self) -> Vec4;
+    /// Four decoded texels transposed: `[R, G, B, A]`, lane `k` from texel `k`.
+    fn channels(t: [Self; 4]) -> [Vec4; 4];
 }
 
 impl FastTexel for Vec4 {
     #[inline(always)]
     fn texel(self) -> Vec4 {
         self
+    }
+    #[inline(always)]
+    fn channels(t: [Self; 4]) -> [Vec4; 4] {
+        let m = glam::Mat4::from_cols(t[0], t[1], t[2], t[3]).transpose();
+        [m.x_axis, m.y_axis, m.z_axis, m.w_axis]
     }
 }
 
@@ -63,10 +70,44 @@ fn unorm8x4(t: [u8; 4]) -> Vec4 {
     y + y * NUDGE
 }
 
+/// Byte `c` of four texels as integer-valued f32 lanes (shift and mask on the four texels
+/// read as one 32-bit word each).
+#[inline(always)]
+fn byte_lanes(w: glam::UVec4, c: u32) -> Vec4 {
+    ((w >> (8 * c)) & glam::UVec4::splat(255))
+        .as_ivec4()
+        .as_vec4()
+}
+
+/// [`unorm8x4`]'s exact `b/255` on integer-valued lanes `b ∈ [0, 255]`.
+#[inline(always)]
+fn unorm_lanes(b: Vec4) -> Vec4 {
+    const SCALE: f32 = 65793.0 / 16_777_216.0;
+    const NUDGE: f32 = 1.5 / 16_777_216.0;
+    let y = b * SCALE;
+    y + y * NUDGE
+}
+
+/// Four texels' bytes as one little-endian word each.
+#[inline(always)]
+fn words(t: [[u8; 4]; 4]) -> glam::UVec4 {
+    glam::UVec4::new(
+        u32::from_le_bytes(t[0]),
+        u32::from_le_bytes(t[1]),
+        u32::from_le_bytes(t[2]),
+        u32::from_le_bytes(t[3]),
+    )
+}
+
 impl FastTexel for Unorm8 {
     #[inline(always)]
     fn texel(self) -> Vec4 {
         unorm8x4(self.0)
+    }
+    #[inline(always)]
+    fn channels(t: [Self; 4]) -> [Vec4; 4] {
+        let w = words(t.map(|x| x.0));
+        four(|c| unorm_lanes(byte_lanes(w, c as u32)))
     }
 }
 
@@ -80,6 +121,19 @@ impl FastTexel for Srgb8 {
             SRGB8_TO_LINEAR[b as usize],
             unorm8x4([a, 0, 0, 0]).x,
         )
+    }
+    #[inline(always)]
+    fn channels(t: [Self; 4]) -> [Vec4; 4] {
+        let lut = |c: usize| {
+            Vec4::new(
+                SRGB8_TO_LINEAR[t[0].0[c] as usize],
+                SRGB8_TO_LINEAR[t[1].0[c] as usize],
+                SRGB8_TO_LINEAR[t[2].0[c] as usize],
+                SRGB8_TO_LINEAR[t[3].0[c] as usize],
+            )
+        };
+        let a = unorm_lanes(byte_lanes(words(t.map(|x| x.0)), 3));
+        [lut(0), lut(1), lut(2), a]
     }
 }
 
@@ -423,6 +477,110 @@ fn lanes(st: [Vec2; 4]) -> (Vec4, Vec4) {
     )
 }
 
+/// The pixels of the 2×2 quads of a row-major 4×4 block, quad by quad.
+pub(crate) const BLOCK_QUADS: [[usize; 4]; 4] =
+    [[0, 1, 4, 5], [2, 3, 6, 7], [8, 9, 12, 13], [10, 11, 14, 15]];
+
+/// [`bilinear4`] with the colours in SoA form: `[R, G, B, A]`, lane `k` the colour of point
+/// `k`. The coordinate arithmetic is [`bilinear4`]'s; the blend is its per-pixel blend with
+/// the lanes being pixels instead of channels (the same IEEE operations on the same values
+/// for every pixel and channel, so the same bits).
+#[inline(always)]
+fn bilinear4_soa<S: Wrap, T: Wrap, D: FastTexel>(
+    data: &[D],
+    l: LevelInfo,
+    sx: Vec4,
+    sy: Vec4,
+) -> [Vec4; 4] {
+    const LIM: f32 = (1u32 << 30) as f32;
+    let uu = sx * l.wf - Vec4::splat(0.5);
+    let vv = sy * l.hf - Vec4::splat(0.5);
+    let w = l.w as usize;
+    let (x0, x1, y0, y1, a, b);
+    if all_small(uu, vv) {
+        let (fu, iu) = floor_small(uu);
+        let (fv, iv) = floor_small(vv);
+        a = uu - fu;
+        b = vv - fv;
+        x0 = four(|k| S::wrap(iu[k], l.w) as usize);
+        x1 = four(|k| S::wrap(iu[k] + 1, l.w) as usize);
+        y0 = four(|k| l.offset + T::wrap(iv[k], l.h) as usize * w);
+        y1 = four(|k| l.offset + T::wrap(iv[k] + 1, l.h) as usize * w);
+    } else {
+        let (lo, hi) = (Vec4::splat(-LIM), Vec4::splat(LIM));
+        let fu = uu.clamp(lo, hi).floor();
+        let fv = vv.clamp(lo, hi).floor();
+        a = (uu - fu).clamp(Vec4::ZERO, Vec4::ONE);
+        b = (vv - fv).clamp(Vec4::ZERO, Vec4::ONE);
+        let (wx0, wx1) = S::wrap4(fu, Vec4::splat(l.wf), Vec4::splat(l.inv_wf));
+        let (wy0, wy1) = T::wrap4(fv, Vec4::splat(l.hf), Vec4::splat(l.inv_hf));
+        x0 = lane_indices(wx0);
+        x1 = lane_indices(wx1);
+        let (r0, r1) = (lane_indices(wy0), lane_indices(wy1));
+        y0 = four(|k| l.offset + r0[k] * w);
+        y1 = four(|k| l.offset + r1[k] * w);
+    }
+    let t00 = D::channels(four(|k| data[y0[k] + x0[k]]));
+    let t10 = D::channels(four(|k| data[y0[k] + x1[k]]));
+    let t01 = D::channels(four(|k| data[y1[k] + x0[k]]));
+    let t11 = D::channels(four(|k| data[y1[k] + x1[k]]));
+    let (oma, omb) = (Vec4::ONE - a, Vec4::ONE - b);
+    four(|c| (t00[c] * oma + t10[c] * a) * omb + (t01[c] * oma + t11[c] * a) * b)
+}
+
+/// [`quad_k`] for the four quads of a 4×4 block (row-major SoA coordinates, one derivative
+/// pair per quad, quads without an active pixel in `mask` skipped and left 0), colours in
+/// SoA form: per quad λ and the levels once, then [`bilinear4_soa`] on each level and the
+/// trilinear blend on the channel lanes.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn block_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
+    img: &Image<D>,
+    lod: &LodParams,
+    s: &[f32; 16],
+    t: &[f32; 16],
+    dx: &[Vec2; 4],
+    dy: &[Vec2; 4],
+    mask: u16,
+    out: &mut [[f32; 16]; 4],
+) {
+    let (base, l) = img.base();
+    for (q, px) in BLOCK_QUADS.iter().enumerate() {
+        let bits = px.iter().fold(0u16, |m, &k| m | 1 << k);
+        if mask & bits == 0 {
+            continue;
+        }
+        let zero_nan = |v: Vec4| Vec4::select(v.is_nan_mask(), Vec4::ZERO, v);
+        let sx = zero_nan(Vec4::new(s[px[0]], s[px[1]], s[px[2]], s[px[3]]));
+        let sy = zero_nan(Vec4::new(t[px[0]], t[px[1]], t[px[2]], t[px[3]]));
+        let c: [Vec4; 4] = match K {
+            0 => {
+                let v = four(|k| nearest1::<S, T, _>(base, l, Vec2::new(sx[k], sy[k])));
+                <Vec4 as FastTexel>::channels(v)
+            }
+            1 => bilinear4_soa::<S, T, _>(base, l, sx, sy),
+            _ => {
+                let lambda = lod::lambda_sized(dx[q], dy[q], l.wf, l.hf, lod);
+                let (data, l1, l2, f) = trilinear_levels(img, lambda);
+                let a = bilinear4_soa::<S, T, _>(data, l1, sx, sy);
+                if f == 0.0 {
+                    a
+                } else {
+                    let b = bilinear4_soa::<S, T, _>(data, l2, sx, sy);
+                    let (omf, f) = (Vec4::splat(1.0 - f), Vec4::splat(f));
+                    four(|ch| a[ch] * omf + b[ch] * f)
+                }
+            }
+        };
+        for ch in 0..4 {
+            let v = c[ch].to_array();
+            for k in 0..4 {
+                out[ch][px[k]] = v[k];
+            }
+        }
+    }
+}
+
 /// A resolved fast path: lookup kind and wrap pair, decided once per sampler and image
 /// (by [`plan`]) so that a lookup only dispatches on one small integer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -574,6 +732,22 @@ impl FastImage<'_> {
         each_fast!(self, img => run(p, img, s, st, dx, dy))
     }
 
+    /// [`run_block`] on the typed image.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn run_block(
+        self,
+        p: Plan,
+        s: &Sampler,
+        st: (&[f32; 16], &[f32; 16]),
+        dx: &[Vec2; 4],
+        dy: &[Vec2; 4],
+        mask: u16,
+        out: &mut [[f32; 16]; 4],
+    ) {
+        each_fast!(self, img => run_block(p, img, s, st, dx, dy, mask, out))
+    }
+
     /// [`run_quad`] on the typed image.
     #[inline]
     pub(crate) fn run_quad(
@@ -586,6 +760,22 @@ impl FastImage<'_> {
     ) -> [Vec4; 4] {
         each_fast!(self, img => run_quad(p, img, s, st, dx, dy))
     }
+}
+
+/// A 4×4 block of lookups (four quads, see [`block_k`]) along a plan made by [`plan`].
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_block<D: FastTexel>(
+    p: Plan,
+    img: &Image<D>,
+    s: &Sampler,
+    st: (&[f32; 16], &[f32; 16]),
+    dx: &[Vec2; 4],
+    dy: &[Vec2; 4],
+    mask: u16,
+    out: &mut [[f32; 16]; 4],
+) {
+    dispatch!(p, block_k, img, &s.lod, st.0, st.1, dx, dy, mask, out)
 }
 
 /// The fast lookup when `s` and the image allow one, else `None`.
@@ -759,6 +949,75 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn fast_block_equals_quads() {
+        // Every kind, wrap pair and LOD clamp (plus general-path samplers), f32 and both 8-bit
+        // storages, on power-of-two, odd, one-texel and one-row sizes: each quad of the block
+        // equals `sample_quad` on its four pixels bit for bit, and quads without an active
+        // pixel are 0. Coordinates and derivatives mix ordinary, huge and non-finite values,
+        // and a quarter of the blocks are screen-like (neighbouring pixels, small steps), so
+        // that the short path of the kernels runs as well as the long one.
+        let mut rng = SplitMix64::new(31);
+        let mut samplers = samplers();
+        samplers.push(Sampler::trilinear().with_wrap(WrapMode::MirroredRepeat));
+        samplers.push(Sampler::anisotropic(4));
+        let mut textures = Vec::new();
+        for (w, h) in [(64, 32), (37, 20), (1, 1), (1, 16)] {
+            textures.push(random_texture(w, h, rng.next_u64()));
+            for encoding in [ColorSpace::Linear, ColorSpace::Srgb] {
+                textures.push(random_texture8(w, h, rng.next_u64(), encoding));
+            }
+        }
+        let mut fast_blocks = 0;
+        for tex in &textures {
+            for s in &samplers {
+                let b = tex.bind(s);
+                for n in 0..40 {
+                    let (st, dx, dy): ([Vec2; 16], [Vec2; 4], [Vec2; 4]) = if n % 4 == 0 {
+                        let o = Vec2::new(rng.uniform_f32(-2.0, 2.0), rng.uniform_f32(-2.0, 2.0));
+                        let step = Vec2::new(rng.uniform_f32(0.0, 0.2), rng.uniform_f32(0.0, 0.2));
+                        let st = std::array::from_fn(|k| {
+                            o + Vec2::new((k % 4) as f32 * step.x, (k / 4) as f32 * step.y)
+                        });
+                        let d = [Vec2::new(step.x, 0.0); 4];
+                        (st, d, [Vec2::new(0.0, step.y); 4])
+                    } else {
+                        (
+                            std::array::from_fn(|_| Vec2::new(coord(&mut rng), coord(&mut rng))),
+                            std::array::from_fn(|_| derivative(&mut rng)),
+                            std::array::from_fn(|_| derivative(&mut rng)),
+                        )
+                    };
+                    let mask = match n % 3 {
+                        0 => u16::MAX,
+                        _ => rng.next_u64() as u16,
+                    };
+                    let (ss, ts) = (st.map(|p| p.x), st.map(|p| p.y));
+                    let out = b.sample_block(&ss, &ts, &dx, &dy, mask);
+                    fast_blocks += usize::from(b.is_fast());
+                    for (q, px) in BLOCK_QUADS.iter().enumerate() {
+                        let active = px.iter().any(|&k| mask & (1 << k) != 0);
+                        let want = if active {
+                            b.sample_quad(px.map(|k| st[k]), dx[q], dy[q])
+                        } else {
+                            [Vec4::ZERO; 4]
+                        };
+                        for (i, &k) in px.iter().enumerate() {
+                            let got = Vec4::new(out[0][k], out[1][k], out[2][k], out[3][k]);
+                            assert_eq!(
+                                bits(got),
+                                bits(want[i]),
+                                "{:?} {s:?} quad {q} pixel {k} {st:?} {dx:?} {dy:?}",
+                                tex.format()
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        assert!(fast_blocks > 0);
     }
 
     #[test]

@@ -574,6 +574,55 @@ impl BoundTexture<'_> {
             }),
         }
     }
+
+    /// The lookups of a 4×4 pixel block, for a rasterizer that shades blocks in SoA form:
+    /// `s`, `t` row-major in the block (pixel `k` at column `k % 4`, row `k / 4`), one
+    /// derivative pair per 2×2 quad, quad `q` being the pixels
+    /// `[[0, 1, 4, 5], [2, 3, 6, 7], [8, 9, 12, 13], [10, 11, 14, 15]][q]`; returns the colours
+    /// as `[R, G, B, A]`, each row-major like the input.
+    ///
+    /// Bit-identical to [`BoundTexture::sample_quad`] on each quad (points in the order
+    /// above), hence to [`Texture2D::sample`] per pixel. `mask` bit `k` marks pixel `k`
+    /// active: a quad with no active pixel is skipped and its colours are 0; the other pixels
+    /// of a quad with at least one active pixel are looked up too (GL's helper pixels).
+    ///
+    /// λ and the level choice are made once per quad, the coordinate arithmetic, the texel
+    /// decoding and the blends run with the quad's four pixels in the SSE lanes.
+    #[inline]
+    pub fn sample_block(
+        &self,
+        s: &[f32; 16],
+        t: &[f32; 16],
+        dst_dx: &[Vec2; 4],
+        dst_dy: &[Vec2; 4],
+        mask: u16,
+    ) -> [[f32; 16]; 4] {
+        let mut out = [[0.0f32; 16]; 4];
+        match self.fast {
+            Some((img, p)) => {
+                img.run_block(p, &self.sampler, (s, t), dst_dx, dst_dy, mask, &mut out);
+            }
+            None => {
+                for (q, px) in fast::BLOCK_QUADS.iter().enumerate() {
+                    if px.iter().all(|&k| mask & (1 << k) == 0) {
+                        continue;
+                    }
+                    for &k in px {
+                        let v = self.texture.sample_general(
+                            &self.sampler,
+                            Vec2::new(s[k], t[k]),
+                            dst_dx[q],
+                            dst_dy[q],
+                        );
+                        for c in 0..4 {
+                            out[c][k] = v[c];
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
 }
 
 /// Reserves `w·h` texels, reporting an allocation the system refuses as
