@@ -6,7 +6,7 @@
 //!
 //! `screen_pass` runs every variant (f32 / RGBA8 storage × per-quad
 //! [`BoundTexture::sample_quad`] / per-block [`BoundTexture::sample_block`]) interleaved,
-//! `passes` times each, and prints the best CPU time per pixel of each (the thread's
+//! 5 passes per run, 7 runs each, and prints the best CPU and wall time per pixel of each (the thread's
 //! scheduler run time, `/proc/thread-self/schedstat`, so waiting for the other core's
 //! load does not count); it also checks that the block and quad results are the same bits.
 //! `screen_pass <variant> <passes>` runs one variant only (for `valgrind --tool=callgrind`):
@@ -94,13 +94,17 @@ fn pass_none() -> Vec4 {
     acc
 }
 
-/// This thread's CPU time in nanoseconds (first field of `schedstat`).
+/// This thread's CPU time in nanoseconds (first field of `schedstat`; the kernel brings it up
+/// to date at scheduler ticks, so it is read around runs of several passes).
 fn cpu_ns() -> u64 {
     std::fs::read_to_string("/proc/thread-self/schedstat")
         .ok()
         .and_then(|s| s.split_whitespace().next()?.parse().ok())
         .unwrap_or(0)
 }
+
+/// Passes per timed run (≈ 0.2 s each: the tick granularity of [`cpu_ns`] is ≤ 4 ms).
+const PASSES: u32 = 5;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -170,20 +174,23 @@ fn main() {
         let b = run(&format!("{storage}_block"));
         assert_eq!(q.to_array(), b.to_array(), "{storage}: block ≠ quad");
     }
-    let mut best = [u64::MAX; 7];
+    let mut best = [(u64::MAX, u64::MAX); 7];
     for _ in 0..7 {
         for (k, v) in variants.iter().enumerate() {
-            let t0 = cpu_ns();
-            black_box(run(v));
-            best[k] = best[k].min(cpu_ns() - t0);
+            let (c0, t0) = (cpu_ns(), std::time::Instant::now());
+            for _ in 0..PASSES {
+                black_box(run(v));
+            }
+            let wall = t0.elapsed().as_nanos() as u64;
+            best[k] = (best[k].0.min(cpu_ns() - c0), best[k].1.min(wall));
         }
     }
-    let px = (W * H) as f64;
-    println!("| variant | ns/pixel (best of 7, CPU time) | Mpx/s |");
-    println!("|---|---|---|");
+    let px = (W * H * PASSES) as f64;
+    println!("| variant | ns/pixel, CPU time | ns/pixel, wall | Mpx/s (CPU) |");
+    println!("|---|---|---|---|");
     for (k, v) in variants.iter().enumerate() {
-        let ns = best[k] as f64 / px;
-        println!("| {v} | {ns:.2} | {:.1} |", 1e3 / ns);
+        let (cpu, wall) = (best[k].0 as f64 / px, best[k].1 as f64 / px);
+        println!("| {v} | {cpu:.2} | {wall:.2} | {:.1} |", 1e3 / cpu);
     }
     println!("(the lookups alone: subtract `none`, the loop and coordinates)");
 }

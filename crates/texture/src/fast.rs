@@ -42,9 +42,15 @@ pub(crate) trait FastTexel: StoredTexel<Value = Vec4> {
     fn texel(self) -> Vec4;
     /// Four decoded texels transposed: `[R, G, B, A]`, lane `k` from texel `k`.
     fn channels(t: [Self; 4]) -> [Vec4; 4];
+    /// Whether the block lookup blends with pixels in the lanes (decoding straight into
+    /// that layout) rather than channels (then transposing the four results): SoA pays for
+    /// 8-bit texels, whose decoding can produce either layout, not for f32 ones, which
+    /// would be transposed texel by texel.
+    const SOA: bool;
 }
 
 impl FastTexel for Vec4 {
+    const SOA: bool = false;
     #[inline(always)]
     fn texel(self) -> Vec4 {
         self
@@ -100,6 +106,7 @@ fn words(t: [[u8; 4]; 4]) -> glam::UVec4 {
 }
 
 impl FastTexel for Unorm8 {
+    const SOA: bool = true;
     #[inline(always)]
     fn texel(self) -> Vec4 {
         unorm8x4(self.0)
@@ -112,6 +119,7 @@ impl FastTexel for Unorm8 {
 }
 
 impl FastTexel for Srgb8 {
+    const SOA: bool = true;
     #[inline(always)]
     fn texel(self) -> Vec4 {
         let [r, g, b, a] = self.0;
@@ -545,23 +553,57 @@ fn block_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
     out: &mut [[f32; 16]; 4],
 ) {
     let (base, l) = img.base();
-    for (q, px) in BLOCK_QUADS.iter().enumerate() {
-        let bits = px.iter().fold(0u16, |m, &k| m | 1 << k);
-        if mask & bits == 0 {
-            continue;
+    // Trilinear: the four quads' λ and levels first, as four independent chains the core can
+    // overlap (per quad, this latency chain is what a lookup waits on before any address is
+    // known). The block of the pyramid is used for every quad once any quad minifies: its
+    // level 0 is a copy of the base, with the same `LevelInfo`, so the texels are the same.
+    let mut levels = [(l, l, 0.0f32); 4];
+    let mut data = base;
+    if K == 2 {
+        let lambda = four(|q| lod::lambda_sized(dx[q], dy[q], l.wf, l.hf, lod));
+        if lambda.iter().any(|&x| x > 0.0) {
+            let (block, info) = img.chain().parts();
+            let q_last = (info.len() - 1) as u32;
+            data = block;
+            levels = four(|q| {
+                if lambda[q] <= 0.0 {
+                    return (l, l, 0.0);
+                }
+                let (d1, d2, f) = lod::linear_levels(lambda[q], q_last);
+                let (l1, l2) = (info[d1 as usize], info[d2 as usize]);
+                (l1, l2, if d2 == d1 { 0.0 } else { f })
+            });
         }
-        let zero_nan = |v: Vec4| Vec4::select(v.is_nan_mask(), Vec4::ZERO, v);
-        let sx = zero_nan(Vec4::new(s[px[0]], s[px[1]], s[px[2]], s[px[3]]));
-        let sy = zero_nan(Vec4::new(t[px[0]], t[px[1]], t[px[2]], t[px[3]]));
-        let c: [Vec4; 4] = match K {
+    }
+    // Quad q's lanes [p0, p1, p4, p5] (offset by the quad's corner) from two rows of the
+    // block: two loads and a shuffle, the pixel indices constant once `four` is unrolled.
+    let (rs, rt) = (rows(s), rows(t));
+    let zero_nan = |v: Vec4| Vec4::select(v.is_nan_mask(), Vec4::ZERO, v);
+    let colours: [[Vec4; 4]; 4] = four(|q| {
+        if mask & (0x33 << QUAD_SHIFT[q]) == 0 {
+            return [Vec4::ZERO; 4];
+        }
+        let sx = zero_nan(quad_lanes(&rs, q));
+        let sy = zero_nan(quad_lanes(&rt, q));
+        match K {
             0 => {
                 let v = four(|k| nearest1::<S, T, _>(base, l, Vec2::new(sx[k], sy[k])));
                 <Vec4 as FastTexel>::channels(v)
             }
-            1 => bilinear4_soa::<S, T, _>(base, l, sx, sy),
+            1 if D::SOA => bilinear4_soa::<S, T, _>(base, l, sx, sy),
+            1 => <Vec4 as FastTexel>::channels(bilinear4::<S, T, _>(base, l, sx, sy)),
+            _ if !D::SOA => {
+                let (l1, l2, f) = levels[q];
+                let a = bilinear4::<S, T, _>(data, l1, sx, sy);
+                <Vec4 as FastTexel>::channels(if f == 0.0 {
+                    a
+                } else {
+                    let b = bilinear4::<S, T, _>(data, l2, sx, sy);
+                    four(|k| a[k] * (1.0 - f) + b[k] * f)
+                })
+            }
             _ => {
-                let lambda = lod::lambda_sized(dx[q], dy[q], l.wf, l.hf, lod);
-                let (data, l1, l2, f) = trilinear_levels(img, lambda);
+                let (l1, l2, f) = levels[q];
                 let a = bilinear4_soa::<S, T, _>(data, l1, sx, sy);
                 if f == 0.0 {
                     a
@@ -571,14 +613,34 @@ fn block_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
                     four(|ch| a[ch] * omf + b[ch] * f)
                 }
             }
-        };
-        for ch in 0..4 {
-            let v = c[ch].to_array();
-            for k in 0..4 {
-                out[ch][px[k]] = v[k];
-            }
+        }
+    });
+    // Back to rows: row 2r + i is lanes (2i, 2i + 1) of quads 2r and 2r + 1.
+    for (ch, o) in out.iter_mut().enumerate() {
+        for r in 0..2 {
+            let (a, b) = (colours[2 * r][ch], colours[2 * r + 1][ch]);
+            o[8 * r..8 * r + 4].copy_from_slice(&[a.x, a.y, b.x, b.y]);
+            o[8 * r + 4..8 * r + 8].copy_from_slice(&[a.z, a.w, b.z, b.w]);
         }
     }
+}
+
+/// Bit offset of quad `q`'s first pixel in a block mask (its pixels are that bit, the next,
+/// and the same two one row (4 bits) below: the mask `0x33 << shift`).
+const QUAD_SHIFT: [u32; 4] = [0, 2, 8, 10];
+
+/// The four rows of a row-major 4×4 block.
+#[inline(always)]
+fn rows(v: &[f32; 16]) -> [Vec4; 4] {
+    four(|r| Vec4::from_slice(&v[4 * r..4 * r + 4]))
+}
+
+/// Quad `q`'s lanes `[p0, p1, p4, p5]` (relative to its corner pixel) from the block's rows.
+#[inline(always)]
+fn quad_lanes(rows: &[Vec4; 4], q: usize) -> Vec4 {
+    let (r, c) = (q / 2 * 2, q % 2 * 2);
+    let (a, b) = (rows[r].to_array(), rows[r + 1].to_array());
+    Vec4::new(a[c], a[c + 1], b[c], b[c + 1])
 }
 
 /// A resolved fast path: lookup kind and wrap pair, decided once per sampler and image
