@@ -40,13 +40,25 @@ fn main() {
     let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
     let fs = FragmentFn::new(|_| Some(Vec4::new(0.2, 0.5, 0.8, 0.5)));
     let small = small_triangles(w, h);
-    let screen = screen_triangles(100);
+    // `RASTER_PROFILE_SCREEN=n` draws n screen-sized triangles instead of 100 (smaller runs
+    // under callgrind); `RASTER_PROFILE_FORMAT=8` or `=f32` keeps one colour format.
+    let env = |k: &str| std::env::var(k).ok();
+    let screen = screen_triangles(
+        env("RASTER_PROFILE_SCREEN")
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(100),
+    );
+    let only = env("RASTER_PROFILE_FORMAT");
     let cases: [(&str, &[Vec4], Option<BlendState>); 3] = [
         ("small", &small, None),
         ("fill", &screen, None),
         ("over", &screen, Some(BlendState::over())),
     ];
     for format in [ColorFormat::Rgba32F, ColorFormat::Rgba8Unorm] {
+        match (only.as_deref(), format) {
+            (Some("8"), ColorFormat::Rgba32F) | (Some("f32"), ColorFormat::Rgba8Unorm) => continue,
+            _ => {}
+        }
         let mut target =
             RenderTarget::with_format(w, h, DepthFormat::Unorm24, SamplePattern::Single, format)
                 .expect("a 1080p target");

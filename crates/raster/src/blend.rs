@@ -3,6 +3,10 @@
 //!
 //! The course's over operator is `f₁ = f₂ = ADD`, `s₁ = S.α`, `d₁ = 1 − S.α`, `s₂ = 1`,
 //! `d₂ = 0`: `Out.rgb = (1 − S.α)·D.rgb + S.α·S.rgb`, `Out.α = S.α` ([`BlendState::over`]).
+//!
+//! Float targets blend in f32 ([`BlendState::blend`]); unorm8 targets in exact fixed point on
+//! the 8-bit codes ([`BlendState::blend_unorm8`], one rounding per channel, what the OpenGL
+//! specification's fixed-point model defines and what an 8-bit GPU blender computes).
 
 use glam::Vec4;
 
@@ -181,6 +185,91 @@ impl BlendState {
     }
 }
 
+impl BlendState {
+    /// The blend of an 8-bit unorm target, in fixed point (OpenGL 4.6 §17.3.6.1: the
+    /// destination, source and constant components of a fixed-point buffer are "taken to be
+    /// fixed-point values", and the computation runs "as if carried out in floating point" with
+    /// at least the buffer's precision). `s`, `d` and the constant are codes `k/255`; every
+    /// factor is then a code too, the equation's value `x/255²` is computed exactly in integers
+    /// and rounded once to the nearest code ([`div255_round`]; no ties, 255 being odd), clamped
+    /// to [0, 1].
+    pub fn blend_unorm8(&self, s: [u8; 4], d: [u8; 4]) -> [u8; 4] {
+        if self.is_over() {
+            return u32::to_le_bytes(over_unorm8(u32::from_le_bytes(s), u32::from_le_bytes(d)));
+        }
+        let k = crate::color::ColorFormat::Rgba8Unorm.encode8(self.constant);
+        let (s32, d32, k32) = (s.map(u32::from), d.map(u32::from), k.map(u32::from));
+        let factor = |f: BlendFactor, ch: usize| -> u32 {
+            let (sa, da, ka) = (s32[3], d32[3], k32[3]);
+            match f {
+                BlendFactor::Zero => 0,
+                BlendFactor::One => 255,
+                BlendFactor::SrcColor => s32[ch],
+                BlendFactor::OneMinusSrcColor => 255 - s32[ch],
+                BlendFactor::DstColor => d32[ch],
+                BlendFactor::OneMinusDstColor => 255 - d32[ch],
+                BlendFactor::SrcAlpha => sa,
+                BlendFactor::OneMinusSrcAlpha => 255 - sa,
+                BlendFactor::DstAlpha => da,
+                BlendFactor::OneMinusDstAlpha => 255 - da,
+                BlendFactor::ConstantColor => k32[ch],
+                BlendFactor::OneMinusConstantColor => 255 - k32[ch],
+                BlendFactor::ConstantAlpha => ka,
+                BlendFactor::OneMinusConstantAlpha => 255 - ka,
+                BlendFactor::SrcAlphaSaturate if ch < 3 => sa.min(255 - da),
+                BlendFactor::SrcAlphaSaturate => 255,
+            }
+        };
+        let mut out = [0u8; 4];
+        for ch in 0..4 {
+            let (e, sf, df) = if ch < 3 {
+                (self.color_equation, self.src_color, self.dst_color)
+            } else {
+                (self.alpha_equation, self.src_alpha, self.dst_alpha)
+            };
+            let (sv, dv) = (s32[ch] * factor(sf, ch), d32[ch] * factor(df, ch));
+            let x = match e {
+                BlendEquation::Add => (sv + dv).min(255 * 255),
+                BlendEquation::Subtract => sv.saturating_sub(dv),
+                BlendEquation::ReverseSubtract => dv.saturating_sub(sv),
+                BlendEquation::Min => 255 * s32[ch].min(d32[ch]),
+                BlendEquation::Max => 255 * s32[ch].max(d32[ch]),
+            };
+            out[ch] = div255_round(x) as u8;
+        }
+        out
+    }
+}
+
+/// `round(x / 255)` for `0 ≤ x ≤ 255²`, exactly (a test checks every `x`): with
+/// `y = x + 128`, `(y + ⌊y/256⌋) / 256` is the classic division-free form. No value is a
+/// tie, 255 being odd.
+#[inline(always)]
+pub fn div255_round(x: u32) -> u32 {
+    let y = x + 128;
+    (y + (y >> 8)) >> 8
+}
+
+/// The over operator on packed unorm8 RGBA (R in the low byte), in fixed point:
+/// `round((S·S.α + D·(255 − S.α)) / 255)` per colour channel, `S.α` for alpha — what
+/// [`BlendState::blend_unorm8`] computes for [`BlendState::over`].
+#[inline(always)]
+pub fn over_unorm8(s: u32, d: u32) -> u32 {
+    let a = s >> 24;
+    let mut out = s & 0xFF00_0000;
+    for ch in 0..3 {
+        let (sc, dc) = ((s >> (8 * ch)) & 255, (d >> (8 * ch)) & 255);
+        out |= div255_round(sc * a + dc * (255 - a)) << (8 * ch);
+    }
+    out
+}
+
+/// [`over_unorm8`] of 16 packed pixels (a block whose source colours differ).
+#[inline(always)]
+pub fn over_unorm8_16(s: &[u32; 16], d: &[u32; 16]) -> [u32; 16] {
+    std::array::from_fn(|t| over_unorm8(s[t], d[t]))
+}
+
 /// `min` as one comparison (`a < b ? a : b`): defined for NaN operands alike on every target
 /// (what SIMD `min` instructions compute).
 #[inline]
@@ -207,6 +296,144 @@ pub fn blend_over(s: Vec4, d: Vec4) -> Vec4 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn div255_round_is_exact_for_every_product() {
+        // Every value a blend of two codes can produce, against the f64 quotient (no ties:
+        // x/255 = k + ½ would need 255 | 2x).
+        for x in 0..=255 * 255u32 {
+            assert_eq!(
+                div255_round(x),
+                (f64::from(x) / 255.0).round() as u32,
+                "{x}"
+            );
+        }
+    }
+
+    /// The fixed-point blend's definition evaluated in f64 on the decoded codes (the spec's
+    /// "as if in floating point"), rounded to the nearest code. The real value 255·r is
+    /// x/255 for an integer x, at least 1/510 from any half, so f64 rounding (~1e-13 here)
+    /// cannot move it across one.
+    fn blend_unorm8_reference(st: &BlendState, s: [u8; 4], d: [u8; 4]) -> [u8; 4] {
+        let f = |b: u8| f64::from(b) / 255.0;
+        let (s, d) = (s.map(f), d.map(f));
+        let k = crate::color::ColorFormat::Rgba8Unorm
+            .encode8(st.constant)
+            .map(f);
+        let factor = |fc: BlendFactor, ch: usize| match fc {
+            BlendFactor::Zero => 0.0,
+            BlendFactor::One => 1.0,
+            BlendFactor::SrcColor => s[ch],
+            BlendFactor::OneMinusSrcColor => 1.0 - s[ch],
+            BlendFactor::DstColor => d[ch],
+            BlendFactor::OneMinusDstColor => 1.0 - d[ch],
+            BlendFactor::SrcAlpha => s[3],
+            BlendFactor::OneMinusSrcAlpha => 1.0 - s[3],
+            BlendFactor::DstAlpha => d[3],
+            BlendFactor::OneMinusDstAlpha => 1.0 - d[3],
+            BlendFactor::ConstantColor => k[ch],
+            BlendFactor::OneMinusConstantColor => 1.0 - k[ch],
+            BlendFactor::ConstantAlpha => k[3],
+            BlendFactor::OneMinusConstantAlpha => 1.0 - k[3],
+            BlendFactor::SrcAlphaSaturate if ch < 3 => s[3].min(1.0 - d[3]),
+            BlendFactor::SrcAlphaSaturate => 1.0,
+        };
+        std::array::from_fn(|ch| {
+            let (e, sf, df) = if ch < 3 {
+                (st.color_equation, st.src_color, st.dst_color)
+            } else {
+                (st.alpha_equation, st.src_alpha, st.dst_alpha)
+            };
+            let (sv, dv) = (s[ch] * factor(sf, ch), d[ch] * factor(df, ch));
+            let r = match e {
+                BlendEquation::Add => sv + dv,
+                BlendEquation::Subtract => sv - dv,
+                BlendEquation::ReverseSubtract => dv - sv,
+                BlendEquation::Min => s[ch].min(d[ch]),
+                BlendEquation::Max => s[ch].max(d[ch]),
+            };
+            (255.0 * r.clamp(0.0, 1.0)).round() as u8
+        })
+    }
+
+    #[test]
+    fn blend_unorm8_equals_f64_definition() {
+        use BlendFactor::*;
+        let factors = [
+            Zero,
+            One,
+            SrcColor,
+            OneMinusSrcColor,
+            DstColor,
+            OneMinusDstColor,
+            SrcAlpha,
+            OneMinusSrcAlpha,
+            DstAlpha,
+            OneMinusDstAlpha,
+            ConstantColor,
+            OneMinusConstantColor,
+            ConstantAlpha,
+            OneMinusConstantAlpha,
+            SrcAlphaSaturate,
+        ];
+        let equations = [
+            BlendEquation::Add,
+            BlendEquation::Subtract,
+            BlendEquation::ReverseSubtract,
+            BlendEquation::Min,
+            BlendEquation::Max,
+        ];
+        let mut r = infographe_math::random::SplitMix64::new(3);
+        let mut byte = || (r.next_u64() % 256) as u8;
+        // Every factor pair and equation, with the over state (its fast formula) among them.
+        let mut states = vec![BlendState::over()];
+        for (i, &e) in equations.iter().enumerate() {
+            for &sf in &factors {
+                for &df in &factors {
+                    states.push(BlendState {
+                        color_equation: e,
+                        alpha_equation: equations[(i + 2) % 5],
+                        src_color: sf,
+                        dst_color: df,
+                        src_alpha: df,
+                        dst_alpha: sf,
+                        constant: Vec4::new(0.3, 0.6, 0.9, 0.45),
+                    });
+                }
+            }
+        }
+        for st in &states {
+            for _ in 0..20 {
+                let (s, d) = (
+                    [byte(), byte(), byte(), byte()],
+                    [byte(), byte(), byte(), byte()],
+                );
+                assert_eq!(
+                    st.blend_unorm8(s, d),
+                    blend_unorm8_reference(st, s, d),
+                    "{st:?} {s:?} {d:?}"
+                );
+            }
+        }
+        // The over formula on every source alpha and colour byte against one destination set.
+        let over = BlendState::over();
+        for a in 0..=255u8 {
+            for c in [0u8, 1, 127, 128, 254, 255] {
+                let (s, d) = ([c, 255 - c, a, a], [200, 3, 77, 9]);
+                assert_eq!(over.blend_unorm8(s, d), blend_unorm8_reference(&over, s, d));
+            }
+        }
+    }
+
+    #[test]
+    fn over_unorm8_course_example() {
+        // The course's example on an 8-bit target: S = (1, 1, 0) with α = 0.7 quantises to
+        // α = 178 (255·0.7 = 178.4999…), D = (0, 0, 1): colour = (178, 178, 77), α = 178.
+        let s = crate::color::ColorFormat::Rgba8Unorm.encode8(Vec4::new(1.0, 1.0, 0.0, 0.7));
+        assert_eq!(s, [255, 255, 0, 178]);
+        let o = BlendState::over().blend_unorm8(s, [0, 0, 255, 255]);
+        assert_eq!(o, [178, 178, 77, 178]);
+    }
 
     #[test]
     fn over_course_example() {

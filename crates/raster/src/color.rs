@@ -2,10 +2,11 @@
 //! sRGB-encoded (what a GPU's `RGBA8_UNORM` / `RGBA8_SRGB` attachments and Mesa's llvmpipe
 //! store).
 //!
-//! Shading and blending always run in linear f32; an 8-bit target quantises on store and
-//! decodes on load (OpenGL 4.6 §17.3.6 for sRGB: the destination is linearised before
-//! blending and the result encoded after). The quantisations are exact roundings of the
-//! real-number definitions:
+//! Shading runs in linear f32; an 8-bit target quantises on store. Blending into a unorm8
+//! target runs in fixed point on the quantised source (OpenGL 4.6 §17.3.6.1, see
+//! [`BlendState::blend_unorm8`](crate::BlendState::blend_unorm8)); into an sRGB8 target in
+//! f32 on the linearised destination, the result encoded after (§17.3.6). The quantisations
+//! are exact roundings of the real-number definitions:
 //! - unorm8: `round(255·clamp(c, 0, 1))`, ties to even, NaN → 0 (the f64 product is exact: a
 //!   24-bit mantissa times an 8-bit integer);
 //! - sRGB8 colour channels: `round(255·oetf(clamp(c, 0, 1)))` with the IEC 61966-2-1 OETF
@@ -135,7 +136,7 @@ fn decode_packed_srgb(p: u32) -> Vec4 {
 /// (Measured: the f64 form of the exact rounding, fewer operations but two-lane vectors,
 /// makes the 8-bit "over" fill 25% slower.)
 #[inline(always)]
-fn unorm8_encode4(c: Vec4) -> u32 {
+pub(crate) fn unorm8_encode4(c: Vec4) -> u32 {
     let x = c.max(Vec4::ZERO).min(Vec4::ONE);
     let m = Vec4::splat(ROUND_MAGIC);
     let t = x * 255.0;

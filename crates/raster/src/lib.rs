@@ -53,6 +53,7 @@ pub mod blend;
 pub mod clip;
 pub mod color;
 pub mod error;
+mod lanes;
 pub mod line;
 pub mod pipeline;
 pub mod polygon;
@@ -73,8 +74,8 @@ pub use pipeline::{DrawStats, draw};
 pub use sample::SamplePattern;
 pub use setup::{FillConvention, PixelRect, TriangleSetup};
 pub use shader::{
-    FragmentFn, FragmentInput, FragmentOutput, FragmentShader, Interpolation, VertexFn,
-    VertexShader,
+    BlockInput, BlockOutput, FragmentFn, FragmentInput, FragmentOutput, FragmentScratch,
+    FragmentShader, Interpolation, VertexFn, VertexShader,
 };
 pub use state::{
     CompareFunc, CullMode, DepthState, FrontFace, PipelineState, ProvokingVertex, Viewport,

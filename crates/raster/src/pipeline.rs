@@ -22,11 +22,10 @@ use crate::setup::{
     for_each_block, signed_area2, snap,
 };
 use crate::shader::{
-    FragmentInput, FragmentOutput, FragmentShader, Interpolation, MAX_VARYINGS, VertexShader,
+    BlockInput, BlockOutput, FragmentInput, FragmentOutput, FragmentShader, Interpolation,
+    MAX_VARYINGS, VertexShader,
 };
-use crate::state::{
-    CompareFunc, CullMode, FrontFace, PipelineState, ProvokingVertex, ViewportMatrix,
-};
+use crate::state::{CullMode, FrontFace, PipelineState, ProvokingVertex, ViewportMatrix};
 use crate::target::{RenderTarget, TILE, Tile};
 
 /// Triangles per batch.
@@ -543,18 +542,36 @@ fn write_color(ctx: &Ctx<'_>, tile: &mut Tile, idx: usize, src: Vec4) {
     };
 }
 
-/// [`write_color`] into an 8-bit target: the stored sample decoded, blended in f32, encoded.
+/// [`write_color`] into an 8-bit target. Unorm: the source quantised, then blended in fixed
+/// point ([`BlendState::blend_unorm8`](crate::blend::BlendState::blend_unorm8)); sRGB: the
+/// stored sample decoded (linearised), blended in f32, encoded (OpenGL 4.6 §17.3.6).
 #[inline(always)]
 fn write_color8(ctx: &Ctx<'_>, tile: &mut Tile, idx: usize, src: Vec4) {
     let f = ctx.color;
     let dst = &mut tile.color8[idx];
-    let v = match &ctx.state.blend {
-        Some(b) if !(ctx.opaque_skip && src.w == 1.0) => {
-            Vec4::from_array(blend_one(ctx, b, src, f.decode_packed(*dst).to_array()))
+    *dst = match &ctx.state.blend {
+        None => f.encode_packed(src),
+        Some(b) if f == ColorFormat::Rgba8Unorm => {
+            blend_packed_unorm8(ctx, b, f.encode_packed(src), *dst)
         }
-        _ => src,
+        Some(b) if !(ctx.opaque_skip && src.w == 1.0) => f.encode_packed(Vec4::from_array(
+            blend_one(ctx, b, src, f.decode_packed(*dst).to_array()),
+        )),
+        _ => f.encode_packed(src),
     };
-    *dst = f.encode_packed(v);
+}
+
+/// The fixed-point blend of packed unorm8 source `s` into `d` (opaque sources skip it when
+/// the state allows: with `S.α = 255` the result is `S` exactly).
+#[inline(always)]
+fn blend_packed_unorm8(ctx: &Ctx<'_>, b: &crate::blend::BlendState, s: u32, d: u32) -> u32 {
+    if ctx.opaque_skip && s >> 24 == 255 {
+        s
+    } else if ctx.over {
+        crate::blend::over_unorm8(s, d)
+    } else {
+        u32::from_le_bytes(b.blend_unorm8(s.to_le_bytes(), d.to_le_bytes()))
+    }
 }
 
 /// Blends a source colour into a stored sample, with the over operator's formula when the
@@ -604,19 +621,20 @@ fn interpolate(kinds: &[Interpolation], p: &Prim, arena: &[f32], l: [f32; 3], ou
     }
 }
 
-/// [`interpolate`] for the 16 pixels of a 4×4 block (`lam` per pixel, SoA): the same
-/// operations per pixel in the same order, hence the same bits, but each varying's loop runs
-/// over the pixels with its kind decided once, so that it vectorises. Pixels that failed the
-/// depth test are interpolated too: sixteen lanes cost less than a branch per pixel.
+/// [`interpolate`] for the 16 pixels of a 4×4 block (`lam` per pixel, SoA), into one
+/// 16-lane row per varying: the same operations per pixel in the same order, hence the same
+/// bits, but each varying's loop runs over the pixels with its kind decided once, so that it
+/// vectorises. Pixels that failed the depth test are interpolated too: sixteen lanes cost
+/// less than a branch per pixel.
 #[inline]
-fn interpolate_16<const NV: usize>(
+fn interpolate_16(
     kinds: &[Interpolation],
     p: &Prim,
     arena: &[f32],
     lam: &[[f32; 16]; 3],
-    out: &mut [[f32; NV]; 16],
+    out: &mut [[f32; 16]],
 ) {
-    let n = kinds.len().min(NV);
+    let n = kinds.len().min(out.len());
     let base = p.var as usize;
     let v0 = &arena[base..base + n];
     let v1 = &arena[base + n..base + 2 * n];
@@ -630,22 +648,19 @@ fn interpolate_16<const NV: usize>(
     }
     for k in 0..n {
         let (a, d1, d2) = (v0[k], v1[k] - v0[k], v2[k] - v0[k]);
+        let row = &mut out[k];
         match kinds[k] {
             Interpolation::Perspective => {
                 for t in 0..16 {
-                    out[t][k] = a + p1[t] * d1 + p2[t] * d2;
+                    row[t] = a + p1[t] * d1 + p2[t] * d2;
                 }
             }
             Interpolation::NoPerspective => {
                 for t in 0..16 {
-                    out[t][k] = a + lam[1][t] * d1 + lam[2][t] * d2;
+                    row[t] = a + lam[1][t] * d1 + lam[2][t] * d2;
                 }
             }
-            Interpolation::Flat => {
-                for row in out.iter_mut() {
-                    row[k] = a;
-                }
-            }
+            Interpolation::Flat => *row = [a; 16],
         }
     }
 }
@@ -933,10 +948,13 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         if e0[k].abs() + 3 * (sx.abs() + sy.abs()) >= LIMIT {
             return None;
         }
+        // Every partial sum is an integer below 2^52, so exact in any order: the row starts
+        // and column steps are formed once and each pixel costs one addition.
         let (e, sx, sy) = (e0[k] as f64, sx as f64, sy as f64);
+        let rows = [e, e + sy, e + 2.0 * sy, e + 3.0 * sy];
+        let cols = [0.0, sx, 2.0 * sx, 3.0 * sx];
         for t in 0..16 {
-            let (i, j) = ((t & 3) as f64, (t >> 2) as f64);
-            lam[k][t] = ((e + i * sx + j * sy) * inv_area) as f32;
+            lam[k][t] = ((rows[t >> 2] + cols[t & 3]) * inv_area) as f32;
         }
     }
     let (dz1, dz2) = (p.z[1] - p.z[0], p.z[2] - p.z[0]);
@@ -949,206 +967,121 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     let lx0 = (bx as u32 - tile.x0) as usize;
     let ly0 = (by as u32 - tile.y0) as usize;
     let base = ly0 * TILE as usize + lx0;
-    let mut pass = [true; 16];
-    if let Some(ds) = ctx.state.depth {
-        // The stored codes of the block's four rows, then one compare loop per function (the
-        // match hoisted out of the loop so that it vectorises).
-        let mut stored = [0u32; 16];
-        for j in 0..4 {
-            let r = base + j * TILE as usize;
-            stored[4 * j..4 * j + 4].copy_from_slice(&tile.depth[r..r + 4]);
-        }
-        fn cmp16(
-            pass: &mut [bool; 16],
-            a: &[u32; 16],
-            b: &[u32; 16],
-            f: impl Fn(u32, u32) -> bool,
-        ) {
-            for t in 0..16 {
-                pass[t] = f(a[t], b[t]);
-            }
-        }
-        match ds.func {
-            CompareFunc::Less => cmp16(&mut pass, &code, &stored, |a, b| a < b),
-            CompareFunc::LessEqual => cmp16(&mut pass, &code, &stored, |a, b| a <= b),
-            CompareFunc::Greater => cmp16(&mut pass, &code, &stored, |a, b| a > b),
-            CompareFunc::GreaterEqual => cmp16(&mut pass, &code, &stored, |a, b| a >= b),
-            f => cmp16(&mut pass, &code, &stored, |a, b| f.passes(a, b)),
-        }
+    let mask = match ctx.state.depth {
+        Some(ds) => crate::lanes::depth_mask(ds.func, &code, &load_rows(&tile.depth, base)),
+        None => u16::MAX,
+    };
+    if mask == 0 {
+        return Some(0);
     }
-    let derivs = fs.uses_derivatives();
     // NV = 0 when nothing is interpolated, so that no varying storage is even zeroed.
-    let mut vary = [[0.0f32; NV]; 16];
-    let mut ddx = [[0.0f32; NV]; 4];
-    let mut ddy = [[0.0f32; NV]; 4];
+    let mut vary = [[0.0f32; 16]; NV];
     if n > 0 {
-        interpolate_16(ctx.kinds, p, arena, &lam, &mut vary);
-        if derivs {
-            for q in 0..4 {
-                let t0 = 8 * (q >> 1) + 2 * (q & 1);
-                for k in 0..n {
-                    ddx[q][k] = vary[t0 + 1][k] - vary[t0][k];
-                    ddy[q][k] = vary[t0 + 4][k] - vary[t0][k];
-                }
-            }
-        }
+        interpolate_16(ctx.kinds, p, arena, &lam, &mut vary[..n]);
     }
-    let write = ctx.state.depth.is_some_and(|d| d.write);
-    let mut count = 0u64;
-    let plain8 = ctx.color.is_8bit() && ctx.state.blend.is_none();
-    let blk = Block {
-        p,
-        bx,
-        by,
-        n,
-        derivs,
+    let input = BlockInput {
+        x: bx as u32,
+        y: by as u32,
+        mask,
+        depth: &z,
+        varyings: &vary[..n],
         lam: &lam,
-        z: &z,
-        vary: &vary,
-        ddx: &ddx,
-        ddy: &ddy,
+        order: p.order,
+        front_facing: p.front,
+        primitive: p.id,
     };
-    let mut out = BlockStore {
-        base,
-        write,
-        plain8,
-        memo: None,
-    };
-    if derivs {
-        count = shade_quads(ctx, fs, tile, &blk, &pass, &code, &mut out);
-    } else {
-        for t in 0..16 {
-            if pass[t] {
-                count += 1;
-                if let Some(o) = fs.shade(&blk.frag(t)) {
-                    out.store(ctx, tile, &code, t, o);
-                }
-            }
-        }
-    }
-    Some(count)
+    let mut out = BlockOutput::default();
+    fs.shade_block(&input, &mut out);
+    store_block(ctx, tile, base, &code, out.mask & mask, &out);
+    Some(u64::from(mask.count_ones()))
 }
 
-/// The per-pixel values of a fully covered 4×4 block, from which its fragments are built.
-struct Block<'a, const NV: usize> {
-    p: &'a Prim,
-    bx: i32,
-    by: i32,
-    n: usize,
-    derivs: bool,
-    lam: &'a [[f32; 16]; 3],
-    z: &'a [f32; 16],
-    vary: &'a [[f32; NV]; 16],
-    ddx: &'a [[f32; NV]; 4],
-    ddy: &'a [[f32; NV]; 4],
-}
-
-impl<'a, const NV: usize> Block<'a, NV> {
-    /// The fragment of pixel `t` (row-major in the block). Always inlined: as a closure the
-    /// compiler kept it out of line, a call per pixel on the fill paths (perf).
-    #[inline(always)]
-    fn frag(&self, t: usize) -> FragmentInput<'a> {
-        let (i, j) = ((t & 3) as i32, (t >> 2) as i32);
-        let (x, y) = (self.bx + i, self.by + j);
-        let q = if self.derivs {
-            ((t >> 3) << 1) | ((t & 3) >> 1)
-        } else {
-            0
-        };
-        let n = self.n;
-        fragment_input(
-            self.p,
-            (x, y),
-            pixel_centre(x, y),
-            self.z[t],
-            [self.lam[0][t], self.lam[1][t], self.lam[2][t]],
-            &self.vary[t][..n],
-            (&self.ddx[q][..n], &self.ddy[q][..n]),
-        )
-    }
-}
-
-/// Depth write and colour store of a block's shaded fragments.
-struct BlockStore {
-    base: usize,
-    write: bool,
-    plain8: bool,
-    /// The last unblended 8-bit colour and its code.
-    memo: Option<([u32; 4], u32)>,
-}
-
-impl BlockStore {
-    #[inline(always)]
-    fn store(
-        &mut self,
-        ctx: &Ctx<'_>,
-        tile: &mut Tile,
-        code: &[u32; 16],
-        t: usize,
-        out: FragmentOutput,
-    ) {
-        let idx = self.base + (t >> 2) * TILE as usize + (t & 3);
-        if self.write {
-            tile.depth[idx] = code[t];
-        }
-        if self.plain8 {
-            // Unblended 8-bit store: the code is a function of the colour's bits, so a
-            // repeated colour reuses the previous pixel's code.
-            let key = out.color.to_array().map(f32::to_bits);
-            let packed = match self.memo {
-                Some((k, c)) if k == key => c,
-                _ => {
-                    let c = ctx.color.encode_packed(out.color);
-                    self.memo = Some((key, c));
-                    c
-                }
-            };
-            tile.color8[idx] = packed;
-        } else {
-            write_color(ctx, tile, idx, out.color);
-        }
-    }
-}
-
-/// The quads of a full block through [`FragmentShader::shade_quad`] (the shader's per-quad
-/// work shared); a quad none of whose fragments passed is skipped. Each pixel is stored once,
-/// so the order of the stores does not change the result: it equals the per-fragment loop's.
-/// Kept out of line so that the fill paths, which never take it, stay compact.
-#[inline(never)]
-fn shade_quads<FS: FragmentShader, const NV: usize>(
+/// Depth write and colour store (blended as the draw says) of the pixels `m` of a block whose
+/// shaded colours are `out` and depth codes `code`; `base` indexes the
+/// block's top-left pixel in the tile. The unorm8 target runs the block at once: one
+/// quantisation for a uniform block (a flat shader's), and the fixed-point over operator in
+/// 16-bit lanes; the others go pixel by pixel through [`write_color`].
+#[inline(always)]
+fn store_block(
     ctx: &Ctx<'_>,
-    fs: &FS,
     tile: &mut Tile,
-    blk: &Block<'_, NV>,
-    pass: &[bool; 16],
+    base: usize,
     code: &[u32; 16],
-    out: &mut BlockStore,
-) -> u64 {
-    let mut count = 0;
-    for q in 0..4 {
-        let t0 = 8 * (q >> 1) + 2 * (q & 1);
-        let ts = [t0, t0 + 1, t0 + 4, t0 + 5];
-        if !ts.iter().any(|&t| pass[t]) {
-            continue;
+    m: u16,
+    out: &BlockOutput,
+) {
+    if m == 0 {
+        return;
+    }
+    let at = |t: usize| base + (t >> 2) * TILE as usize + (t & 3);
+    if ctx.state.depth.is_some_and(|d| d.write) {
+        store_rows(&mut tile.depth, base, m, code);
+    }
+    let uniform = crate::lanes::uniform(&out.color);
+    if ctx.color != ColorFormat::Rgba8Unorm {
+        let mut bits = m;
+        while bits != 0 {
+            let t = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            write_color(ctx, tile, at(t), uniform.unwrap_or(out.color[t]));
         }
-        // Built element by element: `array::map` over this large struct is not inlined.
-        let frags = [
-            blk.frag(ts[0]),
-            blk.frag(ts[1]),
-            blk.frag(ts[2]),
-            blk.frag(ts[3]),
-        ];
-        let shaded = fs.shade_quad(&frags);
-        for (k, &t) in ts.iter().enumerate() {
-            if pass[t] {
-                count += 1;
-                if let Some(o) = shaded[k] {
-                    out.store(ctx, tile, code, t, o);
+        return;
+    }
+    let uniform = uniform.map(crate::color::unorm8_encode4);
+    let res = match (&ctx.state.blend, uniform) {
+        (None, Some(c)) => [c; 16],
+        (None, None) => crate::lanes::encode_unorm8(&out.color),
+        (Some(b), _) => {
+            let dst = load_rows(&tile.color8, base);
+            match uniform {
+                Some(c) if ctx.over && !(ctx.opaque_skip && c >> 24 == 255) => {
+                    crate::lanes::over_uniform(c, &dst)
+                }
+                Some(c) => std::array::from_fn(|t| blend_packed_unorm8(ctx, b, c, dst[t])),
+                None => {
+                    let src = crate::lanes::encode_unorm8(&out.color);
+                    if ctx.over {
+                        // The opaque skip would give the same bytes (S.α = 255 ⇒ S).
+                        crate::blend::over_unorm8_16(&src, &dst)
+                    } else {
+                        std::array::from_fn(|t| blend_packed_unorm8(ctx, b, src[t], dst[t]))
+                    }
                 }
             }
         }
+    };
+    store_rows(&mut tile.color8, base, m, &res);
+}
+
+/// Writes the pixels `m` of a block's 16 values `v` into a tile buffer (`base` = the block's
+/// top-left pixel): row copies for a full block, lane selects otherwise (no branch per pixel).
+#[inline(always)]
+fn store_rows(buf: &mut [u32], base: usize, m: u16, v: &[u32; 16]) {
+    // One bounds check for the block's span; the rows are then sub-slices of it.
+    let span = &mut buf[base..base + 3 * TILE as usize + 4];
+    for j in 0..4 {
+        let row = &mut span[j * TILE as usize..j * TILE as usize + 4];
+        let src = &v[4 * j..4 * j + 4];
+        if m == u16::MAX {
+            row.copy_from_slice(src);
+        } else {
+            for i in 0..4 {
+                let keep = (u32::from(m) >> (4 * j + i)) & 1 == 0;
+                row[i] = if keep { row[i] } else { src[i] };
+            }
+        }
     }
-    count
+}
+
+/// The 16 values of a block in a tile buffer (`base` = its top-left pixel), row-major.
+#[inline(always)]
+fn load_rows(buf: &[u32], base: usize) -> [u32; 16] {
+    let span = &buf[base..base + 3 * TILE as usize + 4];
+    let mut out = [0u32; 16];
+    for j in 0..4 {
+        out[4 * j..4 * j + 4].copy_from_slice(&span[j * TILE as usize..j * TILE as usize + 4]);
+    }
+    out
 }
 
 /// The multi-sample coverage walk: 4×4 blocks of `rect` with per-pixel sample masks.

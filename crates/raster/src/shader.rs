@@ -131,6 +131,262 @@ pub trait FragmentShader: Sync {
             self.shade(&frags[3]),
         ]
     }
+    /// Shades the fragments of a fully covered 4×4 block at once (the pipeline calls it for
+    /// such blocks of single-sample targets when the shader does not write depth), with every
+    /// input as 16 lanes, so that a shader written over lanes vectorises across pixels (what a
+    /// GPU's SIMD lanes, or llvmpipe's JIT-compiled shaders, do). It must write into `out`
+    /// what [`shade`](Self::shade) (or [`shade_quad`](Self::shade_quad) with derivatives) would
+    /// return for each pixel of `block.mask` (`out.mask` = the pixels not discarded; `out`
+    /// starts with mask 0). The default does exactly that, fragment by fragment (quad by quad
+    /// with derivatives).
+    #[inline(always)]
+    fn shade_block(&self, block: &BlockInput<'_>, out: &mut BlockOutput) {
+        let derivs = self.uses_derivatives();
+        if block.varyings.is_empty() && !derivs {
+            // No varyings: no scratch to fill.
+            let mut bits = block.mask;
+            if bits == u16::MAX {
+                for t in 0..16 {
+                    if let Some(o) = self.shade(&block.fragment_flat(t)) {
+                        out.set(t, o.color);
+                    }
+                }
+                return;
+            }
+            while bits != 0 {
+                let t = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                if let Some(o) = self.shade(&block.fragment_flat(t)) {
+                    out.set(t, o.color);
+                }
+            }
+            return;
+        }
+        if !derivs {
+            let mut scratch = FragmentScratch::default();
+            if block.mask == u16::MAX {
+                // Every lane: a loop the compiler can unroll (and, for a shader that ignores
+                // its input, reduce to the stores of one colour).
+                for t in 0..16 {
+                    if let Some(o) = self.shade(&block.fragment(t, false, &mut scratch)) {
+                        out.set(t, o.color);
+                    }
+                }
+                return;
+            }
+            let mut bits = block.mask;
+            while bits != 0 {
+                let t = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                if let Some(o) = self.shade(&block.fragment(t, false, &mut scratch)) {
+                    out.set(t, o.color);
+                }
+            }
+            return;
+        }
+        let mut sc = [FragmentScratch::default(); 4];
+        for q in 0..4 {
+            let t0 = BlockInput::quad_origin(q);
+            let ts = [t0, t0 + 1, t0 + 4, t0 + 5];
+            if ts.iter().all(|&t| block.mask & (1 << t) == 0) {
+                continue;
+            }
+            let [s0, s1, s2, s3] = &mut sc;
+            let frags = [
+                block.fragment(ts[0], true, s0),
+                block.fragment(ts[1], true, s1),
+                block.fragment(ts[2], true, s2),
+                block.fragment(ts[3], true, s3),
+            ];
+            let shaded = self.shade_quad(&frags);
+            for (k, &t) in ts.iter().enumerate() {
+                if block.mask & (1 << t) != 0 {
+                    if let Some(o) = shaded[k] {
+                        out.set(t, o.color);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A fully covered 4×4 pixel block as a block shader sees it ([`FragmentShader::shade_block`]):
+/// every per-pixel value as 16 lanes, pixel `t` at `(x + t % 4, y + t / 4)` (row-major in
+/// storage rows). Its 2×2 quads are the pixels {0, 1, 4, 5}, {2, 3, 6, 7}, {8, 9, 12, 13} and
+/// {10, 11, 14, 15} (quad `q` starts at pixel [`BlockInput::quad_origin`]`(q)`).
+#[derive(Debug)]
+pub struct BlockInput<'a> {
+    /// Column of the block's top-left pixel.
+    pub x: u32,
+    /// Row of the block's top-left pixel (storage row).
+    pub y: u32,
+    /// The fragments to shade (bit `t` for pixel `t`): those that passed the early depth
+    /// test. The other lanes hold the same kind of values (they are the block's helper
+    /// invocations) and may be shaded; their results are ignored.
+    pub mask: u16,
+    /// Window depth per pixel.
+    pub depth: &'a [f32; 16],
+    /// The interpolated varyings, one 16-lane row per declared varying (`varyings[k][t]`).
+    pub varyings: &'a [[f32; 16]],
+    /// Screen-space (linear) barycentrics of the triangle's vertices in the oriented order.
+    pub(crate) lam: &'a [[f32; 16]; 3],
+    /// For each oriented vertex, its input position.
+    pub(crate) order: [u8; 3],
+    /// Whether the triangle is front-facing.
+    pub front_facing: bool,
+    /// The index of the input triangle.
+    pub primitive: u32,
+}
+
+impl BlockInput<'_> {
+    /// The first (top-left) pixel of quad `q` (0..4): 0, 2, 8, 10.
+    #[inline(always)]
+    pub fn quad_origin(q: usize) -> usize {
+        8 * (q >> 1) + 2 * (q & 1)
+    }
+
+    /// The quad of pixel `t`.
+    #[inline(always)]
+    pub fn quad_of(t: usize) -> usize {
+        ((t >> 3) << 1) | ((t & 3) >> 1)
+    }
+
+    /// Coarse x derivative of varying `k` on quad `q` (right − left of the quad's top row),
+    /// the value [`FragmentInput::ddx`] holds for the quad's fragments.
+    #[inline(always)]
+    pub fn ddx(&self, k: usize, q: usize) -> f32 {
+        let t = Self::quad_origin(q);
+        self.varyings[k][t + 1] - self.varyings[k][t]
+    }
+
+    /// Coarse y derivative of varying `k` on quad `q` (bottom − top of its left column).
+    #[inline(always)]
+    pub fn ddy(&self, k: usize, q: usize) -> f32 {
+        let t = Self::quad_origin(q);
+        self.varyings[k][t + 4] - self.varyings[k][t]
+    }
+
+    /// The screen-space barycentrics of pixel `t` in the input vertex order
+    /// ([`FragmentInput::barycentric`]).
+    #[inline(always)]
+    pub fn barycentric(&self, t: usize) -> Vec3 {
+        let mut b = [0.0f32; 3];
+        for k in 0..3 {
+            b[self.order[k] as usize] = self.lam[k][t];
+        }
+        Vec3::from_array(b)
+    }
+
+    /// The [`FragmentInput`] of pixel `t` of a block without varyings (its varying and
+    /// derivative slices are empty).
+    #[inline(always)]
+    pub fn fragment_flat(&self, t: usize) -> FragmentInput<'_> {
+        let (x, y) = (self.x + (t & 3) as u32, self.y + (t >> 2) as u32);
+        FragmentInput {
+            x,
+            y,
+            position: Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
+            depth: self.depth[t],
+            varyings: &[],
+            ddx: &[],
+            ddy: &[],
+            barycentric: self.barycentric(t),
+            front_facing: self.front_facing,
+            primitive: self.primitive,
+        }
+    }
+
+    /// The [`FragmentInput`] of pixel `t`, its varyings and (with `derivatives`) its quad's
+    /// derivatives copied into `scratch`: what the per-fragment path hands the shader for the
+    /// same pixel, bit for bit.
+    #[inline(always)]
+    pub fn fragment<'s>(
+        &'s self,
+        t: usize,
+        derivatives: bool,
+        scratch: &'s mut FragmentScratch,
+    ) -> FragmentInput<'s> {
+        let n = self.varyings.len();
+        let q = Self::quad_of(t);
+        for k in 0..n {
+            scratch.v[k] = self.varyings[k][t];
+        }
+        if derivatives {
+            for k in 0..n {
+                scratch.ddx[k] = self.ddx(k, q);
+                scratch.ddy[k] = self.ddy(k, q);
+            }
+        }
+        let (x, y) = (self.x + (t & 3) as u32, self.y + (t >> 2) as u32);
+        FragmentInput {
+            x,
+            y,
+            position: Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
+            depth: self.depth[t],
+            varyings: &scratch.v[..n],
+            ddx: &scratch.ddx[..n],
+            ddy: &scratch.ddy[..n],
+            barycentric: self.barycentric(t),
+            front_facing: self.front_facing,
+            primitive: self.primitive,
+        }
+    }
+}
+
+/// Storage for one fragment's varyings and derivatives, for [`BlockInput::fragment`].
+#[derive(Debug, Clone, Copy)]
+pub struct FragmentScratch {
+    v: [f32; MAX_VARYINGS],
+    ddx: [f32; MAX_VARYINGS],
+    ddy: [f32; MAX_VARYINGS],
+}
+
+impl Default for FragmentScratch {
+    fn default() -> Self {
+        FragmentScratch {
+            v: [0.0; MAX_VARYINGS],
+            ddx: [0.0; MAX_VARYINGS],
+            ddy: [0.0; MAX_VARYINGS],
+        }
+    }
+}
+
+/// What a block shader returns: a linear RGBA colour per pixel (`color[t]`) and the pixels it
+/// wrote (a subset of the input mask; the others are discarded).
+#[derive(Debug, Clone, Copy)]
+pub struct BlockOutput {
+    /// The colours, pixel by pixel.
+    pub color: [Vec4; 16],
+    /// The pixels whose colour is valid (not discarded).
+    pub mask: u16,
+}
+
+impl Default for BlockOutput {
+    fn default() -> Self {
+        BlockOutput {
+            color: [Vec4::ZERO; 16],
+            mask: 0,
+        }
+    }
+}
+
+impl BlockOutput {
+    /// Sets pixel `t`'s colour and marks it written.
+    #[inline(always)]
+    pub fn set(&mut self, t: usize, c: Vec4) {
+        self.color[t] = c;
+        self.mask |= 1 << t;
+    }
+
+    /// Sets the colours from four 16-lane planes (R, G, B, A; `planes[c][t]`), the form a
+    /// shader computing across lanes produces, and marks the pixels `mask` written.
+    #[inline(always)]
+    pub fn set_planes(&mut self, planes: &[[f32; 16]; 4], mask: u16) {
+        for (t, c) in self.color.iter_mut().enumerate() {
+            *c = Vec4::new(planes[0][t], planes[1][t], planes[2][t], planes[3][t]);
+        }
+        self.mask |= mask;
+    }
 }
 
 /// A fragment shader made of a closure returning a colour (or `None` to discard).

@@ -1320,3 +1320,175 @@ fn bad_input_is_handled() {
         0
     );
 }
+
+#[test]
+fn rgba8_over_is_fixed_point_blend_of_quantised_source() {
+    // A triangle (full and partial 4×4 blocks) drawn with "over" onto a cleared unorm8 target,
+    // once with a uniform colour and once with a per-pixel one: every covered pixel is the
+    // fixed-point blend of the quantised source onto the quantised clear colour, every other
+    // pixel keeps the clear colour.
+    let (w, h) = (48u32, 40u32);
+    let clear = Vec4::new(0.3, 0.6, 0.1, 0.5);
+    let tri = [
+        Vec4::new(-0.9, -0.8, 0.0, 1.0),
+        Vec4::new(0.95, -0.3, 0.0, 1.0),
+        Vec4::new(-0.2, 0.9, 0.0, 1.0),
+    ];
+    let varying = |x: u32, y: u32| {
+        Vec4::new(
+            x as f32 / 47.0,
+            y as f32 / 39.0,
+            0.25,
+            (x + y) as f32 / 87.0,
+        )
+    };
+    let f = ColorFormat::Rgba8Unorm;
+    for uniform in [true, false] {
+        let colour = |x: u32, y: u32| {
+            if uniform {
+                Vec4::new(0.9, 0.2, 0.4, 0.35)
+            } else {
+                varying(x, y)
+            }
+        };
+        let mut t =
+            RenderTarget::with_format(w, h, DepthFormat::F32, SamplePattern::Single, f).unwrap();
+        t.clear_color(clear);
+        let mut covered = RenderTarget::new(w, h, DepthFormat::F32).unwrap();
+        let st = PipelineState {
+            blend: Some(BlendState::over()),
+            depth: None,
+            ..PipelineState::default()
+        };
+        let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
+        let fs = FragmentFn::new(|fr| Some(colour(fr.x, fr.y)));
+        let stats = draw(&mut t, &st, &vs, &fs, &tri, &[0, 1, 2]).unwrap();
+        let one = FragmentFn::new(|_| Some(Vec4::ONE));
+        draw(
+            &mut covered,
+            &PipelineState {
+                depth: None,
+                ..PipelineState::default()
+            },
+            &vs,
+            &one,
+            &tri,
+            &[0, 1, 2],
+        )
+        .unwrap();
+        let d8 = f.encode8(clear);
+        let mut n = 0;
+        for y in 0..h {
+            for x in 0..w {
+                let want = if covered.pixel(x, y).unwrap().x == 1.0 {
+                    n += 1;
+                    BlendState::over().blend_unorm8(f.encode8(colour(x, y)), d8)
+                } else {
+                    d8
+                };
+                assert_eq!(
+                    t.sample_rgba8(x, y, 0).unwrap(),
+                    want,
+                    "({x}, {y}) uniform {uniform}"
+                );
+            }
+        }
+        assert_eq!(n as u64, stats.fragments);
+        // About half the 48×40 target: full blocks inside and partial ones along the edges.
+        assert!(n > 600, "{n}");
+    }
+}
+
+/// A block shader: computes its colour across the block's lanes from the SoA varyings
+/// (`shade_block`, calls counted), and per fragment the same expression (`shade`).
+#[derive(Default)]
+struct LaneShader {
+    blocks: std::sync::atomic::AtomicUsize,
+}
+
+impl FragmentShader for LaneShader {
+    fn shade(&self, f: &FragmentInput<'_>) -> Option<FragmentOutput> {
+        let (u, v) = (f.varyings[0], f.varyings[1]);
+        (u > 0.1).then(|| FragmentOutput {
+            color: Vec4::new(u * v, u + v, f.depth, 0.6),
+            depth: None,
+        })
+    }
+    fn shade_block(&self, b: &BlockInput<'_>, out: &mut BlockOutput) {
+        self.blocks
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let mut planes = [[0.0f32; 16]; 4];
+        let mut keep = 0u16;
+        for t in 0..16 {
+            let (u, v) = (b.varyings[0][t], b.varyings[1][t]);
+            planes[0][t] = u * v;
+            planes[1][t] = u + v;
+            planes[2][t] = b.depth[t];
+            planes[3][t] = 0.6;
+            keep |= u16::from(u > 0.1) << t;
+        }
+        out.set_planes(&planes, keep & b.mask);
+    }
+}
+
+#[test]
+fn block_shader_equals_per_fragment_shading() {
+    // The same draw with the block entry point and with a wrapper that only has `shade`
+    // (the default `shade_block`): identical bytes, for each colour format and for over.
+    struct PerFragment;
+    impl FragmentShader for PerFragment {
+        fn shade(&self, f: &FragmentInput<'_>) -> Option<FragmentOutput> {
+            LaneShader::default().shade(f)
+        }
+    }
+    let quad = [
+        (Vec4::new(-1.0, -1.0, 0.2, 1.0), [0.0f32, 0.0]),
+        (Vec4::new(2.0, -1.0, 0.4, 2.0), [1.0, 0.0]),
+        (Vec4::new(2.0, 2.0, 0.6, 2.0), [1.0, 1.0]),
+        (Vec4::new(-1.0, 1.0, 0.8, 1.0), [0.0, 1.0]),
+    ];
+    let vs = VertexFn::new(
+        &[Interpolation::Perspective; 2],
+        |v: &(Vec4, [f32; 2]), out: &mut [f32]| {
+            out.copy_from_slice(&v.1);
+            v.0
+        },
+    );
+    for format in [
+        ColorFormat::Rgba32F,
+        ColorFormat::Rgba8Unorm,
+        ColorFormat::Rgba8Srgb,
+    ] {
+        for blend in [None, Some(BlendState::over())] {
+            let render = |fs: &dyn Fn(&mut RenderTarget, &PipelineState) -> DrawStats| {
+                let mut t = RenderTarget::with_format(
+                    37,
+                    29,
+                    DepthFormat::Unorm24,
+                    SamplePattern::Single,
+                    format,
+                )
+                .unwrap();
+                t.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
+                let st = PipelineState {
+                    blend,
+                    ..PipelineState::default()
+                };
+                let stats = fs(&mut t, &st);
+                let mut bits = target_bits(&t);
+                bits.extend(t.resolve_rgba8().iter().map(|b| u32::from_le_bytes(*b)));
+                (bits, stats)
+            };
+            let idx = [0, 1, 2, 0, 2, 3];
+            let lanes = LaneShader::default();
+            let (a, sa) = render(&|t, st| draw(t, st, &vs, &lanes, &quad, &idx).unwrap());
+            // The 63 whole blocks of the 37×29 target but those the diagonal splits (measured 42).
+            let blocks = lanes.blocks.load(std::sync::atomic::Ordering::Relaxed);
+            assert!(blocks > 30, "{blocks}");
+            let (b, sb) = render(&|t, st| draw(t, st, &vs, &PerFragment, &quad, &idx).unwrap());
+            assert_eq!(sa, sb);
+            assert!(a == b, "{format:?} {blend:?}");
+            assert!(sa.fragments > 500, "{}", sa.fragments);
+        }
+    }
+}

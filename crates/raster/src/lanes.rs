@@ -1,0 +1,221 @@
+//! The block kernels of the single-sample fast path in explicit SIMD lanes (`wide`'s safe
+//! vector types: SSE2 on every x86-64, NEON on AArch64, plain arrays elsewhere), for the
+//! steps whose arithmetic the compiler did not vectorise well on its own (callgrind: the
+//! unorm8 "over" fill took 157 instructions per pixel with per-pixel blending, 82 with
+//! 16-lane arrays, see `crates/raster/examples/raster_profile.rs`).
+//!
+//! Every kernel computes exactly what its scalar definition computes — the tests compare
+//! them lane by lane: [`depth_mask`] is [`CompareFunc::passes`], [`over_uniform`] is
+//! [`crate::blend::over_unorm8`], [`encode_unorm8`] is [`crate::color::unorm8_encode`].
+
+use glam::Vec4;
+use wide::{f32x4, i16x8, i32x4, u8x16, u16x8, u32x4};
+
+use crate::color::unorm8_encode;
+use crate::state::CompareFunc;
+
+/// Four `u32` as a lane vector.
+#[inline(always)]
+fn load4(v: &[u32]) -> u32x4 {
+    u32x4::new([v[0], v[1], v[2], v[3]])
+}
+
+/// The depth test of a 4×4 block: bit `t` set when `new[t]` passes against `stored[t]`.
+/// Depth codes are below 2^31 for every format (unorm codes, and the bits of floats in
+/// [0, 1]), so signed lane comparisons order them correctly.
+#[inline(always)]
+pub fn depth_mask(func: CompareFunc, new: &[u32; 16], stored: &[u32; 16]) -> u16 {
+    let mut m = 0u32;
+    for r in 0..4 {
+        let a: i32x4 = bytemuck::cast(load4(&new[4 * r..]));
+        let b: i32x4 = bytemuck::cast(load4(&stored[4 * r..]));
+        let pass = match func {
+            CompareFunc::Never => i32x4::ZERO,
+            CompareFunc::Less => a.simd_lt(b),
+            CompareFunc::Equal => a.simd_eq(b),
+            CompareFunc::LessEqual => !a.simd_gt(b),
+            CompareFunc::Greater => a.simd_gt(b),
+            CompareFunc::NotEqual => !a.simd_eq(b),
+            CompareFunc::GreaterEqual => !a.simd_lt(b),
+            CompareFunc::Always => !i32x4::ZERO,
+        };
+        m |= pass.to_bitmask() << (4 * r);
+    }
+    m as u16
+}
+
+/// The colour of every pixel of a block if all 16 hold the same bits (a flat shader's block),
+/// else `None`: the store then quantises or blends one colour for the whole block.
+#[inline(always)]
+pub fn uniform(color: &[Vec4; 16]) -> Option<Vec4> {
+    let bits = |c: Vec4| -> u32x4 { bytemuck::cast(f32x4::new(c.to_array())) };
+    let b0 = bits(color[0]);
+    let mut diff = u32x4::ZERO;
+    for c in &color[1..] {
+        diff |= bits(*c) ^ b0;
+    }
+    (diff == u32x4::ZERO).then_some(color[0])
+}
+
+/// The fixed-point over operator of one packed unorm8 source colour `s` onto 16 packed
+/// destination pixels, in 16-bit lanes: per byte `round((D·f + k) / 255)` with
+/// `f = 255 − S.α`, `k = S_c·S.α` for the colour bytes and `f = 0`, `k = 255·S.α` for alpha
+/// (every intermediate below 2^16: `255² + 128 + 254`).
+#[inline(always)]
+pub fn over_uniform(s: u32, d: &[u32; 16]) -> [u32; 16] {
+    let a = (s >> 24) as u16;
+    let c = |ch: u32| ((s >> (8 * ch)) & 255) as u16 * a + 128;
+    let f = u16x8::new([255 - a, 255 - a, 255 - a, 0, 255 - a, 255 - a, 255 - a, 0]);
+    let k = [c(0), c(1), c(2), 255 * a + 128];
+    let k = u16x8::new([k[0], k[1], k[2], k[3], k[0], k[1], k[2], k[3]]);
+    let div = |d: u16x8| {
+        let y = d * f + k;
+        (y + (y >> 8u32)) >> 8u32
+    };
+    let mut out = [0u32; 16];
+    for r in 0..4 {
+        let bytes: u8x16 = bytemuck::cast(load4(&d[4 * r..]));
+        let lo = div(u16x8::from_u8x16_low(bytes));
+        let hi = div(u16x8::from_u8x16_high(bytes));
+        let packed = u8x16::narrow_i16x8(bytemuck::cast(lo), bytemuck::cast(hi));
+        let words: [u32; 4] = bytemuck::cast(packed);
+        out[4 * r..4 * r + 4].copy_from_slice(&words);
+    }
+    out
+}
+
+/// The packed unorm8 codes of a block's colours, R in the low byte: [`unorm8_encode`] of
+/// every channel. In lanes (a pixel's four channels), `fl(255·x)` rounded to nearest even by
+/// the conversion is the exact code unless `fl(255·x)` is exactly a half (see
+/// [`unorm8_encode`]); a pixel holding such a half is re-encoded by the scalar function.
+#[inline(always)]
+pub fn encode_unorm8(color: &[Vec4; 16]) -> [u32; 16] {
+    let zero = f32x4::ZERO;
+    let one = f32x4::ONE;
+    let mut out = [0u32; 16];
+    for r in 0..4 {
+        let mut codes = [i32x4::ZERO; 4];
+        for (i, code) in codes.iter_mut().enumerate() {
+            let c = color[4 * r + i];
+            let x = f32x4::new(c.to_array());
+            // `x > 0 ? x : 0` then `x < 1 ? x : 1`: NaN and −0 become +0, as `clamp01`.
+            let x = x.simd_gt(zero).select(x, zero);
+            let x = x.simd_lt(one).select(x, one);
+            let t = x * f32x4::splat(255.0);
+            let k = t.fast_round_int();
+            let half = (t - k.round_float()).abs().simd_eq(f32x4::splat(0.5));
+            *code = if half.any() {
+                i32x4::new(c.to_array().map(|v| i32::from(unorm8_encode(v))))
+            } else {
+                k
+            };
+        }
+        // Codes in [0, 255]: two saturating narrowings pack the four pixels' sixteen codes into
+        // sixteen bytes, in memory order.
+        let lo = i16x8::from_i32x8_saturate(bytemuck::cast([codes[0], codes[1]]));
+        let hi = i16x8::from_i32x8_saturate(bytemuck::cast([codes[2], codes[3]]));
+        let words: [u32; 4] = bytemuck::cast(u8x16::narrow_i16x8(lo, hi));
+        out[4 * r..4 * r + 4].copy_from_slice(&words);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::blend::over_unorm8;
+    use infographe_math::random::SplitMix64;
+
+    #[test]
+    fn depth_mask_equals_compare_func() {
+        let mut r = SplitMix64::new(7);
+        let funcs = [
+            CompareFunc::Never,
+            CompareFunc::Less,
+            CompareFunc::Equal,
+            CompareFunc::LessEqual,
+            CompareFunc::Greater,
+            CompareFunc::NotEqual,
+            CompareFunc::GreaterEqual,
+            CompareFunc::Always,
+        ];
+        for round in 0..2000 {
+            // Codes of every format's range (24-bit, 16-bit, f32 bits of [0, 1]), with many
+            // equal pairs.
+            let limit = [1u64 << 24, 1 << 16, 0x3F80_0001][round % 3];
+            let a: [u32; 16] = std::array::from_fn(|_| (r.next_u64() % limit) as u32);
+            let b: [u32; 16] = std::array::from_fn(|t| {
+                if r.next_u64() % 4 == 0 {
+                    a[t]
+                } else {
+                    (r.next_u64() % limit) as u32
+                }
+            });
+            for f in funcs {
+                let want = (0..16).fold(0u16, |m, t| m | (u16::from(f.passes(a[t], b[t])) << t));
+                assert_eq!(depth_mask(f, &a, &b), want, "{f:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn over_uniform_equals_scalar_over() {
+        let mut r = SplitMix64::new(8);
+        for _ in 0..5000 {
+            let s = r.next_u64() as u32;
+            // Alpha 0 and 255 and the extremes of the colour bytes are in the sample often.
+            let s = match r.next_u64() % 4 {
+                0 => s | 0xFF00_0000,
+                1 => s & 0x00FF_FFFF,
+                _ => s,
+            };
+            let d: [u32; 16] = std::array::from_fn(|_| r.next_u64() as u32);
+            let got = over_uniform(s, &d);
+            for t in 0..16 {
+                assert_eq!(got[t], over_unorm8(s, d[t]), "{s:08x} {:08x}", d[t]);
+            }
+        }
+    }
+
+    #[test]
+    fn encode_unorm8_equals_scalar_encoding() {
+        let mut r = SplitMix64::new(9);
+        // Values whose product with 255 is exactly a half (the correction), special values,
+        // and random ones, mixed in the same groups of four.
+        let mut specials = vec![
+            f32::NAN,
+            -1.0,
+            -0.0,
+            0.0,
+            1.0,
+            2.0,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            1e-40,
+            0.5,
+        ];
+        for k in 0..=254u32 {
+            let m = ((f64::from(k) + 0.5) / 255.0) as f32;
+            for d in -64i32..=64 {
+                let x = f32::from_bits((m.to_bits() as i32 + d) as u32);
+                if x * 255.0 == k as f32 + 0.5 {
+                    specials.push(x);
+                }
+            }
+        }
+        assert!(specials.len() > 200, "{}", specials.len());
+        for _ in 0..3000 {
+            let color: [Vec4; 16] = std::array::from_fn(|_| {
+                Vec4::from_array(std::array::from_fn(|_| match r.next_u64() % 3 {
+                    0 => specials[(r.next_u64() % specials.len() as u64) as usize],
+                    _ => r.next_f32() * 1.2 - 0.1,
+                }))
+            });
+            let got = encode_unorm8(&color);
+            for t in 0..16 {
+                let want = u32::from_le_bytes(color[t].to_array().map(unorm8_encode));
+                assert_eq!(got[t], want, "{:?}", color[t]);
+            }
+        }
+    }
+}
