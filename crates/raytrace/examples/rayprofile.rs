@@ -7,7 +7,8 @@
 //! `none` (setup only, to subtract), N rays (default
 //! 65 536) and the build quality Q, `fast`, `medium` (default) or `slow`. Instruction counts
 //! under callgrind are deterministic, so they compare traversal variants on a loaded machine
-//! where timings are not: (count − count with `none`) / N is instructions per ray.
+//! where timings are not: (count − count with `none`) / N is instructions per ray. A sixth
+//! argument R repeats the query R times and prints the best rate (thread CPU time).
 
 // A measurement tool: its output is the count.
 #![allow(clippy::print_stdout)]
@@ -42,14 +43,41 @@ fn main() {
         workload::camera_rays(lo, hi, side)
     };
     let query = arg(2, "both");
+    // Optional sixth argument: repetitions, timed by this thread's CPU time (best of), so
+    // that A/B runs of two builds need no full raybench.
+    let reps: usize = arg(5, "1").parse().expect("repetitions");
+    let mut hits = 0usize;
+    let mut best = f64::INFINITY;
+    for _ in 0..reps {
+        let start = thread_cpu_s();
+        hits = trace(&g, &rays, &query);
+        if let (Some(a), Some(b)) = (start, thread_cpu_s()) {
+            best = best.min(b - a);
+        }
+    }
+    if reps > 1 {
+        println!("{query}: {:.3} Mrays/s", rays.len() as f64 / best / 1e6);
+    }
+    println!(
+        "{} rays, {hits} hits, depths {:?}, 8-wide nodes and batches {:?}, SAH cost {:.2}, for {} triangles",
+        rays.len(),
+        g.depths(),
+        g.wide_sizes(),
+        g.wide_sah_cost(),
+        g.triangle_count()
+    );
+}
+
+/// The hit count of `query` over `rays` (see the file's doc).
+fn trace(g: &MeshGeometry, rays: &[infographe_raytrace::ray::Ray], query: &str) -> usize {
     let mut hits = 0usize;
     if query == "closest_many" {
         let mut out = Vec::new();
-        g.intersect_many(&rays, f32::INFINITY, &mut out);
+        g.intersect_many(rays, f32::INFINITY, &mut out);
         hits += out.iter().filter(|h| h.is_some()).count();
     } else if query == "occluded_many" {
         let mut out = Vec::new();
-        g.occluded_many(&rays, f32::INFINITY, &mut out);
+        g.occluded_many(rays, f32::INFINITY, &mut out);
         hits += out.iter().filter(|&&o| o).count();
     } else if query != "occluded" && query != "none" {
         hits += rays
@@ -60,12 +88,12 @@ fn main() {
     if query != "closest" && query != "none" && !query.ends_with("_many") {
         hits += rays.iter().filter(|r| g.occluded(r, f32::INFINITY)).count();
     }
-    println!(
-        "{} rays, {hits} hits, depths {:?}, 8-wide nodes and batches {:?}, SAH cost {:.2}, for {} triangles",
-        rays.len(),
-        g.depths(),
-        g.wide_sizes(),
-        g.wide_sah_cost(),
-        g.triangle_count()
-    );
+    hits
+}
+
+/// This thread's CPU time in seconds (`/proc/thread-self/schedstat`, Linux), as raybench.
+fn thread_cpu_s() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
 }

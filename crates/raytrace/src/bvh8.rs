@@ -453,19 +453,139 @@ impl TriangleBvh8 {
         (mask, [lo, hi])
     }
 
-    /// Closest hit on `(0, t_max]` with the [`closer`] tie rule, compiled for `isa`.
+    /// Closest hit of `ray` on `(0, t_max]` with the [`closer`] tie rule, compiled for
+    /// `isa`: `None` when the ray is not this tree's to trace (some `1/d` infinite: the caller
+    /// uses the binary traversal), else the hit or `Some(None)` for a miss. `ray` must be
+    /// valid ([`Ray::is_valid`]).
     ///
-    /// The stack lives in a thread-local: zeroing a fresh 1 KB array per ray cost ~7% of the
-    /// ray (callgrind). It is fetched here, outside the compiled traversal, because a closure
-    /// given to `LocalKey::with` would be compiled without the AVX2 features. Nothing called
-    /// inside can re-enter, so the borrow always succeeds; a fresh array is the fallback
-    /// rather than a panic.
+    /// The per-ray setup ([`Ray8`], [`TriangleRay`]) and the stack borrow happen inside the
+    /// compiled function: built outside, the ray data went through memory and the AVX2 code
+    /// re-splatted it (callgrind: ~60 instructions of a ~570-instruction camera ray). The
+    /// stack lives in a thread-local: zeroing a fresh 1 KB array per ray cost ~7% of the ray.
+    /// Nothing called inside can re-enter, so the borrow always succeeds; a fresh array is
+    /// the fallback rather than a panic.
     #[inline]
-    pub fn closest(&self, isa: Isa, tr: &TriangleRay, r: &Ray8, t_max: f32) -> Option<Closest> {
+    pub fn closest(&self, isa: Isa, ray: &Ray, t_max: f32) -> Option<Option<Closest>> {
+        // The borrow is taken here, outside the compiled code: `LocalKey::with` is not inlined
+        // into a `#[target_feature]` function, and a closure run by it lost the AVX2 inlining
+        // (callgrind: +100 instructions per ray).
         CLOSEST_STACK.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut stack) => self.closest_isa(isa, tr, r, t_max, &mut stack),
-            Err(_) => self.closest_fresh_stack(isa, tr, r, t_max),
+            Ok(mut stack) => self.closest_isa(isa, ray, t_max, &mut stack),
+            Err(_) => self.closest_fresh_stack(ray, t_max),
         })
+    }
+
+    #[inline(always)]
+    fn closest_isa(
+        &self,
+        isa: Isa,
+        ray: &Ray,
+        t_max: f32,
+        stack: &mut [(u32, f32); STACK],
+    ) -> Option<Option<Closest>> {
+        match isa {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2Fma(_) => {
+                #[allow(unsafe_code)]
+                // SAFETY: `closest_avx2` only needs AVX2 and FMA. An `Isa::Avx2Fma` carries an
+                // `Avx2Proof`, whose field is private to this module and which only
+                // `Isa::detect` constructs, right after `is_x86_feature_detected!` confirmed
+                // that this CPU has both.
+                unsafe {
+                    self.closest_avx2(ray, t_max, stack)
+                }
+            }
+            _ => self.closest_one(ray, t_max, stack, Self::slab8, |_| {}),
+        }
+    }
+
+    /// Any hit of `ray` on `(0, t_max]`, compiled for `isa`; `None` as in [`Self::closest`].
+    #[inline]
+    pub fn occluded(&self, isa: Isa, ray: &Ray, t_max: f32) -> Option<bool> {
+        ANY_STACK.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut stack) => self.occluded_isa(isa, ray, t_max, &mut stack),
+            Err(_) => self.occluded_fresh_stack(ray, t_max),
+        })
+    }
+
+    #[inline(always)]
+    fn occluded_isa(
+        &self,
+        isa: Isa,
+        ray: &Ray,
+        t_max: f32,
+        stack: &mut [u32; STACK],
+    ) -> Option<bool> {
+        match isa {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2Fma(_) => {
+                #[allow(unsafe_code)]
+                // SAFETY: `occluded_avx2` only needs AVX2 and FMA; holding an `Isa::Avx2Fma`
+                // proves `Isa::detect` checked both (see `closest_isa`).
+                unsafe {
+                    self.occluded_avx2(ray, t_max, stack)
+                }
+            }
+            _ => self.occluded_one(ray, t_max, stack, Self::slab8, |_| {}),
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn closest_avx2(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        stack: &mut [(u32, f32); STACK],
+    ) -> Option<Option<Closest>> {
+        // (A closure inherits its function's target features, so it may call `slab8_avx`.)
+        self.closest_one(
+            ray,
+            t_max,
+            stack,
+            |n, r, t| Self::slab8_avx(n, r, t),
+            |p| prefetch_line(p),
+        )
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn occluded_avx2(&self, ray: &Ray, t_max: f32, stack: &mut [u32; STACK]) -> Option<bool> {
+        self.occluded_one(
+            ray,
+            t_max,
+            stack,
+            |n, r, t| Self::slab8_avx(n, r, t),
+            |p| prefetch_line(p),
+        )
+    }
+
+    #[inline(always)]
+    fn closest_one(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        stack: &mut [(u32, f32); STACK],
+        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
+        prefetch: impl Fn(*const u8),
+    ) -> Option<Option<Closest>> {
+        let r8 = Ray8::new(ray.origin, ray.direction)?;
+        let tr = TriangleRay::new(ray);
+        Some(self.closest_impl(&tr, &r8, t_max, stack, slab, prefetch))
+    }
+
+    #[inline(always)]
+    fn occluded_one(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        stack: &mut [u32; STACK],
+        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
+        prefetch: impl Fn(*const u8),
+    ) -> Option<bool> {
+        let r8 = Ray8::new(ray.origin, ray.direction)?;
+        let tr = TriangleRay::new(ray);
+        Some(self.occluded_impl(&tr, &r8, t_max, stack, slab, prefetch))
     }
 
     /// [`Self::closest`] over many rays in one call: `out[i]` is `None` when ray `i` is not
@@ -570,10 +690,7 @@ impl TriangleBvh8 {
             *o = if !ray.is_valid() {
                 Some(None)
             } else {
-                Ray8::new(ray.origin, ray.direction).map(|r8| {
-                    let tr = TriangleRay::new(ray);
-                    self.closest_impl(&tr, &r8, t_max, stack, &slab, &prefetch)
-                })
+                self.closest_one(ray, t_max, stack, &slab, &prefetch)
             };
         }
     }
@@ -592,128 +709,24 @@ impl TriangleBvh8 {
             *o = if !ray.is_valid() {
                 Some(false)
             } else {
-                Ray8::new(ray.origin, ray.direction).map(|r8| {
-                    let tr = TriangleRay::new(ray);
-                    self.occluded_impl(&tr, &r8, t_max, stack, &slab, &prefetch)
-                })
+                self.occluded_one(ray, t_max, stack, &slab, &prefetch)
             };
         }
     }
 
-    // The unreachable fallbacks live out of line: inline, the compiler zeroed their array on
-    // every call, before the borrow was even tried.
+    // The unreachable fallbacks live out of line (inline, the compiler zeroed their array on
+    // every call, before the borrow was even tried) and run the portable code, which returns
+    // the same bits.
     #[cold]
     #[inline(never)]
-    fn closest_fresh_stack(
-        &self,
-        isa: Isa,
-        tr: &TriangleRay,
-        r: &Ray8,
-        t_max: f32,
-    ) -> Option<Closest> {
-        self.closest_isa(isa, tr, r, t_max, &mut [(0, 0.0); STACK])
+    fn closest_fresh_stack(&self, ray: &Ray, t_max: f32) -> Option<Option<Closest>> {
+        self.closest_one(ray, t_max, &mut [(0, 0.0); STACK], Self::slab8, |_| {})
     }
 
     #[cold]
     #[inline(never)]
-    fn occluded_fresh_stack(&self, isa: Isa, tr: &TriangleRay, r: &Ray8, t_max: f32) -> bool {
-        self.occluded_isa(isa, tr, r, t_max, &mut [0; STACK])
-    }
-
-    #[inline(always)]
-    fn closest_isa(
-        &self,
-        isa: Isa,
-        tr: &TriangleRay,
-        r: &Ray8,
-        t_max: f32,
-        stack: &mut [(u32, f32); STACK],
-    ) -> Option<Closest> {
-        match isa {
-            #[cfg(target_arch = "x86_64")]
-            Isa::Avx2Fma(_) => {
-                #[allow(unsafe_code)]
-                // SAFETY: `closest_avx2` only needs AVX2 and FMA. An `Isa::Avx2Fma` carries an
-                // `Avx2Proof`, whose field is private to this module and which only
-                // `Isa::detect` constructs, right after `is_x86_feature_detected!` confirmed
-                // that this CPU has both.
-                unsafe {
-                    self.closest_avx2(tr, r, t_max, stack)
-                }
-            }
-            _ => self.closest_impl(tr, r, t_max, stack, Self::slab8, |_| {}),
-        }
-    }
-
-    /// Any hit on `(0, t_max]`, compiled for `isa` as [`Self::closest`].
-    #[inline]
-    pub fn occluded(&self, isa: Isa, tr: &TriangleRay, r: &Ray8, t_max: f32) -> bool {
-        ANY_STACK.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut stack) => self.occluded_isa(isa, tr, r, t_max, &mut stack),
-            Err(_) => self.occluded_fresh_stack(isa, tr, r, t_max),
-        })
-    }
-
-    #[inline(always)]
-    fn occluded_isa(
-        &self,
-        isa: Isa,
-        tr: &TriangleRay,
-        r: &Ray8,
-        t_max: f32,
-        stack: &mut [u32; STACK],
-    ) -> bool {
-        match isa {
-            #[cfg(target_arch = "x86_64")]
-            Isa::Avx2Fma(_) => {
-                #[allow(unsafe_code)]
-                // SAFETY: `occluded_avx2` only needs AVX2 and FMA; holding an `Isa::Avx2Fma`
-                // proves `Isa::detect` checked both (see `closest_isa`).
-                unsafe {
-                    self.occluded_avx2(tr, r, t_max, stack)
-                }
-            }
-            _ => self.occluded_impl(tr, r, t_max, stack, Self::slab8, |_| {}),
-        }
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    fn closest_avx2(
-        &self,
-        tr: &TriangleRay,
-        r: &Ray8,
-        t_max: f32,
-        stack: &mut [(u32, f32); STACK],
-    ) -> Option<Closest> {
-        // (A closure inherits its function's target features, so it may call `slab8_avx`.)
-        self.closest_impl(
-            tr,
-            r,
-            t_max,
-            stack,
-            |n, r, t| Self::slab8_avx(n, r, t),
-            |p| prefetch_line(p),
-        )
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    fn occluded_avx2(
-        &self,
-        tr: &TriangleRay,
-        r: &Ray8,
-        t_max: f32,
-        stack: &mut [u32; STACK],
-    ) -> bool {
-        self.occluded_impl(
-            tr,
-            r,
-            t_max,
-            stack,
-            |n, r, t| Self::slab8_avx(n, r, t),
-            |p| prefetch_line(p),
-        )
+    fn occluded_fresh_stack(&self, ray: &Ray, t_max: f32) -> Option<bool> {
+        self.occluded_one(ray, t_max, &mut [0; STACK], Self::slab8, |_| {})
     }
 
     /// Asks for the cache lines of child `c` (a node or a leaf batch) ahead of its visit:

@@ -15,7 +15,7 @@ use glam::{Vec2, Vec3};
 use infographe_math::geometry::cross;
 
 use crate::bvh::{BuildQuality, Bvh, SlabRay, closer};
-use crate::bvh8::{Isa, Ray8, TriangleBvh8};
+use crate::bvh8::{Isa, TriangleBvh8};
 use crate::error::RaytraceError;
 use crate::ray::{Ray, SurfaceHit};
 use crate::triangle::{TriangleHit, TriangleRay, intersect_triangle_arrays, triangle_hit_point};
@@ -247,11 +247,10 @@ impl MeshGeometry {
         if !ray.is_valid() {
             return None;
         }
-        let tr = TriangleRay::new(ray);
-        if let Some(r8) = Ray8::new(ray.origin, ray.direction)
-            && self.bvh8.fits_stack()
+        if self.bvh8.fits_stack()
+            && let Some(hit) = self.bvh8.closest(isa, ray, t_max)
         {
-            return self.bvh8.closest(isa, &tr, &r8, t_max).map(|c| MeshHit {
+            return hit.map(|c| MeshHit {
                 hit: TriangleHit {
                     t: c.t,
                     b0: c.b[0],
@@ -261,6 +260,7 @@ impl MeshGeometry {
                 triangle: c.prim,
             });
         }
+        let tr = TriangleRay::new(ray);
         let mut best: Option<MeshHit> = None;
         let (mut best_t, mut best_tri) = (f32::INFINITY, u32::MAX);
         let leaf = |slot: u32, t_max: &mut f32| {
@@ -367,12 +367,12 @@ impl MeshGeometry {
         if !ray.is_valid() {
             return false;
         }
-        let tr = TriangleRay::new(ray);
-        if let Some(r8) = Ray8::new(ray.origin, ray.direction)
-            && self.bvh8.fits_stack()
+        if self.bvh8.fits_stack()
+            && let Some(hit) = self.bvh8.occluded(isa, ray, t_max)
         {
-            return self.bvh8.occluded(isa, &tr, &r8, t_max);
+            return hit;
         }
+        let tr = TriangleRay::new(ray);
         let leaf = |slot: u32| {
             intersect_triangle_arrays(&tr, &self.packed[slot as usize], t_max).is_some()
         };
