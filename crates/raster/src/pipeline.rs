@@ -727,24 +727,31 @@ fn raster_prim<FS: FragmentShader>(
 ) -> u64 {
     let mut count = 0u64;
     if single && !fs.writes_depth() {
+        let fset = FullSetup::new(p, &rect);
+        // One output buffer for all the primitive's full blocks (its colours outside the
+        // written mask are never read, so it is not cleared between blocks).
+        let mut out = BlockOutput::default();
         for_each_block(
             &p.setup,
             rect,
             offsets[0],
             EdgeWidth::Auto,
             &mut |bx, by, m| {
-                let full = if m != u16::MAX {
-                    None
-                } else if ctx.n == 0 {
-                    shade_full_block::<FS, 0>(ctx, fs, tile, p, arena, format, bx, by)
-                } else if ctx.n <= 4 {
-                    shade_full_block::<FS, 4>(ctx, fs, tile, p, arena, format, bx, by)
-                } else {
-                    shade_full_block::<FS, MAX_VARYINGS>(ctx, fs, tile, p, arena, format, bx, by)
+                count += match &fset {
+                    Some(f) if m == u16::MAX => {
+                        let o = &mut out;
+                        if ctx.n == 0 {
+                            shade_full_block::<FS, 0>(ctx, fs, tile, p, arena, format, f, o, bx, by)
+                        } else if ctx.n <= 4 {
+                            shade_full_block::<FS, 4>(ctx, fs, tile, p, arena, format, f, o, bx, by)
+                        } else {
+                            shade_full_block::<FS, MAX_VARYINGS>(
+                                ctx, fs, tile, p, arena, format, f, o, bx, by,
+                            )
+                        }
+                    }
+                    _ => shade_block_single(ctx, fs, tile, p, arena, format, bx, by, m),
                 };
-                count += full.unwrap_or_else(|| {
-                    shade_block_single(ctx, fs, tile, p, arena, format, bx, by, m)
-                });
             },
         );
         return count;
@@ -915,10 +922,77 @@ fn shade_block_single<FS: FragmentShader>(
     count
 }
 
+/// Per (primitive, tile) constants of the full-block path: the exact edge functions at the
+/// pixel centre `(x0, y0)` and their steps per pixel, as f64. Every edge value the tile's
+/// blocks need is then an integer below 2^52 (checked here once), so the f64 sums that step
+/// them are exact, equal to the i64 values of the scalar path.
+struct FullSetup {
+    e: [f64; 3],
+    sx: [f64; 3],
+    sy: [f64; 3],
+    x0: i32,
+    y0: i32,
+    inv_area: f64,
+}
+
+impl FullSetup {
+    /// The constants for the blocks of `rect` (within one tile), or `None` when some edge
+    /// value could reach 2^52 (the blocks then take the scalar path).
+    fn new(p: &Prim, rect: &PixelRect) -> Option<Self> {
+        let s = &p.setup;
+        let e = s.edge_values(
+            i64::from(rect.x0) * SUBPIXEL_ONE + SUBPIXEL_HALF,
+            i64::from(rect.y0) * SUBPIXEL_ONE + SUBPIXEL_HALF,
+        );
+        // Blocks start up to 3 pixels before `rect` (4-aligned) and end within the tile.
+        let span = i64::from(TILE) + 8;
+        let mut f = FullSetup {
+            e: [0.0; 3],
+            sx: [0.0; 3],
+            sy: [0.0; 3],
+            x0: rect.x0,
+            y0: rect.y0,
+            inv_area: 1.0 / s.area as f64,
+        };
+        for k in 0..3 {
+            let (sx, sy) = (
+                i64::from(s.edges[k].a) * SUBPIXEL_ONE,
+                i64::from(s.edges[k].b) * SUBPIXEL_ONE,
+            );
+            if e[k].abs() + span * (sx.abs() + sy.abs()) >= 1 << 52 {
+                return None;
+            }
+            f.e[k] = e[k] as f64;
+            f.sx[k] = sx as f64;
+            f.sy[k] = sy as f64;
+        }
+        Some(f)
+    }
+
+    /// Edge `k`'s values at the block `(bx, by)`: the starts of its four rows and the offsets
+    /// of its four columns (exact integers in f64; each pixel's value is one sum of the two).
+    #[inline(always)]
+    fn rows_cols(&self, k: usize, bx: i32, by: i32) -> ([f64; 4], [f64; 4]) {
+        let (sx, sy) = (self.sx[k], self.sy[k]);
+        let e = self.e[k] + sx * f64::from(bx - self.x0) + sy * f64::from(by - self.y0);
+        (
+            [e, e + sy, e + 2.0 * sy, e + 3.0 * sy],
+            [0.0, sx, 2.0 * sx, 3.0 * sx],
+        )
+    }
+}
+
+/// The barycentric coordinate of pixel `t` of a block from its edge's rows and columns
+/// ([`FullSetup::rows_cols`]): the one expression every full-block path uses.
+#[inline(always)]
+fn lane_lambda(rows: &[f64; 4], cols: &[f64; 4], inv_area: f64, t: usize) -> f32 {
+    ((rows[t >> 2] + cols[t & 3]) * inv_area) as f32
+}
+
 /// A fully covered 4×4 block, single sample, early depth: the same values as
-/// [`shade_block_single`] bit for bit, computed in arrays the compiler vectorises. The exact
-/// edge functions are summed in f64, which is exact (hence equal to the i64 sums converted)
-/// while they stay below 2^52; otherwise `None` sends the block to the scalar path.
+/// [`shade_block_single`] bit for bit, computed in arrays the compiler vectorises, with the
+/// exact edge functions stepped in f64 ([`FullSetup`]). λ₀ is only formed when varyings need
+/// it (the shader's barycentrics compute it on demand, the same expression).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn shade_full_block<FS: FragmentShader, const NV: usize>(
@@ -928,33 +1002,24 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     p: &Prim,
     arena: &[f32],
     format: crate::target::DepthFormat,
+    fset: &FullSetup,
+    out: &mut BlockOutput,
     bx: i32,
     by: i32,
-) -> Option<u64> {
+) -> u64 {
     let n = ctx.n;
-    let s = &p.setup;
-    let e0 = s.edge_values(
-        i64::from(bx) * SUBPIXEL_ONE + SUBPIXEL_HALF,
-        i64::from(by) * SUBPIXEL_ONE + SUBPIXEL_HALF,
-    );
-    const LIMIT: i64 = 1 << 52;
     let mut lam = [[0.0f32; 16]; 3];
-    let inv_area = 1.0 / s.area as f64;
-    for k in 0..3 {
-        let (sx, sy) = (
-            i64::from(s.edges[k].a) * SUBPIXEL_ONE,
-            i64::from(s.edges[k].b) * SUBPIXEL_ONE,
-        );
-        if e0[k].abs() + 3 * (sx.abs() + sy.abs()) >= LIMIT {
-            return None;
-        }
-        // Every partial sum is an integer below 2^52, so exact in any order: the row starts
-        // and column steps are formed once and each pixel costs one addition.
-        let (e, sx, sy) = (e0[k] as f64, sx as f64, sy as f64);
-        let rows = [e, e + sy, e + 2.0 * sy, e + 3.0 * sy];
-        let cols = [0.0, sx, 2.0 * sx, 3.0 * sx];
+    let inv_area = fset.inv_area;
+    let (rows0, cols0) = fset.rows_cols(0, bx, by);
+    for k in 1..3 {
+        let (rows, cols) = fset.rows_cols(k, bx, by);
         for t in 0..16 {
-            lam[k][t] = ((rows[t >> 2] + cols[t & 3]) * inv_area) as f32;
+            lam[k][t] = lane_lambda(&rows, &cols, inv_area, t);
+        }
+    }
+    if n > 0 {
+        for t in 0..16 {
+            lam[0][t] = lane_lambda(&rows0, &cols0, inv_area, t);
         }
     }
     let (dz1, dz2) = (p.z[1] - p.z[0], p.z[2] - p.z[0]);
@@ -972,7 +1037,7 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         None => u16::MAX,
     };
     if mask == 0 {
-        return Some(0);
+        return 0;
     }
     // NV = 0 when nothing is interpolated, so that no varying storage is even zeroed.
     let mut vary = [[0.0f32; 16]; NV];
@@ -986,14 +1051,15 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         depth: &z,
         varyings: &vary[..n],
         lam: &lam,
+        lam0: (rows0, cols0, inv_area),
         order: p.order,
         front_facing: p.front,
         primitive: p.id,
     };
-    let mut out = BlockOutput::default();
-    fs.shade_block(&input, &mut out);
-    store_block(ctx, tile, base, &code, out.mask & mask, &out);
-    Some(u64::from(mask.count_ones()))
+    out.mask = 0;
+    fs.shade_block(&input, out);
+    store_block(ctx, tile, base, &code, out.mask & mask, out);
+    u64::from(mask.count_ones())
 }
 
 /// Depth write and colour store (blended as the draw says) of the pixels `m` of a block whose

@@ -228,8 +228,12 @@ pub struct BlockInput<'a> {
     pub depth: &'a [f32; 16],
     /// The interpolated varyings, one 16-lane row per declared varying (`varyings[k][t]`).
     pub varyings: &'a [[f32; 16]],
-    /// Screen-space (linear) barycentrics of the triangle's vertices in the oriented order.
+    /// Screen-space (linear) barycentrics of the triangle's vertices in the oriented order
+    /// (row 0 is only filled when there are varyings; [`BlockInput::barycentric`] forms λ₀
+    /// from `lam0` otherwise, with the same expression).
     pub(crate) lam: &'a [[f32; 16]; 3],
+    /// Edge 0's row starts, column offsets and the inverse area (see `pipeline::FullSetup`).
+    pub(crate) lam0: ([f64; 4], [f64; 4], f64),
     /// For each oriented vertex, its input position.
     pub(crate) order: [u8; 3],
     /// Whether the triangle is front-facing.
@@ -270,8 +274,11 @@ impl BlockInput<'_> {
     /// ([`FragmentInput::barycentric`]).
     #[inline(always)]
     pub fn barycentric(&self, t: usize) -> Vec3 {
+        let (rows, cols, inv_area) = &self.lam0;
+        let l0 = ((rows[t >> 2] + cols[t & 3]) * inv_area) as f32;
         let mut b = [0.0f32; 3];
-        for k in 0..3 {
+        b[self.order[0] as usize] = l0;
+        for k in 1..3 {
             b[self.order[k] as usize] = self.lam[k][t];
         }
         Vec3::from_array(b)
@@ -357,7 +364,8 @@ impl Default for FragmentScratch {
 pub struct BlockOutput {
     /// The colours, pixel by pixel.
     pub color: [Vec4; 16],
-    /// The pixels whose colour is valid (not discarded).
+    /// The pixels whose colour is valid (not discarded). Colours outside it are unspecified
+    /// (the pipeline reuses one output across blocks and only clears the mask).
     pub mask: u16,
 }
 
