@@ -166,6 +166,7 @@ impl Wrap for RepeatPow2 {
     fn wrap(i: i32, size: i32) -> i32 {
         i & (size - 1)
     }
+
     #[inline(always)]
     fn wrap4(f: Vec4, size: Vec4, inv_size: Vec4) -> (Vec4, Vec4) {
         // `f − ⌊f/size⌋·size`: `f·inv_size` is exact (a power-of-two scaling), so is the
@@ -185,6 +186,7 @@ impl Wrap for ClampEdge {
     fn wrap(i: i32, size: i32) -> i32 {
         i.clamp(0, size - 1)
     }
+
     #[inline(always)]
     fn wrap4(f: Vec4, size: Vec4, _inv_size: Vec4) -> (Vec4, Vec4) {
         // `f + 1` rounds only for |f| > 2^24, where both clamps already saturate (sizes are
@@ -560,7 +562,7 @@ fn block_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
     let mut levels = [(l, l, 0.0f32); 4];
     let mut data = base;
     if K == 2 {
-        let lambda = four(|q| lod::lambda_sized(dx[q], dy[q], l.wf, l.hf, lod));
+        let lambda = lod::lambda_sized4(dx, dy, l.wf, l.hf, lod);
         if lambda.iter().any(|&x| x > 0.0) {
             let (block, info) = img.chain().parts();
             let q_last = (info.len() - 1) as u32;

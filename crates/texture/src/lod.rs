@@ -125,6 +125,72 @@ pub(crate) fn lambda_sized(dst_dx: Vec2, dst_dy: Vec2, wf: f32, hf: f32, p: &Lod
     apply_lod_params(half_log2(rho2), p)
 }
 
+/// [`lambda_sized`] of four footprints at once (the four quads of a 4×4 block), bit for bit:
+/// the squared lengths, their NaN-dropping maximum and [`half_log2`] run in the SSE lanes
+/// (the same IEEE operations per lane; lanes outside `half_log2`'s table range take the
+/// scalar function), the bias and clamps per lane. Four independent chains in one keep the
+/// latency of the λ → level → address chain once per block instead of once per quad.
+#[inline(always)]
+pub(crate) fn lambda_sized4(
+    dx: &[Vec2; 4],
+    dy: &[Vec2; 4],
+    wf: f32,
+    hf: f32,
+    p: &LodParams,
+) -> [f32; 4] {
+    let lanes = |f: &dyn Fn(usize) -> f32| Vec4::new(f(0), f(1), f(2), f(3));
+    let ux = lanes(&|q| dx[q].x) * wf;
+    let vx = lanes(&|q| dx[q].y) * hf;
+    let uy = lanes(&|q| dy[q].x) * wf;
+    let vy = lanes(&|q| dy[q].y) * hf;
+    let (a, b) = (ux * ux + vx * vx, uy * uy + vy * vy);
+    // `f32::max` drops a NaN operand; `maxps` would return its second one. (No −0 here:
+    // sums of squares are +0 at least, so ties are equal values.)
+    let rho2 = Vec4::select(
+        a.is_nan_mask(),
+        b,
+        Vec4::select(b.is_nan_mask(), a, a.max(b)),
+    );
+    let ok = rho2.cmpge(Vec4::splat(f32::MIN_POSITIVE)) & rho2.cmplt(Vec4::splat(f32::INFINITY));
+    let hl = if ok.all() {
+        half_log2_normal4(rho2)
+    } else {
+        let r = rho2.to_array();
+        [
+            half_log2(r[0]),
+            half_log2(r[1]),
+            half_log2(r[2]),
+            half_log2(r[3]),
+        ]
+    };
+    [
+        apply_lod_params(hl[0], p),
+        apply_lod_params(hl[1], p),
+        apply_lod_params(hl[2], p),
+        apply_lod_params(hl[3], p),
+    ]
+}
+
+/// [`half_log2`] of four normal positive finite lanes: its table and cubic with the
+/// arithmetic in the lanes.
+#[inline(always)]
+fn half_log2_normal4(x: Vec4) -> [f32; 4] {
+    let bits = x.to_array().map(f32::to_bits);
+    let e = Vec4::from_array(bits.map(|b| ((b >> 23) as i32 - 127) as f32));
+    let m = Vec4::from_array(bits.map(|b| f32::from_bits((b & 0x007f_ffff) | 0x3f80_0000)));
+    let t = bits.map(|b| {
+        LOG2_TABLE[((b >> (23 - LOG2_TABLE_BITS)) & ((1 << LOG2_TABLE_BITS) - 1)) as usize]
+    });
+    let inv_c = Vec4::new(t[0].0, t[1].0, t[2].0, t[3].0);
+    let log_c = Vec4::new(t[0].1, t[1].1, t[2].1, t[3].1);
+    let r = m * inv_c - Vec4::ONE;
+    const K1: f32 = std::f32::consts::LOG2_E;
+    const K2: f32 = -std::f32::consts::LOG2_E / 2.0;
+    const K3: f32 = std::f32::consts::LOG2_E / 3.0;
+    let poly = r * (Vec4::splat(K1) + r * (Vec4::splat(K2) + r * K3));
+    (Vec4::splat(0.5) * ((e + log_c) + poly)).to_array()
+}
+
 /// Entries of the [`half_log2`] table: the top 7 mantissa bits pick `c = 1 + i/128`.
 const LOG2_TABLE_BITS: u32 = 7;
 
@@ -257,6 +323,46 @@ mod tests {
         let dx = Vec2::new((c * a / w as f64) as f32, (s * a / h as f64) as f32);
         let dy = Vec2::new((-s * b / w as f64) as f32, (c * b / h as f64) as f32);
         (dx, dy, a.max(b))
+    }
+
+    #[test]
+    fn lambda_sized4_equals_four_scalar() {
+        // Random, power-of-two, zero, subnormal, huge and non-finite derivatives, under
+        // default, biased and NaN/∞ clamps: the lanes are the scalar λ bit for bit.
+        use infographe_math::random::SplitMix64;
+        let mut rng = SplitMix64::new(41);
+        let mut d = || match rng.next_u64() % 8 {
+            0..=3 => (rng.signed() * 2f64.powf(rng.uniform(-40.0, 40.0))) as f32,
+            4 => 2f32.powi((rng.next_u64() % 40) as i32 - 20),
+            5 => 0.0,
+            6 => 1e-40,
+            _ => [f32::INFINITY, f32::NAN, -f32::MAX][(rng.next_u64() % 3) as usize],
+        };
+        let params = [
+            LodParams::default(),
+            LodParams {
+                bias: 1.25,
+                min_lod: 0.5,
+                max_lod: 3.0,
+            },
+            LodParams {
+                bias: -20.0,
+                min_lod: f32::NAN,
+                max_lod: f32::INFINITY,
+            },
+        ];
+        for p in params {
+            for _ in 0..2000 {
+                let dx: [Vec2; 4] = std::array::from_fn(|_| Vec2::new(d(), d()));
+                let dy: [Vec2; 4] = std::array::from_fn(|_| Vec2::new(d(), d()));
+                let (wf, hf) = (1024.0, 37.0);
+                let four = lambda_sized4(&dx, &dy, wf, hf, &p);
+                for q in 0..4 {
+                    let one = lambda_sized(dx[q], dy[q], wf, hf, &p);
+                    assert_eq!(four[q].to_bits(), one.to_bits(), "{dx:?} {dy:?} {p:?}");
+                }
+            }
+        }
     }
 
     #[test]
