@@ -184,7 +184,9 @@ impl Wrap for ClampEdge {
     const REPEAT: bool = false;
     #[inline(always)]
     fn wrap(i: i32, size: i32) -> i32 {
-        i.clamp(0, size - 1)
+        // `max` then `min` rather than `clamp`, whose `min ≤ max` assertion kept the callers
+        // out of line (sizes are at least 1, so the result is the same).
+        i.max(0).min(size - 1)
     }
 
     #[inline(always)]
@@ -581,48 +583,68 @@ fn block_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
     // block: two loads and a shuffle, the pixel indices constant once `four` is unrolled.
     let (rs, rt) = (rows(s), rows(t));
     let zero_nan = |v: Vec4| Vec4::select(v.is_nan_mask(), Vec4::ZERO, v);
-    let colours: [[Vec4; 4]; 4] = four(|q| {
-        if mask & (0x33 << QUAD_SHIFT[q]) == 0 {
-            return [Vec4::ZERO; 4];
-        }
-        let sx = zero_nan(quad_lanes(&rs, q));
-        let sy = zero_nan(quad_lanes(&rt, q));
-        match K {
-            0 => {
-                let v = four(|k| nearest1::<S, T, _>(base, l, Vec2::new(sx[k], sy[k])));
-                <Vec4 as FastTexel>::channels(v)
+    // Written out per quad: as a closure called four times, the quad's work stayed an
+    // out-of-line call (arguments and colours through memory), seen in the disassembly.
+    macro_rules! quad {
+        ($q:expr) => {
+            if mask & (0x33 << QUAD_SHIFT[$q]) == 0 {
+                [Vec4::ZERO; 4]
+            } else {
+                let sx = zero_nan(quad_lanes(&rs, $q));
+                let sy = zero_nan(quad_lanes(&rt, $q));
+                quad_colours::<K, S, T, D>(base, data, l, levels[$q], sx, sy)
             }
-            1 if D::SOA => bilinear4_soa::<S, T, _>(base, l, sx, sy),
-            1 => <Vec4 as FastTexel>::channels(bilinear4::<S, T, _>(base, l, sx, sy)),
-            _ if !D::SOA => {
-                let (l1, l2, f) = levels[q];
-                let a = bilinear4::<S, T, _>(data, l1, sx, sy);
-                <Vec4 as FastTexel>::channels(if f == 0.0 {
-                    a
-                } else {
-                    let b = bilinear4::<S, T, _>(data, l2, sx, sy);
-                    four(|k| a[k] * (1.0 - f) + b[k] * f)
-                })
-            }
-            _ => {
-                let (l1, l2, f) = levels[q];
-                let a = bilinear4_soa::<S, T, _>(data, l1, sx, sy);
-                if f == 0.0 {
-                    a
-                } else {
-                    let b = bilinear4_soa::<S, T, _>(data, l2, sx, sy);
-                    let (omf, f) = (Vec4::splat(1.0 - f), Vec4::splat(f));
-                    four(|ch| a[ch] * omf + b[ch] * f)
-                }
-            }
-        }
-    });
+        };
+    }
+    let colours: [[Vec4; 4]; 4] = [quad!(0), quad!(1), quad!(2), quad!(3)];
     // Back to rows: row 2r + i is lanes (2i, 2i + 1) of quads 2r and 2r + 1.
     for (ch, o) in out.iter_mut().enumerate() {
         for r in 0..2 {
             let (a, b) = (colours[2 * r][ch], colours[2 * r + 1][ch]);
             o[8 * r..8 * r + 4].copy_from_slice(&[a.x, a.y, b.x, b.y]);
             o[8 * r + 4..8 * r + 8].copy_from_slice(&[a.z, a.w, b.z, b.w]);
+        }
+    }
+}
+
+/// One quad of [`block_k`]: SoA colours of the points `sx`, `sy` (NaNs already zeroed), on
+/// the base level (`K` 0, 1) or the quad's trilinear `levels` in `data`.
+#[inline(always)]
+fn quad_colours<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
+    base: &[D],
+    data: &[D],
+    l: LevelInfo,
+    levels: (LevelInfo, LevelInfo, f32),
+    sx: Vec4,
+    sy: Vec4,
+) -> [Vec4; 4] {
+    match K {
+        0 => {
+            let v = four(|k| nearest1::<S, T, _>(base, l, Vec2::new(sx[k], sy[k])));
+            <Vec4 as FastTexel>::channels(v)
+        }
+        1 if D::SOA => bilinear4_soa::<S, T, _>(base, l, sx, sy),
+        1 => <Vec4 as FastTexel>::channels(bilinear4::<S, T, _>(base, l, sx, sy)),
+        _ if !D::SOA => {
+            let (l1, l2, f) = levels;
+            let a = bilinear4::<S, T, _>(data, l1, sx, sy);
+            <Vec4 as FastTexel>::channels(if f == 0.0 {
+                a
+            } else {
+                let b = bilinear4::<S, T, _>(data, l2, sx, sy);
+                four(|k| a[k] * (1.0 - f) + b[k] * f)
+            })
+        }
+        _ => {
+            let (l1, l2, f) = levels;
+            let a = bilinear4_soa::<S, T, _>(data, l1, sx, sy);
+            if f == 0.0 {
+                a
+            } else {
+                let b = bilinear4_soa::<S, T, _>(data, l2, sx, sy);
+                let (omf, f) = (Vec4::splat(1.0 - f), Vec4::splat(f));
+                four(|ch| a[ch] * omf + b[ch] * f)
+            }
         }
     }
 }
