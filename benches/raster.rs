@@ -41,14 +41,16 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Vec2, Vec4};
 use infographe_raster::*;
-use infographe_texture::{BoundTexture, Sampler};
+use infographe_texture::Sampler;
 
 const W: u32 = 1920;
 const H: u32 = 1080;
 
 #[path = "../crates/raster/workload.rs"]
 mod workload;
-use workload::{screen_triangles, small_triangles};
+use workload::{
+    Lookup, Textured, checker_texture, screen_triangles, small_triangles, textured_quad,
+};
 
 fn pools() -> Vec<(usize, rayon::ThreadPool)> {
     [1usize, 2]
@@ -143,25 +145,10 @@ fn bench_format(c: &mut Criterion, format: ColorFormat, suffix: &str) {
         g.finish();
     }
 
-    // Textured full-screen quad, trilinear, the texture minified ~1.9× horizontally.
-    let tex = infographe_texture::procedural::checkerboard_texture(
-        1024,
-        32,
-        Vec4::new(0.9, 0.9, 0.9, 1.0),
-        Vec4::new(0.1, 0.2, 0.3, 1.0),
-    )
-    .unwrap();
-    tex.build_mipmaps();
-    let sampler = Sampler::trilinear();
-    let quad: Vec<(Vec4, Vec2)> = [
-        (-1.0, -1.0, 0.0, 0.0),
-        (1.0, -1.0, 2.0, 0.0),
-        (1.0, 1.0, 2.0, 1.0),
-        (-1.0, 1.0, 0.0, 1.0),
-    ]
-    .iter()
-    .map(|(x, y, s, t)| (Vec4::new(*x, *y, 0.0, 1.0), Vec2::new(*s, *t)))
-    .collect();
+    // Textured full-screen quad, trilinear, the texture minified ~1.9× horizontally: the
+    // RGBA8 texture (llvmpipe's) through the block lookup, then the baselines: the same
+    // texels in f32 storage, and the per-quad and per-pixel lookups (same bits).
+    let (quad, quad_idx) = textured_quad();
     let tvs = VertexFn::new(
         &[Interpolation::Perspective; 2],
         |v: &(Vec4, Vec2), out: &mut [f32]| {
@@ -170,17 +157,19 @@ fn bench_format(c: &mut Criterion, format: ColorFormat, suffix: &str) {
             v.0
         },
     );
-    // The shader samples per 2×2 quad (one λ per quad, `BoundTexture::sample_quad`); the
-    // per-pixel variant (`BoundTexture::sample` from `shade`) is the baseline, same bits.
-    let quad_fs = Textured {
-        tex: tex.bind(&sampler),
-        per_quad: true,
-    };
-    let pixel_fs = Textured {
-        per_quad: false,
-        ..quad_fs
-    };
-    for (name, tfs) in [("", &quad_fs), ("_per_pixel", &pixel_fs)] {
+    let sampler = Sampler::trilinear();
+    let (tex8, tex32) = (checker_texture(true), checker_texture(false));
+    let cases = [
+        ("", &tex8, Lookup::PerBlock),
+        ("_f32_texels", &tex32, Lookup::PerBlock),
+        ("_per_quad", &tex8, Lookup::PerQuad),
+        ("_per_pixel", &tex8, Lookup::PerPixel),
+    ];
+    for (name, tex, lookup) in cases {
+        let tfs = Textured {
+            tex: tex.bind(&sampler),
+            lookup,
+        };
         let mut g = c.benchmark_group(format!("textured_trilinear{name}{suffix}"));
         g.sample_size(10);
         g.throughput(Throughput::Elements(u64::from(W * H)));
@@ -192,57 +181,12 @@ fn bench_format(c: &mut Criterion, format: ColorFormat, suffix: &str) {
                             depth: None,
                             ..PipelineState::default()
                         };
-                        draw(&mut target, &st, &tvs, tfs, &quad, &[0, 1, 2, 0, 2, 3]).unwrap()
+                        draw(&mut target, &st, &tvs, &tfs, &quad, &quad_idx).unwrap()
                     })
                 })
             });
         }
         g.finish();
-    }
-}
-
-/// The textured quad's fragment shader (GLSL `textureGrad` with the quad's derivatives), per
-/// quad or per pixel.
-#[derive(Clone, Copy)]
-struct Textured<'a> {
-    tex: BoundTexture<'a>,
-    per_quad: bool,
-}
-
-impl Textured<'_> {
-    fn grads(f: &FragmentInput<'_>) -> (Vec2, Vec2) {
-        (Vec2::new(f.ddx[0], f.ddx[1]), Vec2::new(f.ddy[0], f.ddy[1]))
-    }
-}
-
-impl FragmentShader for Textured<'_> {
-    fn uses_derivatives(&self) -> bool {
-        true
-    }
-    fn shade(&self, f: &FragmentInput<'_>) -> Option<FragmentOutput> {
-        let (dx, dy) = Self::grads(f);
-        let st = Vec2::new(f.varyings[0], f.varyings[1]);
-        Some(FragmentOutput {
-            color: self.tex.sample(st, dx, dy),
-            depth: None,
-        })
-    }
-    fn shade_quad(&self, f: &[FragmentInput<'_>; 4]) -> [Option<FragmentOutput>; 4] {
-        if !self.per_quad {
-            return [
-                self.shade(&f[0]),
-                self.shade(&f[1]),
-                self.shade(&f[2]),
-                self.shade(&f[3]),
-            ];
-        }
-        // Coarse derivatives: the four fragments share them. (Arrays built element by
-        // element: `array::map` is not inlined here.)
-        let (dx, dy) = Self::grads(&f[0]);
-        let st = |k: usize| Vec2::new(f[k].varyings[0], f[k].varyings[1]);
-        let c = self.tex.sample_quad([st(0), st(1), st(2), st(3)], dx, dy);
-        let out = |color| Some(FragmentOutput { color, depth: None });
-        [out(c[0]), out(c[1]), out(c[2]), out(c[3])]
     }
 }
 

@@ -5,8 +5,13 @@
 //!
 //! Not part of the library.
 
-use glam::Vec4;
+use glam::{Vec2, Vec4};
 use infographe_math::random::SplitMix64;
+use infographe_raster::{
+    BlockInput, BlockOutput, FragmentInput, FragmentOutput, FragmentShader,
+    shade_block_per_fragment,
+};
+use infographe_texture::{BoundTexture, ColorSpace, Texture2D};
 
 /// 1M right triangles with legs of 4.5 px (area ≈ 10 px) on a `w × h` screen, random
 /// position, depth and rotation, as clip-space positions (w = 1).
@@ -47,4 +52,111 @@ pub fn screen_triangles(n: usize) -> Vec<Vec4> {
         v.extend(q.iter().map(|(x, y)| Vec4::new(*x, *y, z, 1.0)));
     }
     v
+}
+
+/// The textured workload's texture: a 1024² mipmapped RGBA8 checkerboard of 32 squares per
+/// side (llvmpipe's GL_RGBA8 texture: bytes (230, 230, 230, 255) and (25, 51, 76, 255)), or
+/// the same texels decoded to f32 storage (`rgba8 = false`; same sampled values).
+pub fn checker_texture(rgba8: bool) -> Texture2D {
+    let (a, b) = ([230, 230, 230, 255], [25, 51, 76, 255]);
+    let tex = if rgba8 {
+        infographe_texture::procedural::checkerboard_texture_rgba8(
+            1024,
+            32,
+            a,
+            b,
+            ColorSpace::Linear,
+        )
+    } else {
+        let f = |c: [u8; 4]| Vec4::from_array(c.map(|v| f32::from(v) / 255.0));
+        infographe_texture::procedural::checkerboard_texture(1024, 32, f(a), f(b))
+    }
+    .expect("a valid texture");
+    tex.build_mipmaps();
+    tex
+}
+
+/// The full-screen quad of the textured workload, clip position and (s, t) ∈ [0, 2] × [0, 1]
+/// (the texture minified about 1.9× horizontally at 1920×1080), as two triangles.
+pub fn textured_quad() -> (Vec<(Vec4, Vec2)>, [u32; 6]) {
+    let v = [
+        (-1.0, -1.0, 0.0, 0.0),
+        (1.0, -1.0, 2.0, 0.0),
+        (1.0, 1.0, 2.0, 1.0),
+        (-1.0, 1.0, 0.0, 1.0),
+    ]
+    .iter()
+    .map(|(x, y, s, t)| (Vec4::new(*x, *y, 0.0, 1.0), Vec2::new(*s, *t)))
+    .collect();
+    (v, [0, 1, 2, 0, 2, 3])
+}
+
+/// How the textured shader calls the texture.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lookup {
+    /// `BoundTexture::sample` per fragment (the baseline).
+    PerPixel,
+    /// `BoundTexture::sample_quad` per 2×2 quad (one λ per quad).
+    PerQuad,
+    /// `BoundTexture::sample_block` per fully covered 4×4 block (the others per quad).
+    PerBlock,
+}
+
+/// The textured workload's fragment shader, GLSL `textureGrad(t, uv, dFdx(uv), dFdy(uv))`
+/// with the quad's coarse derivatives. Every [`Lookup`] gives the same bits.
+#[derive(Clone, Copy)]
+pub struct Textured<'a> {
+    /// The texture with its trilinear sampler.
+    pub tex: BoundTexture<'a>,
+    /// The entry point used.
+    pub lookup: Lookup,
+}
+
+impl Textured<'_> {
+    fn grads(f: &FragmentInput<'_>) -> (Vec2, Vec2) {
+        (Vec2::new(f.ddx[0], f.ddx[1]), Vec2::new(f.ddy[0], f.ddy[1]))
+    }
+}
+
+impl FragmentShader for Textured<'_> {
+    fn uses_derivatives(&self) -> bool {
+        true
+    }
+    fn shade(&self, f: &FragmentInput<'_>) -> Option<FragmentOutput> {
+        let (dx, dy) = Self::grads(f);
+        let st = Vec2::new(f.varyings[0], f.varyings[1]);
+        Some(FragmentOutput {
+            color: self.tex.sample(st, dx, dy),
+            depth: None,
+        })
+    }
+    fn shade_quad(&self, f: &[FragmentInput<'_>; 4]) -> [Option<FragmentOutput>; 4] {
+        if self.lookup == Lookup::PerPixel {
+            return [
+                self.shade(&f[0]),
+                self.shade(&f[1]),
+                self.shade(&f[2]),
+                self.shade(&f[3]),
+            ];
+        }
+        // Coarse derivatives: the four fragments share them. (Arrays built element by
+        // element: `array::map` is not inlined here.)
+        let (dx, dy) = Self::grads(&f[0]);
+        let st = |k: usize| Vec2::new(f[k].varyings[0], f[k].varyings[1]);
+        let c = self.tex.sample_quad([st(0), st(1), st(2), st(3)], dx, dy);
+        let out = |color| Some(FragmentOutput { color, depth: None });
+        [out(c[0]), out(c[1]), out(c[2]), out(c[3])]
+    }
+    fn shade_block(&self, b: &BlockInput<'_>, out: &mut BlockOutput) {
+        if self.lookup != Lookup::PerBlock {
+            shade_block_per_fragment(self, b, out);
+            return;
+        }
+        let dx: [Vec2; 4] = std::array::from_fn(|q| Vec2::new(b.ddx(0, q), b.ddx(1, q)));
+        let dy: [Vec2; 4] = std::array::from_fn(|q| Vec2::new(b.ddy(0, q), b.ddy(1, q)));
+        let c = self
+            .tex
+            .sample_block(&b.varyings[0], &b.varyings[1], &dx, &dy, b.mask);
+        out.set_planes(&c, b.mask);
+    }
 }

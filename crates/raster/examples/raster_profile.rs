@@ -3,7 +3,8 @@
 //! *CPU* time per frame read from `/proc/self/stat` (so that other jobs sharing the machine
 //! inflate it much less than wall time).
 //!
-//! `cargo run --release -p infographe-raster --example raster_profile [fill|over|small|all]`
+//! `cargo run --release -p infographe-raster --example raster_profile [fill|over|small|tex|all]`
+//! (`tex`: the textured full-screen quad, RGBA8 and f32 texels, block / quad / pixel lookups).
 
 use glam::Vec4;
 use infographe_raster::*;
@@ -24,7 +25,9 @@ fn cpu_seconds() -> f64 {
 
 #[path = "../workload.rs"]
 mod workload;
-use workload::{screen_triangles, small_triangles};
+use workload::{
+    Lookup, Textured, checker_texture, screen_triangles, small_triangles, textured_quad,
+};
 
 fn main() {
     let (w, h) = (1920u32, 1080u32);
@@ -92,6 +95,56 @@ fn main() {
                 1e3 * cpu,
                 1e3 * wall
             );
+        }
+    }
+    if which == "all" || which == "tex" {
+        let (quad, idx) = textured_quad();
+        let tvs = VertexFn::new(
+            &[Interpolation::Perspective; 2],
+            |v: &(Vec4, glam::Vec2), out: &mut [f32]| {
+                out[0] = v.1.x;
+                out[1] = v.1.y;
+                v.0
+            },
+        );
+        let sampler = infographe_texture::Sampler::trilinear();
+        let mut target = RenderTarget::with_format(
+            w,
+            h,
+            DepthFormat::Unorm24,
+            SamplePattern::Single,
+            ColorFormat::Rgba8Unorm,
+        )
+        .expect("a 1080p target");
+        let st = PipelineState {
+            depth: None,
+            ..PipelineState::default()
+        };
+        // `RASTER_PROFILE_LOOKUP=block` (or `quad`, `pixel`) keeps one lookup, RGBA8 only.
+        let one = env("RASTER_PROFILE_LOOKUP");
+        for rgba8 in [true, false] {
+            let tex = checker_texture(rgba8);
+            for lookup in [Lookup::PerBlock, Lookup::PerQuad, Lookup::PerPixel] {
+                let name = format!("{lookup:?}").to_lowercase();
+                if one.as_ref().is_some_and(|o| !rgba8 || !name.ends_with(o.as_str())) {
+                    continue;
+                }
+                let fs = Textured {
+                    tex: tex.bind(&sampler),
+                    lookup,
+                };
+                let c0 = cpu_seconds();
+                for _ in 0..frames {
+                    pool.install(|| draw(&mut target, &st, &tvs, &fs, &quad, &idx).expect("draw"));
+                }
+                let cpu = (cpu_seconds() - c0) / frames as f64;
+                let texels = if rgba8 { "rgba8" } else { "f32" };
+                eprintln!(
+                    "tex {texels:5} {lookup:?}: {:.1} ms CPU per frame, {:.1} ns/px",
+                    1e3 * cpu,
+                    1e9 * cpu / f64::from(w * h)
+                );
+            }
         }
     }
 }

@@ -141,72 +141,7 @@ pub trait FragmentShader: Sync {
     /// with derivatives).
     #[inline(always)]
     fn shade_block(&self, block: &BlockInput<'_>, out: &mut BlockOutput) {
-        let derivs = self.uses_derivatives();
-        if block.varyings.is_empty() && !derivs {
-            // No varyings: no scratch to fill.
-            let mut bits = block.mask;
-            if bits == u16::MAX {
-                for t in 0..16 {
-                    if let Some(o) = self.shade(&block.fragment_flat(t)) {
-                        out.set(t, o.color);
-                    }
-                }
-                return;
-            }
-            while bits != 0 {
-                let t = bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                if let Some(o) = self.shade(&block.fragment_flat(t)) {
-                    out.set(t, o.color);
-                }
-            }
-            return;
-        }
-        if !derivs {
-            let mut scratch = FragmentScratch::default();
-            if block.mask == u16::MAX {
-                // Every lane: a loop the compiler can unroll (and, for a shader that ignores
-                // its input, reduce to the stores of one colour).
-                for t in 0..16 {
-                    if let Some(o) = self.shade(&block.fragment(t, false, &mut scratch)) {
-                        out.set(t, o.color);
-                    }
-                }
-                return;
-            }
-            let mut bits = block.mask;
-            while bits != 0 {
-                let t = bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                if let Some(o) = self.shade(&block.fragment(t, false, &mut scratch)) {
-                    out.set(t, o.color);
-                }
-            }
-            return;
-        }
-        let mut sc = [FragmentScratch::default(); 4];
-        for q in 0..4 {
-            let t0 = BlockInput::quad_origin(q);
-            let ts = [t0, t0 + 1, t0 + 4, t0 + 5];
-            if ts.iter().all(|&t| block.mask & (1 << t) == 0) {
-                continue;
-            }
-            let [s0, s1, s2, s3] = &mut sc;
-            let frags = [
-                block.fragment(ts[0], true, s0),
-                block.fragment(ts[1], true, s1),
-                block.fragment(ts[2], true, s2),
-                block.fragment(ts[3], true, s3),
-            ];
-            let shaded = self.shade_quad(&frags);
-            for (k, &t) in ts.iter().enumerate() {
-                if block.mask & (1 << t) != 0 {
-                    if let Some(o) = shaded[k] {
-                        out.set(t, o.color);
-                    }
-                }
-            }
-        }
+        shade_block_per_fragment(self, block, out);
     }
 }
 
@@ -394,6 +329,84 @@ impl BlockOutput {
             *c = Vec4::new(planes[0][t], planes[1][t], planes[2][t], planes[3][t]);
         }
         self.mask |= mask;
+    }
+}
+
+/// [`FragmentShader::shade_block`]'s default: the block's fragments through
+/// [`shade`](FragmentShader::shade) one by one (through [`shade_quad`](FragmentShader::shade_quad)
+/// quad by quad with derivatives). A shader overriding `shade_block` for some draws calls it
+/// for the others.
+#[inline(always)]
+pub fn shade_block_per_fragment<FS: FragmentShader + ?Sized>(
+    fs: &FS,
+    block: &BlockInput<'_>,
+    out: &mut BlockOutput,
+) {
+    let derivs = fs.uses_derivatives();
+    if block.varyings.is_empty() && !derivs {
+        // No varyings: no scratch to fill.
+        let mut bits = block.mask;
+        if bits == u16::MAX {
+            for t in 0..16 {
+                if let Some(o) = fs.shade(&block.fragment_flat(t)) {
+                    out.set(t, o.color);
+                }
+            }
+            return;
+        }
+        while bits != 0 {
+            let t = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            if let Some(o) = fs.shade(&block.fragment_flat(t)) {
+                out.set(t, o.color);
+            }
+        }
+        return;
+    }
+    if !derivs {
+        let mut scratch = FragmentScratch::default();
+        if block.mask == u16::MAX {
+            // Every lane: a loop the compiler can unroll (and, for a shader that ignores
+            // its input, reduce to the stores of one colour).
+            for t in 0..16 {
+                if let Some(o) = fs.shade(&block.fragment(t, false, &mut scratch)) {
+                    out.set(t, o.color);
+                }
+            }
+            return;
+        }
+        let mut bits = block.mask;
+        while bits != 0 {
+            let t = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            if let Some(o) = fs.shade(&block.fragment(t, false, &mut scratch)) {
+                out.set(t, o.color);
+            }
+        }
+        return;
+    }
+    let mut sc = [FragmentScratch::default(); 4];
+    for q in 0..4 {
+        let t0 = BlockInput::quad_origin(q);
+        let ts = [t0, t0 + 1, t0 + 4, t0 + 5];
+        if ts.iter().all(|&t| block.mask & (1 << t) == 0) {
+            continue;
+        }
+        let [s0, s1, s2, s3] = &mut sc;
+        let frags = [
+            block.fragment(ts[0], true, s0),
+            block.fragment(ts[1], true, s1),
+            block.fragment(ts[2], true, s2),
+            block.fragment(ts[3], true, s3),
+        ];
+        let shaded = fs.shade_quad(&frags);
+        for (k, &t) in ts.iter().enumerate() {
+            if block.mask & (1 << t) != 0 {
+                if let Some(o) = shaded[k] {
+                    out.set(t, o.color);
+                }
+            }
+        }
     }
 }
 
