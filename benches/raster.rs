@@ -160,10 +160,10 @@ fn bench_format(c: &mut Criterion, format: ColorFormat, suffix: &str) {
     let sampler = Sampler::trilinear();
     let (tex8, tex32) = (checker_texture(true), checker_texture(false));
     let cases = [
-        ("", &tex8, Lookup::PerBlock),
-        ("_f32_texels", &tex32, Lookup::PerBlock),
-        ("_per_quad", &tex8, Lookup::PerQuad),
-        ("_per_pixel", &tex8, Lookup::PerPixel),
+        ("", &tex8, Lookup::Block),
+        ("_f32_texels", &tex32, Lookup::Block),
+        ("_per_quad", &tex8, Lookup::Quad),
+        ("_per_pixel", &tex8, Lookup::Pixel),
     ];
     for (name, tex, lookup) in cases {
         let tfs = Textured {

@@ -95,11 +95,11 @@ pub fn textured_quad() -> (Vec<(Vec4, Vec2)>, [u32; 6]) {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Lookup {
     /// `BoundTexture::sample` per fragment (the baseline).
-    PerPixel,
+    Pixel,
     /// `BoundTexture::sample_quad` per 2×2 quad (one λ per quad).
-    PerQuad,
+    Quad,
     /// `BoundTexture::sample_block` per fully covered 4×4 block (the others per quad).
-    PerBlock,
+    Block,
 }
 
 /// The textured workload's fragment shader, GLSL `textureGrad(t, uv, dFdx(uv), dFdy(uv))`
@@ -131,7 +131,7 @@ impl FragmentShader for Textured<'_> {
         })
     }
     fn shade_quad(&self, f: &[FragmentInput<'_>; 4]) -> [Option<FragmentOutput>; 4] {
-        if self.lookup == Lookup::PerPixel {
+        if self.lookup == Lookup::Pixel {
             return [
                 self.shade(&f[0]),
                 self.shade(&f[1]),
@@ -148,7 +148,7 @@ impl FragmentShader for Textured<'_> {
         [out(c[0]), out(c[1]), out(c[2]), out(c[3])]
     }
     fn shade_block(&self, b: &BlockInput<'_>, out: &mut BlockOutput) {
-        if self.lookup != Lookup::PerBlock {
+        if self.lookup != Lookup::Block {
             shade_block_per_fragment(self, b, out);
             return;
         }

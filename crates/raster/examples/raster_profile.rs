@@ -124,7 +124,7 @@ fn main() {
         let one = env("RASTER_PROFILE_LOOKUP");
         for rgba8 in [true, false] {
             let tex = checker_texture(rgba8);
-            for lookup in [Lookup::PerBlock, Lookup::PerQuad, Lookup::PerPixel] {
+            for lookup in [Lookup::Block, Lookup::Quad, Lookup::Pixel] {
                 let name = format!("{lookup:?}").to_lowercase();
                 if one.as_ref().is_some_and(|o| !rgba8 || !name.ends_with(o.as_str())) {
                     continue;
