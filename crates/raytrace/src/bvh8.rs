@@ -166,6 +166,32 @@ struct Node8 {
     child: [u32; 8],
 }
 
+/// The kernels one compiled traversal runs: the 8-wide slab test ([`TriangleBvh8::slab8`]),
+/// the child ranking ([`TriangleBvh8::rank8`]) and the prefetch hint. They are parameters so
+/// that one traversal source serves both instruction sets: the AVX2 versions are closures
+/// built inside `#[target_feature]` functions, whose features they inherit.
+struct Kernels<S, R, P> {
+    slab: S,
+    rank: R,
+    prefetch: P,
+}
+
+/// The baseline [`Kernels`], as function pointers to the portable kernels.
+type PortableKernels =
+    Kernels<fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]), fn([f32; 8]) -> [u32; 8], fn(*const u8)>;
+
+/// [`Kernels::slab`]: hit mask and entry distances of a node's children.
+trait Slab: Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]) {}
+impl<F: Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2])> Slab for F {}
+
+/// [`Kernels::rank`]: per lane, the number of nearer lanes.
+trait Rank: Fn([f32; 8]) -> [u32; 8] {}
+impl<F: Fn([f32; 8]) -> [u32; 8]> Rank for F {}
+
+/// [`Kernels::prefetch`]: a cache hint for one line.
+trait Prefetch: Fn(*const u8) {}
+impl<F: Fn(*const u8)> Prefetch for F {}
+
 /// The instruction sets the traversal is compiled for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Isa {
@@ -378,6 +404,14 @@ impl TriangleBvh8 {
         }
     }
 
+    /// The baseline kernels (without the prefetch hint, which only the large trees of the
+    /// compiled version were measured to gain from).
+    const PORTABLE: PortableKernels = Kernels {
+        slab: Self::slab8,
+        rank: Self::rank8,
+        prefetch: |_| {},
+    };
+
     /// Depth of the tree (root = 1).
     pub fn depth(&self) -> usize {
         self.depth
@@ -395,8 +429,10 @@ impl TriangleBvh8 {
 
     /// The lanes whose boxes meet `(0, reach]` (bit `i` for child `i`; callers pass
     /// `reach = t_max + t_max·TIE_SLACK`, computed once per change of `t_max`) and
-    /// their entry distances, four lanes per SSE register. With a finite `1/d` and finite or
-    /// inverted-infinite boxes no NaN arises (`(±∞ − o)·(1/d)` is `±∞`, never `0·∞`).
+    /// their entry distances, four lanes per SSE register, NaN on the missed lanes (the child
+    /// ordering of the traversal relies on it). With a finite `1/d` and finite or
+    /// inverted-infinite boxes the arithmetic makes no NaN (`(±∞ − o)·(1/d)` is `±∞`, never
+    /// `0·∞`).
     #[inline(always)]
     fn slab8(n: &Node8, r: &Ray8, reach: f32) -> (u32, [Vec4; 2]) {
         let mut mask = 0u32;
@@ -413,8 +449,9 @@ impl TriangleBvh8 {
             }
             // Widening the smallest exit widens each (x ↦ max(x, x·(1+w)) is monotone).
             let exit = tf.max(tf * (1.0 + EXIT_WIDEN));
-            mask |= tn.cmple(exit).bitmask() << (4 * g);
-            *entry = tn;
+            let hit = tn.cmple(exit);
+            mask |= hit.bitmask() << (4 * g);
+            *entry = Vec4::select(hit, tn, Vec4::NAN);
         }
         (mask, entries)
     }
@@ -428,9 +465,9 @@ impl TriangleBvh8 {
     #[inline]
     fn slab8_avx(n: &Node8, r: &Ray8, reach: f32) -> (u32, [Vec4; 2]) {
         use std::arch::x86_64::{
-            _CMP_LE_OQ, _mm256_castps256_ps128, _mm256_cmp_ps, _mm256_extractf128_ps,
-            _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_set_m128,
-            _mm256_set1_ps, _mm256_sub_ps,
+            _CMP_LE_OQ, _mm256_blendv_ps, _mm256_castps256_ps128, _mm256_cmp_ps,
+            _mm256_extractf128_ps, _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps,
+            _mm256_set_m128, _mm256_set1_ps, _mm256_sub_ps,
         };
         let wide = |v: [Vec4; 2]| _mm256_set_m128(v[1].into(), v[0].into());
         let splat = |v: Vec4| _mm256_set_m128(v.into(), v.into());
@@ -447,10 +484,78 @@ impl TriangleBvh8 {
             tf = _mm256_min_ps(tf, _mm256_mul_ps(_mm256_sub_ps(far, o), inv));
         }
         let exit = _mm256_max_ps(tf, _mm256_mul_ps(tf, _mm256_set1_ps(1.0 + EXIT_WIDEN)));
-        let mask = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(tn, exit)) as u32;
+        let hit = _mm256_cmp_ps::<_CMP_LE_OQ>(tn, exit);
+        let mask = _mm256_movemask_ps(hit) as u32;
+        let tn = _mm256_blendv_ps(_mm256_set1_ps(f32::NAN), tn, hit);
         let lo = Vec4::from(_mm256_castps256_ps128(tn));
         let hi = Vec4::from(_mm256_extractf128_ps::<1>(tn));
         (mask, [lo, hi])
+    }
+
+    /// For each lane, how many lanes have a smaller ordering key than it: the key is the
+    /// entry distance's bits as an `i32` with the lane in the three low bits (distinct keys;
+    /// see the closest-hit traversal for why NaN lanes and `-0.0` are harmless).
+    #[inline(always)]
+    fn rank8(t: [f32; 8]) -> [u32; 8] {
+        let key: [i32; 8] = std::array::from_fn(|i| ((t[i].to_bits() & !7) | i as u32) as i32);
+        let mut nearer = [0u32; 8];
+        for (i, r) in nearer.iter_mut().enumerate() {
+            for &kj in &key {
+                *r += u32::from(kj < key[i]);
+            }
+        }
+        nearer
+    }
+
+    /// [`Self::rank8`] in one AVX2 register: eight broadcast-compare-subtract steps (the
+    /// compiler's own vectorisation of the portable loops took twice as many instructions).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn rank8_avx(t: [f32; 8]) -> [u32; 8] {
+        use std::arch::x86_64::{
+            _mm_castsi128_ps, _mm256_and_si256, _mm256_castps_si256, _mm256_castsi256_si128,
+            _mm256_cmpgt_epi32, _mm256_extracti128_si256, _mm256_or_si256,
+            _mm256_permutevar8x32_epi32, _mm256_set1_epi32, _mm256_setr_epi32, _mm256_setr_ps,
+            _mm256_setzero_si256, _mm256_sub_epi32,
+        };
+        let t = _mm256_castps_si256(_mm256_setr_ps(
+            t[0], t[1], t[2], t[3], t[4], t[5], t[6], t[7],
+        ));
+        let key = _mm256_or_si256(
+            _mm256_and_si256(t, _mm256_set1_epi32(!7)),
+            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+        );
+        let mut count = _mm256_setzero_si256();
+        for j in 0..8 {
+            let kj = _mm256_permutevar8x32_epi32(key, _mm256_set1_epi32(j));
+            // `key > kj` is all ones (−1) in the lanes lane `j` is nearer than.
+            count = _mm256_sub_epi32(count, _mm256_cmpgt_epi32(key, kj));
+        }
+        let half = |v| Vec4::from(_mm_castsi128_ps(v)).to_array().map(f32::to_bits);
+        let (lo, hi) = (
+            half(_mm256_castsi256_si128(count)),
+            half(_mm256_extracti128_si256::<1>(count)),
+        );
+        [lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]]
+    }
+
+    /// [`Self::rank8`] compiled for `isa` (for the tests: the traversal calls the kernels
+    /// directly).
+    #[cfg(test)]
+    fn rank8_isa(isa: Isa, t: [f32; 8]) -> [u32; 8] {
+        match isa {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2Fma(_) => {
+                #[allow(unsafe_code)]
+                // SAFETY: `rank8_avx` only needs AVX2; holding an `Isa::Avx2Fma` proves
+                // `Isa::detect` checked it (see `closest_isa`).
+                unsafe {
+                    Self::rank8_avx(t)
+                }
+            }
+            _ => Self::rank8(t),
+        }
     }
 
     /// Closest hit of `ray` on `(0, t_max]` with the [`closer`] tie rule, compiled for
@@ -495,7 +600,7 @@ impl TriangleBvh8 {
                     self.closest_avx2(ray, t_max, stack)
                 }
             }
-            _ => self.closest_one(ray, t_max, stack, Self::slab8, |_| {}),
+            _ => self.closest_one(ray, t_max, stack, &Self::PORTABLE),
         }
     }
 
@@ -526,7 +631,7 @@ impl TriangleBvh8 {
                     self.occluded_avx2(ray, t_max, stack)
                 }
             }
-            _ => self.occluded_one(ray, t_max, stack, Self::slab8, |_| {}),
+            _ => self.occluded_one(ray, t_max, stack, &Self::PORTABLE),
         }
     }
 
@@ -543,8 +648,11 @@ impl TriangleBvh8 {
             ray,
             t_max,
             stack,
-            |n, r, t| Self::slab8_avx(n, r, t),
-            |p| prefetch_line(p),
+            &Kernels {
+                slab: |n: &Node8, r: &Ray8, t: f32| Self::slab8_avx(n, r, t),
+                rank: |t: [f32; 8]| Self::rank8_avx(t),
+                prefetch: |p: *const u8| prefetch_line(p),
+            },
         )
     }
 
@@ -555,8 +663,11 @@ impl TriangleBvh8 {
             ray,
             t_max,
             stack,
-            |n, r, t| Self::slab8_avx(n, r, t),
-            |p| prefetch_line(p),
+            &Kernels {
+                slab: |n: &Node8, r: &Ray8, t: f32| Self::slab8_avx(n, r, t),
+                rank: |t: [f32; 8]| Self::rank8_avx(t),
+                prefetch: |p: *const u8| prefetch_line(p),
+            },
         )
     }
 
@@ -566,12 +677,11 @@ impl TriangleBvh8 {
         ray: &Ray,
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
-        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
-        prefetch: impl Fn(*const u8),
+        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
     ) -> Option<Option<Closest>> {
         let r8 = Ray8::new(ray.origin, ray.direction)?;
         let tr = TriangleRay::new(ray);
-        Some(self.closest_impl(&tr, &r8, t_max, stack, slab, prefetch))
+        Some(self.closest_impl(&tr, &r8, t_max, stack, k))
     }
 
     #[inline(always)]
@@ -580,12 +690,11 @@ impl TriangleBvh8 {
         ray: &Ray,
         t_max: f32,
         stack: &mut [u32; STACK],
-        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
-        prefetch: impl Fn(*const u8),
+        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
     ) -> Option<bool> {
         let r8 = Ray8::new(ray.origin, ray.direction)?;
         let tr = TriangleRay::new(ray);
-        Some(self.occluded_impl(&tr, &r8, t_max, stack, slab, prefetch))
+        Some(self.occluded_impl(&tr, &r8, t_max, stack, k))
     }
 
     /// [`Self::closest`] over many rays in one call: `out[i]` is `None` when ray `i` is not
@@ -611,7 +720,7 @@ impl TriangleBvh8 {
                     self.closest_many_avx2(rays, t_max, out, &mut stack)
                 }
             }
-            _ => self.closest_many_impl(rays, t_max, out, &mut stack, Self::slab8, |_| {}),
+            _ => self.closest_many_impl(rays, t_max, out, &mut stack, &Self::PORTABLE),
         }
     }
 
@@ -634,7 +743,7 @@ impl TriangleBvh8 {
                     self.occluded_many_avx2(rays, t_max, out, &mut stack)
                 }
             }
-            _ => self.occluded_many_impl(rays, t_max, out, &mut stack, Self::slab8, |_| {}),
+            _ => self.occluded_many_impl(rays, t_max, out, &mut stack, &Self::PORTABLE),
         }
     }
 
@@ -652,8 +761,11 @@ impl TriangleBvh8 {
             t_max,
             out,
             stack,
-            |n, r, t| Self::slab8_avx(n, r, t),
-            |p| prefetch_line(p),
+            &Kernels {
+                slab: |n: &Node8, r: &Ray8, t: f32| Self::slab8_avx(n, r, t),
+                rank: |t: [f32; 8]| Self::rank8_avx(t),
+                prefetch: |p: *const u8| prefetch_line(p),
+            },
         )
     }
 
@@ -671,8 +783,11 @@ impl TriangleBvh8 {
             t_max,
             out,
             stack,
-            |n, r, t| Self::slab8_avx(n, r, t),
-            |p| prefetch_line(p),
+            &Kernels {
+                slab: |n: &Node8, r: &Ray8, t: f32| Self::slab8_avx(n, r, t),
+                rank: |t: [f32; 8]| Self::rank8_avx(t),
+                prefetch: |p: *const u8| prefetch_line(p),
+            },
         )
     }
 
@@ -683,14 +798,13 @@ impl TriangleBvh8 {
         t_max: f32,
         out: &mut [Option<Option<Closest>>],
         stack: &mut [(u32, f32); STACK],
-        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
-        prefetch: impl Fn(*const u8),
+        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
     ) {
         for (ray, o) in rays.iter().zip(out.iter_mut()) {
             *o = if !ray.is_valid() {
                 Some(None)
             } else {
-                self.closest_one(ray, t_max, stack, &slab, &prefetch)
+                self.closest_one(ray, t_max, stack, k)
             };
         }
     }
@@ -702,14 +816,13 @@ impl TriangleBvh8 {
         t_max: f32,
         out: &mut [Option<bool>],
         stack: &mut [u32; STACK],
-        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
-        prefetch: impl Fn(*const u8),
+        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
     ) {
         for (ray, o) in rays.iter().zip(out.iter_mut()) {
             *o = if !ray.is_valid() {
                 Some(false)
             } else {
-                self.occluded_one(ray, t_max, stack, &slab, &prefetch)
+                self.occluded_one(ray, t_max, stack, k)
             };
         }
     }
@@ -720,20 +833,20 @@ impl TriangleBvh8 {
     #[cold]
     #[inline(never)]
     fn closest_fresh_stack(&self, ray: &Ray, t_max: f32) -> Option<Option<Closest>> {
-        self.closest_one(ray, t_max, &mut [(0, 0.0); STACK], Self::slab8, |_| {})
+        self.closest_one(ray, t_max, &mut [(0, 0.0); STACK], &Self::PORTABLE)
     }
 
     #[cold]
     #[inline(never)]
     fn occluded_fresh_stack(&self, ray: &Ray, t_max: f32) -> Option<bool> {
-        self.occluded_one(ray, t_max, &mut [0; STACK], Self::slab8, |_| {})
+        self.occluded_one(ray, t_max, &mut [0; STACK], &Self::PORTABLE)
     }
 
     /// Asks for the cache lines of child `c` (a node or a leaf batch) ahead of its visit:
     /// children pushed on the stack are visited later, and on the 940k-triangle mesh a ray is
     /// bound by memory latency. Only addresses are formed (`wrapping_add`), nothing is read.
     #[inline(always)]
-    fn prefetch_child(&self, c: u32, prefetch: &impl Fn(*const u8)) {
+    fn prefetch_child(&self, c: u32, prefetch: &impl Prefetch) {
         if !self.prefetch {
             return;
         }
@@ -786,8 +899,7 @@ impl TriangleBvh8 {
         r: &Ray8,
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
-        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
-        prefetch: impl Fn(*const u8),
+        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
     ) -> Option<Closest> {
         let mut best = Closest {
             prim: u32::MAX,
@@ -798,14 +910,11 @@ impl TriangleBvh8 {
         if let Some(batch) = self.root_leaf {
             self.leaf_closest(batch, tr, &mut t_max, &mut best);
         } else if !self.nodes.is_empty() {
-            self.closest_loop(tr, r, t_max, &mut best, stack, slab, prefetch);
+            self.closest_loop(tr, r, t_max, &mut best, stack, k);
         }
         (best.prim != u32::MAX).then_some(best)
     }
 
-    // The two compiled kernels (slab test, prefetch) are parameters so that one source serves
-    // both instruction sets; bundling them in a struct would only rename them.
-    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn closest_loop(
         &self,
@@ -814,8 +923,7 @@ impl TriangleBvh8 {
         mut t_max: f32,
         best: &mut Closest,
         stack: &mut [(u32, f32); STACK],
-        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
-        prefetch: impl Fn(*const u8),
+        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
     ) {
         let mut sp = 0usize;
         let mut cur = 0u32;
@@ -826,7 +934,7 @@ impl TriangleBvh8 {
                 reach = t_max + t_max * TIE_SLACK;
             } else {
                 let n = &self.nodes[cur as usize];
-                let (mask, tn) = slab(n, r, reach);
+                let (mask, tn) = (k.slab)(n, r, reach);
                 let tn = [tn[0].to_array(), tn[1].to_array()];
                 if mask != 0 {
                     let first = mask.trailing_zeros() as usize;
@@ -848,27 +956,36 @@ impl TriangleBvh8 {
                         };
                         stack[sp] = (n.child[far], t_far);
                         sp += 1;
-                        self.prefetch_child(n.child[far], &prefetch);
+                        self.prefetch_child(n.child[far], &k.prefetch);
                         cur = n.child[near];
                         continue;
                     }
-                    // Push every hit child, then sort the pushed run far to near so the
-                    // nearest is on top (insertion sort: at most eight entries).
-                    let base = sp;
+                    // Three or more children: each goes below the top by the number of
+                    // hit children nearer than it, so that the nearest ends on top. The
+                    // counts come from all-pairs comparisons (vectorised, no branch per
+                    // pair: the insertion sort they replace mispredicted). Keys are the
+                    // entry distances' bits (non-negative floats order as their bits; a
+                    // `-0.0` entry, negative as an `i32`, counts as nearest) with the lane
+                    // in the three low bits, so they are distinct; missed lanes hold NaN
+                    // (see `slab8`), whose key exceeds every finite or infinite entry's, so
+                    // they are nearer than no hit lane and the hit lanes fill the `k` slots
+                    // exactly. The order is only a heuristic (every pushed child within
+                    // reach is visited), so the coarsened key changes no result.
+                    let t8 = [
+                        tn[0][0], tn[0][1], tn[0][2], tn[0][3], tn[1][0], tn[1][1], tn[1][2],
+                        tn[1][3],
+                    ];
+                    let nearer = (k.rank)(t8);
+                    let top = sp + mask.count_ones() as usize - 1;
                     let mut m = mask;
                     while m != 0 {
-                        let i = m.trailing_zeros() as usize;
+                        let i = m.trailing_zeros() as usize & 7;
                         m &= m - 1;
-                        let e = (n.child[i], tn[i >> 2][i & 3]);
-                        let mut j = sp;
-                        while j > base && stack[j - 1].1 < e.1 {
-                            stack[j] = stack[j - 1];
-                            j -= 1;
-                        }
-                        stack[j] = e;
-                        self.prefetch_child(e.0, &prefetch);
-                        sp += 1;
+                        let c = n.child[i];
+                        stack[top - nearer[i] as usize] = (c, t8[i]);
+                        self.prefetch_child(c, &k.prefetch);
                     }
+                    sp = top + 1;
                 }
             }
             // Pop the nearest pending child still within reach.
@@ -893,13 +1010,12 @@ impl TriangleBvh8 {
         r: &Ray8,
         t_max: f32,
         stack: &mut [u32; STACK],
-        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
-        prefetch: impl Fn(*const u8),
+        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
     ) -> bool {
         if let Some(batch) = self.root_leaf {
             return intersect_triangle4(tr, &self.batches[batch as usize], t_max).mask != 0;
         }
-        !self.nodes.is_empty() && self.occluded_loop(tr, r, t_max, stack, slab, prefetch)
+        !self.nodes.is_empty() && self.occluded_loop(tr, r, t_max, stack, k)
     }
 
     #[inline(always)]
@@ -909,8 +1025,7 @@ impl TriangleBvh8 {
         r: &Ray8,
         t_max: f32,
         stack: &mut [u32; STACK],
-        slab: impl Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]),
-        prefetch: impl Fn(*const u8),
+        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
     ) -> bool {
         let hit =
             |batch: u32| intersect_triangle4(tr, &self.batches[batch as usize], t_max).mask != 0;
@@ -919,7 +1034,7 @@ impl TriangleBvh8 {
         let mut cur = 0u32;
         loop {
             let n = &self.nodes[cur as usize];
-            let (mut m, _) = slab(n, r, reach);
+            let (mut m, _) = (k.slab)(n, r, reach);
             // Leaves first (an early exit saves the subtrees), inner children pushed.
             while m != 0 {
                 let i = m.trailing_zeros() as usize;
@@ -932,7 +1047,7 @@ impl TriangleBvh8 {
                 } else {
                     stack[sp] = c;
                     sp += 1;
-                    self.prefetch_child(c, &prefetch);
+                    self.prefetch_child(c, &k.prefetch);
                 }
             }
             if sp == 0 {
@@ -948,6 +1063,46 @@ impl TriangleBvh8 {
 mod tests {
     use super::*;
     use crate::bvh::BuildQuality;
+
+    #[test]
+    fn bvh8_rank_orders_hit_lanes_in_both_versions() {
+        // Entry distances as the slab test leaves them: non-negative (including -0.0, which
+        // `max(0, x)` can return), possibly equal or infinite, NaN on missed lanes. The hit
+        // lanes' counts must be a permutation of 0..k (each gets its own stack slot), nearer
+        // entries lower, and both compiled versions must agree.
+        let mut rng = crate::testing::SplitMix::new(11);
+        let pool = [0.0, -0.0, 1.0, 1.0, 2.5, f32::INFINITY, 1e-40, 3.0e38];
+        for _ in 0..2000 {
+            let t: [f32; 8] = std::array::from_fn(|_| {
+                let r = rng.f32();
+                if r < 0.3 {
+                    f32::NAN
+                } else if r < 0.6 {
+                    pool[(rng.next_u64() % pool.len() as u64) as usize]
+                } else {
+                    rng.f32() * 10.0
+                }
+            });
+            let rank = TriangleBvh8::rank8(t);
+            for isa in [Isa::Portable, Isa::detect()] {
+                assert_eq!(TriangleBvh8::rank8_isa(isa, t), rank, "{t:?}");
+            }
+            let hit: Vec<usize> = (0..8).filter(|&i| !t[i].is_nan()).collect();
+            let mut seen: Vec<u32> = hit.iter().map(|&i| rank[i]).collect();
+            seen.sort_unstable();
+            assert_eq!(seen, (0..hit.len() as u32).collect::<Vec<_>>(), "{t:?}");
+            for &i in &hit {
+                for &j in &hit {
+                    // Strictly nearer (beyond the three key bits the lane number takes):
+                    // ranked lower. -0.0 counts as the nearest.
+                    let key = |x: f32| if x == 0.0 { -1.0 } else { x };
+                    if key(t[i]) < key(t[j]) && t[i].to_bits() >> 3 != t[j].to_bits() >> 3 {
+                        assert!(rank[i] < rank[j], "{t:?}");
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn bvh8_leaves_hold_every_triangle_once() {
