@@ -727,7 +727,8 @@ fn raster_prim<FS: FragmentShader>(
 ) -> u64 {
     let mut count = 0u64;
     if single && !fs.writes_depth() {
-        let fset = FullSetup::new(p, &rect);
+        // Formed at the first full block: most small triangles have none.
+        let mut fset: Option<Option<FullSetup>> = None;
         // One output buffer for all the primitive's full blocks (its colours outside the
         // written mask are never read, so it is not cleared between blocks).
         let mut out = BlockOutput::default();
@@ -737,8 +738,14 @@ fn raster_prim<FS: FragmentShader>(
             offsets[0],
             EdgeWidth::Auto,
             &mut |bx, by, m| {
-                count += match &fset {
-                    Some(f) if m == u16::MAX => {
+                let full = if m == u16::MAX {
+                    fset.get_or_insert_with(|| FullSetup::new(p, &rect))
+                        .as_ref()
+                } else {
+                    None
+                };
+                count += match full {
+                    Some(f) => {
                         let o = &mut out;
                         if ctx.n == 0 {
                             shade_full_block::<FS, 0>(ctx, fs, tile, p, arena, format, f, o, bx, by)

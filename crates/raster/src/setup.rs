@@ -226,6 +226,11 @@ pub fn snap(x: f32) -> Option<i64> {
 trait EdgeInt: Copy + PartialOrd + std::ops::Add<Output = Self> + std::ops::Mul<Output = Self> {
     const ZERO: Self;
     fn from_i64(v: i64) -> Self;
+    /// The per-pixel edge tests of a 4×4 block ([`pixel_mask`]).
+    #[inline]
+    fn pixel_mask(w: &EdgeWalk<Self>) -> u16 {
+        pixel_mask(w)
+    }
 }
 
 impl EdgeInt for i32 {
@@ -233,6 +238,28 @@ impl EdgeInt for i32 {
     #[inline]
     fn from_i64(v: i64) -> Self {
         v as i32
+    }
+    /// [`pixel_mask`] four pixels at a time: a pixel is inside when none of its three edge
+    /// values is negative, i.e. when the sign bit of their OR is clear. The values are the
+    /// same sums as the scalar steps (no overflow: the i32 walk's range guarantee).
+    #[inline]
+    fn pixel_mask(w: &EdgeWalk<i32>) -> u16 {
+        use wide::i32x4;
+        let row = |k: usize| {
+            let (e, d) = (w.e[k], w.dx[k]);
+            i32x4::new([e, e + d, e + d + d, e + d + d + d])
+        };
+        let mut r = [row(0), row(1), row(2)];
+        let dy = [0, 1, 2].map(|k| i32x4::splat(w.dy[k]));
+        let mut m = 0u32;
+        for j in 0..4 {
+            let outside = (r[0] | r[1] | r[2]).to_bitmask();
+            m |= (!outside & 0xF) << (4 * j);
+            for k in 0..3 {
+                r[k] += dy[k];
+            }
+        }
+        m as u16
     }
 }
 
@@ -296,25 +323,20 @@ fn offset_in_pixel(o: [i64; 2]) -> bool {
     (0..=SUBPIXEL_ONE).contains(&o[0]) && (0..=SUBPIXEL_ONE).contains(&o[1])
 }
 
-/// The pixel mask of a 4×4 block restricted to `rect`.
+/// The pixel mask of a 4×4 block restricted to `rect`: the block's columns in
+/// `[rect.x0, rect.x1]` (one nibble, repeated on the four rows) and its rows in
+/// `[rect.y0, rect.y1]` (whole nibbles).
+#[inline]
 fn rect_mask(rect: &PixelRect, bx: i32, by: i32) -> u16 {
-    if bx >= rect.x0 && bx + 3 <= rect.x1 && by >= rect.y0 && by + 3 <= rect.y1 {
-        return u16::MAX;
+    let span = |lo: i32, hi: i32| ((lo.clamp(0, 4) as u32), ((hi + 1).clamp(0, 4) as u32));
+    let (c0, c1) = span(rect.x0 - bx, rect.x1 - bx);
+    let (r0, r1) = span(rect.y0 - by, rect.y1 - by);
+    if c0 >= c1 || r0 >= r1 {
+        return 0;
     }
-    let mut m = 0u16;
-    for j in 0..4 {
-        let y = by + j;
-        if y < rect.y0 || y > rect.y1 {
-            continue;
-        }
-        for i in 0..4 {
-            let x = bx + i;
-            if x >= rect.x0 && x <= rect.x1 {
-                m |= 1 << (4 * j + i);
-            }
-        }
-    }
-    m
+    let cols = ((1u32 << c1) - 1) & !((1u32 << c0) - 1);
+    let rows = ((1u32 << (4 * r1)) - 1) & !((1u32 << (4 * r0)) - 1);
+    ((cols * 0x1111) & rows) as u16
 }
 
 /// The generic hierarchical walk (see [`for_each_block`]).
@@ -356,7 +378,7 @@ fn walk<T: EdgeInt>(
                 let m = match classify(&w, 3) {
                     Class::Outside => 0,
                     Class::Inside => rm,
-                    Class::Partial => pixel_mask(&w) & rm,
+                    Class::Partial => T::pixel_mask(&w) & rm,
                 };
                 if m != 0 {
                     emit(bx, by, m);
@@ -457,7 +479,7 @@ fn walk_4x4<T: EdgeInt>(
             let m = match classify(&w, 3) {
                 Class::Outside => 0,
                 Class::Inside => rm,
-                Class::Partial => pixel_mask(&w) & rm,
+                Class::Partial => T::pixel_mask(&w) & rm,
             };
             if m != 0 {
                 emit(bx, by, m);
