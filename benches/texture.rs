@@ -3,7 +3,9 @@
 //! one study frame per filter (the time column of `cargo xtask texture-study`'s
 //! time-vs-error table; the errors are computed there and asserted in the crate's tests).
 //! `texture_screen_lookup` is the raster bench's textured quad without the rasterizer: the
-//! fast path against the general one (and the 2×2-quad lookup) in the same run.
+//! fast path against the general one (and the 2×2-quad lookup) in the same run, and the
+//! trilinear pass in 4×4-block order through `sample_block` and `sample_quad`, for f32 and
+//! RGBA8 storage.
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use infographe_texture::mipmap::MipChain;
@@ -94,6 +96,68 @@ fn screen_lookups(c: &mut Criterion) {
                 })
             });
         }
+    }
+    // The same checkerboard stored as RGBA8 (the bench colours' nearest codes, as GL stores
+    // them), and the pass in the rasterizer's 4×4-block order for the block lookup.
+    let code = |v: Vec4| v.to_array().map(infographe_texture::texel::quantise_unorm8);
+    let tex8 = infographe_texture::procedural::checkerboard_texture_rgba8(
+        1024,
+        32,
+        code(Vec4::new(0.9, 0.9, 0.9, 1.0)),
+        code(Vec4::new(0.1, 0.2, 0.3, 1.0)),
+        infographe_texture::ColorSpace::Linear,
+    )
+    .expect("checkerboard");
+    tex8.build_mipmaps();
+    type Block = ([f32; 16], [f32; 16], [Vec2; 4], [Vec2; 4]);
+    let blocks: Vec<Block> = (0..rows / 4)
+        .flat_map(|by| (0..w / 4).map(move |bx| (4 * bx, 4 * by)))
+        .map(|(x, y)| {
+            let p: [Vec2; 16] = std::array::from_fn(|k| st(x + k as u32 % 4, y + k as u32 / 4));
+            let d = |q: usize, o: usize| {
+                let first = [0, 2, 8, 10][q];
+                p[first + o] - p[first]
+            };
+            (
+                p.map(|v| v.x),
+                p.map(|v| v.y),
+                std::array::from_fn(|q| d(q, 1)),
+                std::array::from_fn(|q| d(q, 4)),
+            )
+        })
+        .collect();
+    let sampler = Sampler::trilinear();
+    for (storage, t) in [("f32", &tex), ("rgba8", &tex8)] {
+        let bound = t.bind(&sampler);
+        g.bench_function(
+            BenchmarkId::new(format!("trilinear_{storage}"), "block"),
+            |b| {
+                b.iter(|| {
+                    let mut acc = 0.0f32;
+                    for (s, t, dx, dy) in &blocks {
+                        let c = bound.sample_block(black_box(s), t, dx, dy, u16::MAX);
+                        acc += c[0][5] + c[3][10];
+                    }
+                    acc
+                })
+            },
+        );
+        g.bench_function(
+            BenchmarkId::new(format!("trilinear_{storage}"), "quads_of_blocks"),
+            |b| {
+                b.iter(|| {
+                    let mut acc = 0.0f32;
+                    for (s, t, dx, dy) in &blocks {
+                        for (q, first) in [0usize, 2, 8, 10].into_iter().enumerate() {
+                            let p = [first, first + 1, first + 4, first + 5]
+                                .map(|k| Vec2::new(s[k], t[k]));
+                            acc += bound.sample_quad(black_box(p), dx[q], dy[q])[1].x;
+                        }
+                    }
+                    acc
+                })
+            },
+        );
     }
     for (name, sampler) in filters {
         let bound = tex.bind(&sampler);

@@ -1,16 +1,18 @@
-//! The fast path of the common isotropic lookups on RGBA f32 textures: nearest, bilinear and
-//! trilinear (`GL_LINEAR_MIPMAP_LINEAR`) with repeat on power-of-two sizes or clamp-to-edge on
-//! any size (sides up to 2^22), no anisotropy. Everything else takes the general path.
+//! The fast path of the common isotropic lookups on RGBA textures (f32 texels, or 8-bit
+//! RGBA8 / SRGB8_ALPHA8 texels): nearest, bilinear and trilinear (`GL_LINEAR_MIPMAP_LINEAR`)
+//! with repeat on power-of-two sizes or clamp-to-edge on any size (sides up to 2^22), no
+//! anisotropy. Everything else takes the general path.
 //!
 //! It computes exactly what the general path ([`crate::sampler`]) computes, the same IEEE
 //! operations on the same values, so the results are **bit-identical** (the tests compare the
 //! two on random, negative, huge, infinite and NaN coordinates and derivatives, for every
-//! kind, wrap pair and LOD clamp, on power-of-two, odd, one-texel and one-row textures). What
-//! it saves:
+//! kind, wrap pair and LOD clamp, on power-of-two, odd, one-texel and one-row textures, for
+//! each storage). What it saves:
 //!
-//! - the choice of path: a `Plan` (kind × wrap pair, 12 monomorphised kernels) made once per
-//!   sampler by [`crate::Texture2D::bind`] (or per call by `Texture2D::sample`), so a lookup
-//!   dispatches on one small integer instead of matching the sampler's enums per texel;
+//! - the choice of path: a `Plan` (kind × wrap pair, 12 kernels, monomorphised again per
+//!   stored texel type) made once per sampler by [`crate::Texture2D::bind`] (or per call by
+//!   `Texture2D::sample`), so a lookup dispatches on one small integer instead of matching
+//!   the sampler's enums per texel;
 //! - the coordinate arithmetic in SSE lanes (glam `Vec4`): `[s, t, s, t]` of both trilinear
 //!   levels for one lookup, or the four points of a quad; texel-space coordinates below 2^21
 //!   (every ordinary one) take an exact "magic number" floor and integer wraps (repeat on a
@@ -21,11 +23,40 @@
 //! - the quad lookup ([`crate::BoundTexture::sample_quad`]) computes λ and the level choice
 //!   once for a 2×2 pixel quad that shares its derivatives (as llvmpipe does), then does four
 //!   lookups; λ itself ([`crate::lod::lambda`], shared with the general path) has no square
-//!   root, division or libm call.
+//!   root, division or libm call;
+//! - the block lookup ([`crate::BoundTexture::sample_block`], a rasterizer's 4×4 block, SoA in
+//!   and out) computes the four quads' λ together in SSE lanes (`lod::lambda_sized4`) and
+//!   their levels before any texel work, so that four independent latency chains overlap
+//!   instead of one per quad, then filters each quad with its four pixels in the lanes: f32
+//!   texels blend per pixel (channels in the lanes, the texel as loaded) and the colours are
+//!   transposed once; 8-bit texels are decoded straight into pixel lanes (four texels read
+//!   as four 32-bit words, a byte per lane) and blend per channel.
 //!
-//! On the raster bench's textured quad (`benches/texture.rs`, `texture_screen_lookup`) the
-//! quad lookup is the fast one: a single trilinear lookup is bound by the latency of the chain
-//! λ → level → address → texel, which the quad shares among four pixels.
+//! 8-bit texels are read as bytes and decoded in registers, never level by level: unorm by
+//! the division-free exact `b/255` of `unorm8x4` (`y = b·65793·2^-24` exactly, then one ulp
+//! up by `y + y·1.5·2^-24`; all 256 codes are checked against the division), sRGB colour
+//! through [`crate::texel::SRGB8_TO_LINEAR`]. Nothing allocates on the lookup paths.
+//!
+//! Measured (the bench's 1080p pass: 1024² checkerboard, `s ∈ [0, 2]`, `t ∈ [0, 1]`, trilinear,
+//! λ ≈ 0.09 so both levels 0 and 1 are read, derivatives from each quad's own differences, in
+//! the rasterizer's 4×4-block order; `examples/screen_pass.rs`, all variants interleaved in
+//! one run, best of 7 runs of 5 passes, thread CPU time, one core of the 2-core machine):
+//!
+//! | storage | `sample_quad` ×4 per block | `sample_block` | instructions / pixel (quad, block) |
+//! |---|---|---|---|
+//! | RGBA f32 | 19.9 ns/pixel (50 Mpx/s) | 16.9 ns/pixel (59 Mpx/s) | 219, 219 |
+//! | RGBA8 unorm | 25.3 ns/pixel (40 Mpx/s) | 21.5 ns/pixel (47 Mpx/s) | 284, 265 |
+//! | SRGB8_ALPHA8 | 28.8 ns/pixel (35 Mpx/s) | 22.2 ns/pixel (45 Mpx/s) | 364, 308 |
+//!
+//! (Two runs at load ≈ 4.8 agreed to 0.1 ns; the pass's loop and coordinates alone take
+//! 0.3 ns/pixel and 3 instructions; instruction counts by `valgrind --tool=callgrind`, two
+//! passes minus one.) The block beats four quads at the same instruction count for f32: the
+//! four λ chains overlap. The lookups are bound by instruction throughput, not memory: the
+//! f32 pyramid (21 MiB) streams once per frame, about 10 bytes per pixel, so the 4× smaller
+//! 8-bit texels buy nothing here and their decoding (per texel and channel a conversion and
+//! three exact operations, or a table load) costs about a quarter more per pixel. They can
+//! only pay where memory bandwidth or cache capacity is the limit (many or large textures,
+//! both cores streaming), which this pass does not measure.
 
 use crate::lod::{self, LodParams};
 use crate::mipmap::LevelInfo;

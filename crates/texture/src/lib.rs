@@ -13,7 +13,8 @@
 //!   trilinear, GL-style anisotropic probes and EWA, with λ exactly per OpenGL 4.6 §8.14
 //!   ([`lod`]) and the pyramid in one contiguous block built lazily ([`mipmap`]); the common
 //!   nearest/bilinear/trilinear cases run a bit-identical fast path ([`fast`]), best reached
-//!   through [`Texture2D::bind`] → [`BoundTexture::sample_quad`] for 2×2 pixel quads.
+//!   through [`Texture2D::bind`] → [`BoundTexture::sample_quad`] for 2×2 pixel quads or
+//!   [`BoundTexture::sample_block`] for a rasterizer's 4×4 blocks (SoA).
 //! - [`CubeMap`]: GL face selection, seamless filtering, equirect conversion ([`cube`]).
 //! - Bump and normal mapping ([`bump`]); displacement mapping on the shared
 //!   [`TriangleMesh`] ([`mesh`]: validation, subdivision to an edge length, MikkTSpace-
