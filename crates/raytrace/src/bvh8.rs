@@ -45,7 +45,7 @@ thread_local! {
 
 /// Trees with more node and leaf bytes than this prefetch the children they push. Measured:
 /// the bunny's 350 KB tree ran 15% more instructions with prefetching and gained nothing; the
-/// 940k-triangle tree (85 MB) gained ~30% on random rays. 2 MiB is half this CPU's L2.
+/// 940k-triangle tree (then 85 MB) gained ~30% on random rays. 2 MiB is half this CPU's L2.
 const PREFETCH_ABOVE: usize = 2 << 20;
 
 /// SAH price of visiting an 8-wide node (one [`TriangleBvh8::slab8`] per unit of area).
@@ -158,8 +158,13 @@ const LEAF_BIT: u32 = 1 << 31;
 
 /// Eight children's boxes, `b[axis][0]` the minima and `b[axis][1]` the maxima, lane `i` for
 /// child `i`; empty lanes hold the inverted box `[+∞, −∞]`, which no ray enters.
+///
+/// 224 bytes, aligned to 32 (each `[Vec4; 2]` is one aligned AVX load): at 64 the padding
+/// made it 256 bytes, and a node spans four cache lines either way. On the 940k-triangle
+/// mesh the smaller nodes and [`Triangle4`] batches cut the misses of a 2 MiB cache by ~2.5%
+/// (callgrind cache simulation) and random rays ran 8–20% faster in three alternating runs.
 #[derive(Debug, Clone, Copy)]
-#[repr(C, align(64))]
+#[repr(C, align(32))]
 struct Node8 {
     b: [[[Vec4; 2]; 2]; 3],
     /// Inner child: node index; leaf child: `LEAF_BIT | batch`.

@@ -185,9 +185,10 @@ pub fn intersect_triangle_arrays(
 /// [`intersect_triangle4`]: the permuted components of the watertight test are then whole
 /// vector loads. Leaves with fewer than four triangles repeat their last one (a repeated
 /// triangle gives the same hit with the same index, which the tie rule never prefers to
-/// itself).
+/// itself). 160 bytes aligned to 32: three cache lines wherever it starts (see the
+/// `Node8` layout note in `bvh8.rs`).
 #[derive(Debug, Clone, Copy, Default)]
-#[repr(C, align(64))]
+#[repr(C, align(32))]
 pub struct Triangle4 {
     /// Vertex coordinates, `p[vertex][axis]`, lane `i` for triangle `i`.
     pub p: [[Vec4; 3]; 3],
