@@ -536,10 +536,17 @@ fn write_color(ctx: &Ctx<'_>, tile: &mut Tile, idx: usize, src: Vec4) {
         return;
     }
     let dst = &mut tile.color[idx];
-    *dst = match &ctx.state.blend {
-        Some(b) if !(ctx.opaque_skip && src.w == 1.0) => blend_one(ctx, b, src, *dst),
+    *dst = color_f32(ctx, src, *dst);
+}
+
+/// The stored value of an f32 sample after `src` is written onto `dst` (blended, unless the
+/// draw does not blend or an opaque source may skip it).
+#[inline(always)]
+fn color_f32(ctx: &Ctx<'_>, src: Vec4, dst: [f32; 4]) -> [f32; 4] {
+    match &ctx.state.blend {
+        Some(b) if !(ctx.opaque_skip && src.w == 1.0) => blend_one(ctx, b, src, dst),
         _ => src.to_array(),
-    };
+    }
 }
 
 /// [`write_color`] into an 8-bit target. Unorm: the source quantised, then blended in fixed
@@ -1091,6 +1098,17 @@ fn store_block(
         store_rows(&mut tile.depth, base, m, code);
     }
     let uniform = crate::lanes::uniform(&out.color);
+    if ctx.color == ColorFormat::Rgba32F {
+        // Over one bounds-checked span of the tile.
+        let span = &mut tile.color[base..base + 3 * TILE as usize + 4];
+        for t in 0..16 {
+            if m & (1 << t) != 0 {
+                let dst = &mut span[(t >> 2) * TILE as usize + (t & 3)];
+                *dst = color_f32(ctx, uniform.unwrap_or(out.color[t]), *dst);
+            }
+        }
+        return;
+    }
     if ctx.color != ColorFormat::Rgba8Unorm {
         let mut bits = m;
         while bits != 0 {
