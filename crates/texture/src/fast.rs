@@ -1202,6 +1202,16 @@ mod tests {
             mip: MipFilter::Nearest,
             ..Sampler::trilinear()
         });
+        // GL_NEAREST_MIPMAP_LINEAR and GL_NEAREST_MIPMAP_NEAREST (switch-over point ½).
+        samplers.push(Sampler {
+            min: Filter::Nearest,
+            ..Sampler::trilinear()
+        });
+        samplers.push(Sampler {
+            min: Filter::Nearest,
+            mip: MipFilter::Nearest,
+            ..Sampler::trilinear()
+        });
         samplers.push(Sampler::anisotropic(4));
         samplers.push(Sampler::ewa(8.0));
         let mut fast_hits = 0;
