@@ -145,9 +145,11 @@ fn bench_format(c: &mut Criterion, format: ColorFormat, suffix: &str) {
         g.finish();
     }
 
-    // Textured full-screen quad, trilinear, the texture minified ~1.9× horizontally: the
-    // RGBA8 texture (llvmpipe's) through the block lookup, then the baselines: the same
-    // texels in f32 storage, and the per-quad and per-pixel lookups (same bits).
+    // Textured full-screen quad, trilinear, the texture minified ~1.9× horizontally:
+    // llvmpipe's RGBA8 texels held as f32 (the faster storage here: the lookup is bound by
+    // instructions, not memory, and decoding bytes adds some) through the block lookup, then
+    // the same texels in RGBA8 storage, and the per-quad and per-pixel lookups. All give the
+    // same bits.
     let (quad, quad_idx) = textured_quad();
     let tvs = VertexFn::new(
         &[Interpolation::Perspective; 2],
@@ -160,10 +162,10 @@ fn bench_format(c: &mut Criterion, format: ColorFormat, suffix: &str) {
     let sampler = Sampler::trilinear();
     let (tex8, tex32) = (checker_texture(true), checker_texture(false));
     let cases = [
-        ("", &tex8, Lookup::Block),
-        ("_f32_texels", &tex32, Lookup::Block),
-        ("_per_quad", &tex8, Lookup::Quad),
-        ("_per_pixel", &tex8, Lookup::Pixel),
+        ("", &tex32, Lookup::Block),
+        ("_rgba8_texels", &tex8, Lookup::Block),
+        ("_per_quad", &tex32, Lookup::Quad),
+        ("_per_pixel", &tex32, Lookup::Pixel),
     ];
     for (name, tex, lookup) in cases {
         let tfs = Textured {

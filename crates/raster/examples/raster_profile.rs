@@ -126,7 +126,10 @@ fn main() {
             let tex = checker_texture(rgba8);
             for lookup in [Lookup::Block, Lookup::Quad, Lookup::Pixel] {
                 let name = format!("{lookup:?}").to_lowercase();
-                if one.as_ref().is_some_and(|o| !rgba8 || !name.ends_with(o.as_str())) {
+                if one
+                    .as_ref()
+                    .is_some_and(|o| !rgba8 || !name.ends_with(o.as_str()))
+                {
                     continue;
                 }
                 let fs = Textured {
