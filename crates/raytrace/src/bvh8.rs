@@ -605,7 +605,7 @@ impl TriangleBvh8 {
                     self.closest_avx2(ray, t_max, stack)
                 }
             }
-            _ => self.closest_one(ray, t_max, stack, &Self::PORTABLE),
+            _ => self.closest_portable(ray, t_max, stack),
         }
     }
 
@@ -636,8 +636,28 @@ impl TriangleBvh8 {
                     self.occluded_avx2(ray, t_max, stack)
                 }
             }
-            _ => self.occluded_one(ray, t_max, stack, &Self::PORTABLE),
+            _ => self.occluded_portable(ray, t_max, stack),
         }
+    }
+
+    // The portable traversals are out of line like the AVX2 ones: inlined, they made
+    // `LocalKey::with` too large to inline, and its thread-local lookup became a call
+    // through a function pointer on every ray (callgrind, bunny occlusion rays: 465 → 422
+    // instructions per camera ray, 641 → 598 per random ray; closest hit, whose `with` stays
+    // out of line, 549 → 544).
+    #[inline(never)]
+    fn closest_portable(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        stack: &mut [(u32, f32); STACK],
+    ) -> Option<Option<Closest>> {
+        self.closest_one(ray, t_max, stack, &Self::PORTABLE)
+    }
+
+    #[inline(never)]
+    fn occluded_portable(&self, ray: &Ray, t_max: f32, stack: &mut [u32; STACK]) -> Option<bool> {
+        self.occluded_one(ray, t_max, stack, &Self::PORTABLE)
     }
 
     #[cfg(target_arch = "x86_64")]
