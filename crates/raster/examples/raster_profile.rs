@@ -120,16 +120,17 @@ fn main() {
             depth: None,
             ..PipelineState::default()
         };
-        // `RASTER_PROFILE_LOOKUP=block` (or `quad`, `pixel`) keeps one lookup, RGBA8 only.
-        let one = env("RASTER_PROFILE_LOOKUP");
+        // `RASTER_PROFILE_LOOKUP=block` (or `quad`, `pixel`) keeps one lookup,
+        // `RASTER_PROFILE_TEXELS=f32` (or `rgba8`) one texel storage.
+        let (one, texels) = (env("RASTER_PROFILE_LOOKUP"), env("RASTER_PROFILE_TEXELS"));
         for rgba8 in [true, false] {
+            if texels.as_deref().is_some_and(|t| (t == "rgba8") != rgba8) {
+                continue;
+            }
             let tex = checker_texture(rgba8);
             for lookup in [Lookup::Block, Lookup::Quad, Lookup::Pixel] {
                 let name = format!("{lookup:?}").to_lowercase();
-                if one
-                    .as_ref()
-                    .is_some_and(|o| !rgba8 || !name.ends_with(o.as_str()))
-                {
+                if one.as_deref().is_some_and(|o| o != name) {
                     continue;
                 }
                 let fs = Textured {
