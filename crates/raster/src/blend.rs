@@ -60,6 +60,41 @@ pub enum BlendFactor {
     SrcAlphaSaturate,
 }
 
+impl BlendEquation {
+    /// Every equation.
+    pub const ALL: [BlendEquation; 5] = [
+        BlendEquation::Add,
+        BlendEquation::Subtract,
+        BlendEquation::ReverseSubtract,
+        BlendEquation::Min,
+        BlendEquation::Max,
+    ];
+}
+
+impl BlendFactor {
+    /// Every factor, in declaration order.
+    pub const ALL: [BlendFactor; 15] = {
+        use BlendFactor::*;
+        [
+            Zero,
+            One,
+            SrcColor,
+            OneMinusSrcColor,
+            DstColor,
+            OneMinusDstColor,
+            SrcAlpha,
+            OneMinusSrcAlpha,
+            DstAlpha,
+            OneMinusDstAlpha,
+            ConstantColor,
+            OneMinusConstantColor,
+            ConstantAlpha,
+            OneMinusConstantAlpha,
+            SrcAlphaSaturate,
+        ]
+    };
+}
+
 /// A complete blend state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BlendState {
@@ -358,31 +393,7 @@ mod tests {
 
     #[test]
     fn blend_unorm8_equals_f64_definition() {
-        use BlendFactor::*;
-        let factors = [
-            Zero,
-            One,
-            SrcColor,
-            OneMinusSrcColor,
-            DstColor,
-            OneMinusDstColor,
-            SrcAlpha,
-            OneMinusSrcAlpha,
-            DstAlpha,
-            OneMinusDstAlpha,
-            ConstantColor,
-            OneMinusConstantColor,
-            ConstantAlpha,
-            OneMinusConstantAlpha,
-            SrcAlphaSaturate,
-        ];
-        let equations = [
-            BlendEquation::Add,
-            BlendEquation::Subtract,
-            BlendEquation::ReverseSubtract,
-            BlendEquation::Min,
-            BlendEquation::Max,
-        ];
+        let (factors, equations) = (BlendFactor::ALL, BlendEquation::ALL);
         let mut r = infographe_math::random::SplitMix64::new(3);
         let mut byte = || (r.next_u64() % 256) as u8;
         // Every factor pair and equation, with the over state (its fast formula) among them.
