@@ -14,9 +14,21 @@
 //! against brute force anyway. Only rays whose `1/d` is finite take this path (callers use the
 //! binary traversal otherwise).
 //!
-//! Speed choices, measured with `examples/raybench.rs` against Embree: children are visited
-//! nearest first (closest hit) with leaves queued like inner nodes, so a near leaf shrinks
-//! `t_max` before far subtrees are opened; occlusion tests leaves as soon as their box is hit.
+//! The order in which children are visited never changes the answer: a box is skipped only
+//! when its entry lies beyond the current reach, which never drops below the final closest
+//! hit's `t`, while every box holding that triangle has its (conservative) entry at or before
+//! it; each triangle test gives the same bits whatever `t_max` it is called with, up to
+//! accepting or not; and [`closer`] is a total order on `(t, index)`. So the order is free
+//! for speed, and the two compiled versions may even differ in it.
+//!
+//! Speed choices, measured with `examples/raybench.rs` against Embree and with callgrind
+//! (`examples/rayprofile.rs`): the 8-wide tree is the SAH-optimal collapse of the binary one
+//! (the dynamic programme of Ylitie et al. 2017, [`TriangleBvh8::build`]); children are
+//! visited nearest first (closest hit) with leaves queued like inner nodes, so a near leaf
+//! shrinks `t_max` before far subtrees are opened, three or more hit children placed by
+//! branch-free ranks (`rank8`); occlusion tests leaves as soon as their box is
+//! hit. Tried and not kept (`reference/README.md`): ranking the inner children of occlusion
+//! rays, contiguous sibling layout, transparent huge pages for the large tree.
 
 use std::cell::RefCell;
 
@@ -290,7 +302,7 @@ impl TriangleBvh8 {
     /// into the 8-wide tree of least SAH cost that keeps `b`'s subtrees: the dynamic programme
     /// of Ylitie, Karras & Laine (HPG 2017, "Efficient incoherent ray traversal on GPUs through
     /// compressed wide BVHs") with our two kinds of children, an 8-wide node and a leaf batch of
-    /// at most four triangles, priced [`COST_NODE`] and [`COST_LEAF`] per unit of area.
+    /// at most four triangles, priced `COST_NODE` (1) and `COST_LEAF` (1.5) per unit of area.
     pub fn build(b: &Bvh, tris: &[(u32, [[f32; 3]; 3])]) -> Self {
         let mut out = Self::default();
         if b.nodes.is_empty() {

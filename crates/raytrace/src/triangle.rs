@@ -244,7 +244,7 @@ fn edge4(ax: Vec4, ay: Vec4, bx: Vec4, by: Vec4) -> [f64; 4] {
 
 /// [`intersect_triangle_arrays`] on four triangles at once, **the same IEEE operations in the
 /// same order on each lane** (Rust never contracts `a + b·c` into an FMA; `max` is the SSE
-/// `maxps` in both, see [`maxps`]), so every lane's accept decision, `t` and barycentrics are
+/// `maxps` in both, see `maxps`), so every lane's accept decision, `t` and barycentrics are
 /// bit-identical to the scalar test's: the batch inherits its watertightness. The scalar
 /// branches become lane masks; the early exit after the edge signs (where most triangles are
 /// rejected) is kept for the whole batch. The f32 part is glam `Vec4` (SSE); the f64 edge
