@@ -80,13 +80,13 @@ fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     // `--no-embree`: ours only (for profiling: `perf record` then sees no Python).
     let no_embree = std::env::args().any(|a| a == "--no-embree");
-    // `--fast` / `--slow`: obvhs build quality (default medium).
+    // `--medium` / `--slow`: obvhs build quality (default fast, as `MeshGeometry::new`).
     let quality = if std::env::args().any(|a| a == "--slow") {
         BuildQuality::Slow
-    } else if std::env::args().any(|a| a == "--fast") {
-        BuildQuality::Fast
-    } else {
+    } else if std::env::args().any(|a| a == "--medium") {
         BuildQuality::Medium
+    } else {
+        BuildQuality::default()
     };
     let dir = PathBuf::from("target/raybench");
     std::fs::create_dir_all(&dir).expect("mkdir");

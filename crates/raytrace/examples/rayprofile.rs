@@ -5,7 +5,7 @@
 //! with MESH `bunny` or `bunny940k`, RAYS `camera` or `random` (the rays of `raybench`),
 //! QUERY `closest`, `occluded`, `both`, `closest_many`, `occluded_many` (the slice API) or
 //! `none` (setup only, to subtract), N rays (default
-//! 65 536) and the build quality Q, `fast`, `medium` (default) or `slow`. Instruction counts
+//! 65 536) and the build quality Q, `fast` (default, as `MeshGeometry::new`), `medium` or `slow`. Instruction counts
 //! under callgrind are deterministic, so they compare traversal variants on a loaded machine
 //! where timings are not: (count − count with `none`) / N is instructions per ray. A sixth
 //! argument R repeats the query R times and prints the best rate (thread CPU time).
@@ -29,10 +29,10 @@ fn main() {
         }
     }
     let n: usize = arg(3, "65536").parse().expect("N");
-    let quality = match arg(4, "medium").as_str() {
-        "fast" => BuildQuality::Fast,
+    let quality = match arg(4, "fast").as_str() {
+        "medium" => BuildQuality::Medium,
         "slow" => BuildQuality::Slow,
-        _ => BuildQuality::Medium,
+        _ => BuildQuality::Fast,
     };
     let g = MeshGeometry::with_quality(mesh, quality).expect("mesh");
     let (lo, hi) = g.bounds().expect("non-empty");

@@ -41,10 +41,15 @@ pub struct Node {
 /// Build quality presets (obvhs's), fastest to slowest.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum BuildQuality {
-    /// `BvhBuildParams::fast_build`.
-    Fast,
-    /// `BvhBuildParams::medium_build` (the default: about Embree's build time).
+    /// `BvhBuildParams::fast_build`, the default: under the 8-wide collapse of
+    /// [`crate::bvh8`] it traced the benchmark meshes no slower than `Medium` (callgrind,
+    /// random rays: SAH cost 10.37 vs 10.41 on the bunny, 15.50 vs 15.54 at 940k triangles;
+    /// instructions per closest hit 789 vs 795 and 968 vs 972; simulated 2 MiB-cache misses
+    /// 8.92 vs 9.04 at 940k) and builds the 940k mesh ~20% faster (obvhs's extra reinsertion
+    /// optimises its binary tree, not the collapsed one).
     #[default]
+    Fast,
+    /// `BvhBuildParams::medium_build` (about Embree's build time).
     Medium,
     /// `BvhBuildParams::slow_build` without pre-splits (primitives stay in one leaf each, which
     /// the exact tie rule needs).
