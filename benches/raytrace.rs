@@ -60,13 +60,13 @@ fn bench_build(c: &mut Criterion) {
     let mut g = c.benchmark_group("raytrace/build");
     g.sample_size(10);
     g.bench_function("bvh/bunny", |x| {
-        x.iter(|| MeshGeometry::with_quality(black_box(b.clone()), BuildQuality::Medium))
+        x.iter(|| MeshGeometry::with_quality(black_box(b.clone()), BuildQuality::default()))
     });
     g.bench_function("kdtree/bunny", |x| {
         x.iter(|| KdTree::build(black_box(&tris)))
     });
     g.bench_function("bvh/bunny940k", |x| {
-        x.iter(|| MeshGeometry::with_quality(black_box(big.clone()), BuildQuality::Medium))
+        x.iter(|| MeshGeometry::with_quality(black_box(big.clone()), BuildQuality::default()))
     });
     g.finish();
 }
