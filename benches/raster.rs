@@ -13,30 +13,30 @@
 //! writes: the names without suffix) and into the default linear f32 RGBA target (the
 //! `_rgba32f` names). Throughput is per triangle (`small_tris`) or per pixel (the others).
 //!
-//! `textured_trilinear` samples per 2×2 quad (`FragmentShader::shade_quad` with
-//! `BoundTexture::sample_quad`); `textured_trilinear_per_pixel` is the per-fragment baseline
-//! (same bits).
+//! `textured_trilinear` shades fully covered 4×4 blocks through `FragmentShader::shade_block`
+//! with `BoundTexture::sample_block`, on f32 texels holding llvmpipe's RGBA8 values;
+//! `_rgba8_texels` stores the same texels as bytes, `_per_quad` and `_per_pixel` use
+//! `sample_quad` and `sample`: all four give the same bits.
 //!
 //! Side by side (`crates/raster/reference/side_by_side.sh`: llvmpipe 22.3.6 through OSMesa,
-//! RGBA8 + 24-bit depth, then this bench; 2-core VM, load ≈ 1 during the run, 2026-12-14
-//! 21:45 UTC), 1 thread / 2 threads:
+//! RGBA8 + 24-bit depth, then this bench; 2-core VM, quiet, 2026-12-15 00:02 UTC; criterion
+//! medians), 1 thread / 2 threads:
 //!
 //! | workload | llvmpipe | ours, RGBA8 | ratio | ours, f32 | ratio |
 //! | --- | --- | --- | --- | --- | --- |
-//! | small_tris (M tri/s) | 1.63 / 2.31 | 1.44 / 2.49 | 0.89 / 1.08 | 1.45 / 2.77 | 0.89 / 1.20 |
-//! | fill_depth (Gpx/s) | 0.371 / 0.515 | 0.188 / 0.351 | 0.51 / 0.68 | 0.155 / 0.316 | 0.42 / 0.61 |
-//! | fill_over (Gpx/s) | 0.903 / 1.88 | 0.083 / 0.120 | 0.09 / 0.06 | 0.151 / 0.293 | 0.17 / 0.16 |
-//! | textured_trilinear (Mpx/s) | 73.8 / 147 | 28.7 / 50.2 | 0.39 / 0.34 | 21.6 / 42.5 | 0.29 / 0.29 |
-//! | textured, per pixel (Mpx/s) | | 15.1 / 25.6 | 0.20 / 0.17 | 14.2 / 23.5 | 0.19 / 0.16 |
+//! | small_tris (M tri/s) | 1.77 / 2.61 | 1.93 / 3.02 | 1.09 / 1.16 | 1.63 / 2.79 | 0.92 / 1.07 |
+//! | fill_depth (Gpx/s) | 0.379 / 0.547 | 0.339 / 0.644 | 0.89 / 1.18 | 0.227 / 0.369 | 0.60 / 0.67 |
+//! | fill_over (Gpx/s) | 0.973 / 1.82 | 0.242 / 0.508 | 0.25 / 0.28 | 0.190 / 0.267 | 0.20 / 0.15 |
+//! | textured_trilinear (Mpx/s) | 84.6 / 157 | 39.1 / 82.9 | 0.46 / 0.53 | 26.3 / 49.8 | 0.31 / 0.32 |
+//! | textured, RGBA8 texels (Mpx/s) | | 24.5 / 41.4 | 0.29 / 0.26 | 18.9 / 34.9 | 0.22 / 0.22 |
+//! | textured, per quad (Mpx/s) | | 27.9 / 51.5 | 0.33 / 0.33 | 24.6 / 43.7 | 0.29 / 0.28 |
+//! | textured, per pixel (Mpx/s) | | 14.1 / 26.9 | 0.17 / 0.17 | 15.8 / 29.0 | 0.19 / 0.18 |
 //!
-//! An earlier run of the same script (load 1.5, before quad shading) gave within ±25% of
-//! these for the first three rows: the machine's run-to-run spread. Not yet faster than
-//! llvmpipe except on small triangles with two threads. Where the time goes (perf,
-//! `crates/raster/examples/raster_profile.rs`): fills spend it per pixel in the exact
-//! barycentrics and depth code (f64, to stay bit-identical to the general path) and, for
-//! RGBA8, in the exact unorm8 rounding (~30 vector instructions per pixel, against
-//! llvmpipe's approximate 8-bit fixed-point blend); the textured quad half in
-//! `infographe_texture`'s sampler, half in the pipeline.
+//! A run twenty minutes earlier gave RGBA8 ratios 0.84 / 1.14, 0.82 / 1.09, 0.30 / 0.28,
+//! 0.57 / 0.47 for the first four rows: the machine's run-to-run spread. Where the time goes
+//! (callgrind through `crates/raster/examples/raster_profile.rs`, instructions per pixel inside
+//! `draw`): RGBA8 fill + depth 34.9, over 41.2, f32 fill 53, over 73, textured 294 of which
+//! ~208 in the texture lookup. The fills' remaining cost is the exact per-pixel depth path.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Vec2, Vec4};
