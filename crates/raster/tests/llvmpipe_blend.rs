@@ -16,14 +16,17 @@ use infographe_raster::{BlendEquation, BlendFactor, BlendState};
 
 const DATA: &[u8] = include_bytes!("../reference/llvmpipe_blend.bin");
 
+/// RGBA8 pixels in read-back order.
+type Pixels = Vec<[u8; 4]>;
+
 /// Source, destination and the two read-backs, pixel by pixel.
-fn reference() -> (Vec<[u8; 4]>, Vec<[u8; 4]>, Vec<[u8; 4]>, Vec<[u8; 4]>) {
+fn reference() -> (Pixels, Pixels, Pixels, Pixels) {
     assert_eq!(&DATA[..8], b"IGLPBLD1", "not a blend file");
     let w = u32::from_le_bytes(DATA[8..12].try_into().unwrap()) as usize;
     let h = u32::from_le_bytes(DATA[12..16].try_into().unwrap()) as usize;
     let n = w * h * 4;
     assert_eq!(DATA.len(), 16 + 4 * n);
-    let plane = |k: usize| -> Vec<[u8; 4]> {
+    let plane = |k: usize| -> Pixels {
         DATA[16 + k * n..16 + (k + 1) * n]
             .chunks_exact(4)
             .map(|c| [c[0], c[1], c[2], c[3]])
