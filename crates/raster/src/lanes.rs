@@ -63,6 +63,11 @@ pub fn uniform(color: &[Vec4; 16]) -> Option<Vec4> {
 /// (every intermediate below 2^16: `255² + 128 + 254`).
 #[inline(always)]
 pub fn over_uniform(s: u32, d: &[u32; 16]) -> [u32; 16] {
+    // The byte lanes below are the packed words' memory bytes, R first on a little-endian
+    // machine only; elsewhere the scalar definition.
+    if cfg!(target_endian = "big") {
+        return d.map(|d| crate::blend::over_unorm8(s, d));
+    }
     let a = (s >> 24) as u16;
     let c = |ch: u32| ((s >> (8 * ch)) & 255) as u16 * a + 128;
     let f = u16x8::new([255 - a, 255 - a, 255 - a, 0, 255 - a, 255 - a, 255 - a, 0]);
@@ -90,6 +95,11 @@ pub fn over_uniform(s: u32, d: &[u32; 16]) -> [u32; 16] {
 /// [`unorm8_encode`]); a pixel holding such a half is re-encoded by the scalar function.
 #[inline(always)]
 pub fn encode_unorm8(color: &[Vec4; 16]) -> [u32; 16] {
+    // The narrowing packs codes in memory order, which is the packed word's R-in-the-low-byte
+    // layout on a little-endian machine only; elsewhere the scalar definition.
+    if cfg!(target_endian = "big") {
+        return color.map(|c| u32::from_le_bytes(c.to_array().map(unorm8_encode)));
+    }
     let zero = f32x4::ZERO;
     let one = f32x4::ONE;
     let mut out = [0u32; 16];
