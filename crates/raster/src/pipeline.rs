@@ -10,7 +10,7 @@
 //! **Batches.** Triangles are processed in batches of [`BATCH`] so that memory stays bounded
 //! for large meshes; batches run one after the other, preserving submission order.
 
-use glam::{Vec2, Vec3, Vec4};
+use glam::{Vec2, Vec4};
 use infographe_math::camera::ClipDepth;
 use rayon::prelude::*;
 
@@ -23,7 +23,7 @@ use crate::setup::{
 };
 use crate::shader::{
     BlockInput, BlockOutput, FragmentInput, FragmentOutput, FragmentShader, Interpolation,
-    MAX_VARYINGS, VertexShader,
+    MAX_VARYINGS, VertexShader, input_barycentrics, lane_lambda, pixel_centre,
 };
 use crate::state::{CullMode, FrontFace, PipelineState, ProvokingVertex, ViewportMatrix};
 use crate::target::{RenderTarget, TILE, Tile};
@@ -115,18 +115,6 @@ struct Ctx<'a> {
 /// [`RasterError::TooManyVaryings`], [`RasterError::InvalidViewport`] (non-finite, negative,
 /// or beyond ±2^15 pixels).
 pub fn draw<VS: VertexShader, FS: FragmentShader>(
-    target: &mut RenderTarget,
-    state: &PipelineState,
-    vs: &VS,
-    fs: &FS,
-    vertices: &[VS::Vertex],
-    indices: &[u32],
-) -> Result<DrawStats, RasterError> {
-    draw_impl(target, state, vs, fs, vertices, indices)
-}
-
-/// [`draw`]'s body.
-fn draw_impl<VS: VertexShader, FS: FragmentShader>(
     target: &mut RenderTarget,
     state: &PipelineState,
     vs: &VS,
@@ -672,25 +660,6 @@ fn interpolate_16(
     }
 }
 
-/// Barycentrics in the input vertex order from those of the oriented vertices, `l(k)` for
-/// oriented vertex `k` (`order[k]` is its input position). A scatter: the equivalent gather
-/// (`order` is its own inverse) measured 5–10% slower on the fill paths, where the shader
-/// never reads the result, and no faster on the textured one.
-#[inline]
-fn input_barycentrics(order: &[u8; 3], l: impl Fn(usize) -> f32) -> Vec3 {
-    let mut b = [0.0f32; 3];
-    for k in 0..3 {
-        b[order[k] as usize] = l(k);
-    }
-    Vec3::from_array(b)
-}
-
-/// The centre of pixel `(x, y)` in window (row) coordinates.
-#[inline(always)]
-fn pixel_centre(x: i32, y: i32) -> Vec2 {
-    Vec2::new(x as f32 + 0.5, y as f32 + 0.5)
-}
-
 /// What the fragment shader sees at pixel `(x, y)` of `p`: the shading `position`, `depth`,
 /// the oriented barycentrics `l` (handed over in input order), the interpolated `varyings`
 /// and their derivatives `(ddx, ddy)`. Every shading path builds its input here. Always
@@ -984,7 +953,8 @@ impl FullSetup {
     }
 
     /// Edge `k`'s values at the block `(bx, by)`: the starts of its four rows and the offsets
-    /// of its four columns (exact integers in f64; each pixel's value is one sum of the two).
+    /// of its four columns (exact integers in f64; each pixel's value is one sum of the two,
+    /// [`lane_lambda`]).
     #[inline(always)]
     fn rows_cols(&self, k: usize, bx: i32, by: i32) -> ([f64; 4], [f64; 4]) {
         let (sx, sy) = (self.sx[k], self.sy[k]);
@@ -994,13 +964,6 @@ impl FullSetup {
             [0.0, sx, 2.0 * sx, 3.0 * sx],
         )
     }
-}
-
-/// The barycentric coordinate of pixel `t` of a block from its edge's rows and columns
-/// ([`FullSetup::rows_cols`]): the one expression every full-block path uses.
-#[inline(always)]
-fn lane_lambda(rows: &[f64; 4], cols: &[f64; 4], inv_area: f64, t: usize) -> f32 {
-    ((rows[t >> 2] + cols[t & 3]) * inv_area) as f32
 }
 
 /// A fully covered 4×4 block, single sample, early depth: the same values as

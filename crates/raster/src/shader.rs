@@ -145,6 +145,33 @@ pub trait FragmentShader: Sync {
     }
 }
 
+/// The centre of pixel `(x, y)` in window (row) coordinates.
+#[inline(always)]
+pub(crate) fn pixel_centre(x: i32, y: i32) -> Vec2 {
+    Vec2::new(x as f32 + 0.5, y as f32 + 0.5)
+}
+
+/// Barycentrics in the input vertex order from those of the oriented vertices, `l(k)` for
+/// oriented vertex `k` (`order[k]` is its input position). A scatter: the equivalent gather
+/// (`order` is its own inverse) measured 5–10% slower on the fill paths, where the shader
+/// never reads the result, and no faster on the textured one.
+#[inline(always)]
+pub(crate) fn input_barycentrics(order: &[u8; 3], l: impl Fn(usize) -> f32) -> Vec3 {
+    let mut b = [0.0f32; 3];
+    for k in 0..3 {
+        b[order[k] as usize] = l(k);
+    }
+    Vec3::from_array(b)
+}
+
+/// The barycentric coordinate of pixel `t` of a full block from its edge's exact values: row
+/// starts plus column offsets (see `pipeline::FullSetup::rows_cols`), over the area. The one
+/// expression every full-block path uses, so that they agree bit for bit.
+#[inline(always)]
+pub(crate) fn lane_lambda(rows: &[f64; 4], cols: &[f64; 4], inv_area: f64, t: usize) -> f32 {
+    ((rows[t >> 2] + cols[t & 3]) * inv_area) as f32
+}
+
 /// A fully covered 4×4 pixel block as a block shader sees it ([`FragmentShader::shade_block`]):
 /// every per-pixel value as 16 lanes, pixel `t` at `(x + t % 4, y + t / 4)` (row-major in
 /// storage rows). Its 2×2 quads are the pixels {0, 1, 4, 5}, {2, 3, 6, 7}, {8, 9, 12, 13} and
@@ -210,32 +237,19 @@ impl BlockInput<'_> {
     #[inline(always)]
     pub fn barycentric(&self, t: usize) -> Vec3 {
         let (rows, cols, inv_area) = &self.lam0;
-        let l0 = ((rows[t >> 2] + cols[t & 3]) * inv_area) as f32;
-        let mut b = [0.0f32; 3];
-        b[self.order[0] as usize] = l0;
-        for k in 1..3 {
-            b[self.order[k] as usize] = self.lam[k][t];
-        }
-        Vec3::from_array(b)
+        let l = [
+            lane_lambda(rows, cols, *inv_area, t),
+            self.lam[1][t],
+            self.lam[2][t],
+        ];
+        input_barycentrics(&self.order, |k| l[k])
     }
 
     /// The [`FragmentInput`] of pixel `t` of a block without varyings (its varying and
     /// derivative slices are empty).
     #[inline(always)]
     pub fn fragment_flat(&self, t: usize) -> FragmentInput<'_> {
-        let (x, y) = (self.x + (t & 3) as u32, self.y + (t >> 2) as u32);
-        FragmentInput {
-            x,
-            y,
-            position: Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
-            depth: self.depth[t],
-            varyings: &[],
-            ddx: &[],
-            ddy: &[],
-            barycentric: self.barycentric(t),
-            front_facing: self.front_facing,
-            primitive: self.primitive,
-        }
+        self.input(t, &[], (&[], &[]))
     }
 
     /// The [`FragmentInput`] of pixel `t`, its varyings and (with `derivatives`) its quad's
@@ -259,15 +273,26 @@ impl BlockInput<'_> {
                 scratch.ddy[k] = self.ddy(k, q);
             }
         }
+        self.input(t, &scratch.v[..n], (&scratch.ddx[..n], &scratch.ddy[..n]))
+    }
+
+    /// Pixel `t`'s [`FragmentInput`] around the given varyings and derivatives.
+    #[inline(always)]
+    fn input<'s>(
+        &'s self,
+        t: usize,
+        varyings: &'s [f32],
+        (ddx, ddy): (&'s [f32], &'s [f32]),
+    ) -> FragmentInput<'s> {
         let (x, y) = (self.x + (t & 3) as u32, self.y + (t >> 2) as u32);
         FragmentInput {
             x,
             y,
-            position: Vec2::new(x as f32 + 0.5, y as f32 + 0.5),
+            position: pixel_centre(x as i32, y as i32),
             depth: self.depth[t],
-            varyings: &scratch.v[..n],
-            ddx: &scratch.ddx[..n],
-            ddy: &scratch.ddy[..n],
+            varyings,
+            ddx,
+            ddy,
             barycentric: self.barycentric(t),
             front_facing: self.front_facing,
             primitive: self.primitive,
@@ -342,46 +367,20 @@ pub fn shade_block_per_fragment<FS: FragmentShader + ?Sized>(
     block: &BlockInput<'_>,
     out: &mut BlockOutput,
 ) {
-    let derivs = fs.uses_derivatives();
-    if block.varyings.is_empty() && !derivs {
-        // No varyings: no scratch to fill.
-        let mut bits = block.mask;
-        if bits == u16::MAX {
-            for t in 0..16 {
-                if let Some(o) = fs.shade(&block.fragment_flat(t)) {
-                    out.set(t, o.color);
-                }
-            }
-            return;
-        }
-        while bits != 0 {
-            let t = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            if let Some(o) = fs.shade(&block.fragment_flat(t)) {
+    if !fs.uses_derivatives() {
+        let shade = |t: usize, f: &FragmentInput<'_>, out: &mut BlockOutput| {
+            if let Some(o) = fs.shade(f) {
                 out.set(t, o.color);
             }
-        }
-        return;
-    }
-    if !derivs {
-        let mut scratch = FragmentScratch::default();
-        if block.mask == u16::MAX {
-            // Every lane: a loop the compiler can unroll (and, for a shader that ignores
-            // its input, reduce to the stores of one colour).
-            for t in 0..16 {
-                if let Some(o) = fs.shade(&block.fragment(t, false, &mut scratch)) {
-                    out.set(t, o.color);
-                }
-            }
-            return;
-        }
-        let mut bits = block.mask;
-        while bits != 0 {
-            let t = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            if let Some(o) = fs.shade(&block.fragment(t, false, &mut scratch)) {
-                out.set(t, o.color);
-            }
+        };
+        if block.varyings.is_empty() {
+            // No varyings: no scratch to fill.
+            for_each_lane(block.mask, |t| shade(t, &block.fragment_flat(t), out));
+        } else {
+            let mut scratch = FragmentScratch::default();
+            for_each_lane(block.mask, |t| {
+                shade(t, &block.fragment(t, false, &mut scratch), out);
+            });
         }
         return;
     }
@@ -407,6 +406,25 @@ pub fn shade_block_per_fragment<FS: FragmentShader + ?Sized>(
                 }
             }
         }
+    }
+}
+
+/// Calls `f` on the lanes set in `mask`, in order: a full mask as a straight loop over the 16
+/// lanes (which the compiler can unroll, and for a shader that ignores its input reduce to
+/// the stores of one colour), others bit by bit.
+#[inline(always)]
+fn for_each_lane(mask: u16, mut f: impl FnMut(usize)) {
+    if mask == u16::MAX {
+        for t in 0..16 {
+            f(t);
+        }
+        return;
+    }
+    let mut bits = mask;
+    while bits != 0 {
+        let t = bits.trailing_zeros() as usize;
+        bits &= bits - 1;
+        f(t);
     }
 }
 
