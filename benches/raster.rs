@@ -39,7 +39,7 @@
 //! ~208 in the texture lookup. The fills' remaining cost is the exact per-pixel depth path.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use glam::{Vec2, Vec4};
+use glam::Vec4;
 use infographe_raster::*;
 use infographe_texture::Sampler;
 
@@ -49,7 +49,8 @@ const H: u32 = 1080;
 #[path = "../crates/raster/workload.rs"]
 mod workload;
 use workload::{
-    Lookup, Textured, checker_texture, screen_triangles, small_triangles, textured_quad,
+    Lookup, Textured, checker_texture, depth_state, screen_triangles, small_triangles,
+    textured_quad, textured_vs,
 };
 
 fn pools() -> Vec<(usize, rayon::ThreadPool)> {
@@ -121,14 +122,7 @@ fn bench_format(c: &mut Criterion, format: ColorFormat, suffix: &str) {
         ("fill_over", Some(BlendState::over())),
     ] {
         let fs_a = FragmentFn::new(|_| Some(Vec4::new(0.2, 0.5, 0.8, 0.5)));
-        let st = PipelineState {
-            blend,
-            depth: Some(DepthState {
-                func: CompareFunc::Less,
-                write: blend.is_none(),
-            }),
-            ..PipelineState::default()
-        };
+        let st = depth_state(blend);
         let mut g = c.benchmark_group(format!("{name}{suffix}"));
         g.sample_size(10);
         g.throughput(Throughput::Elements(pixels));
@@ -151,14 +145,7 @@ fn bench_format(c: &mut Criterion, format: ColorFormat, suffix: &str) {
     // the same texels in RGBA8 storage, and the per-quad and per-pixel lookups. All give the
     // same bits.
     let (quad, quad_idx) = textured_quad();
-    let tvs = VertexFn::new(
-        &[Interpolation::Perspective; 2],
-        |v: &(Vec4, Vec2), out: &mut [f32]| {
-            out[0] = v.1.x;
-            out[1] = v.1.y;
-            v.0
-        },
-    );
+    let tvs = textured_vs();
     let sampler = Sampler::trilinear();
     let (tex8, tex32) = (checker_texture(true), checker_texture(false));
     let cases = [

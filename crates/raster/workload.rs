@@ -8,8 +8,8 @@
 use glam::{Vec2, Vec4};
 use infographe_math::random::SplitMix64;
 use infographe_raster::{
-    BlockInput, BlockOutput, FragmentInput, FragmentOutput, FragmentShader,
-    shade_block_per_fragment,
+    BlendState, BlockInput, BlockOutput, CompareFunc, DepthState, FragmentInput, FragmentOutput,
+    FragmentShader, Interpolation, PipelineState, VertexFn, VertexShader, shade_block_per_fragment,
 };
 use infographe_texture::{BoundTexture, ColorSpace, Texture2D};
 
@@ -52,6 +52,32 @@ pub fn screen_triangles(n: usize) -> Vec<Vec4> {
         v.extend(q.iter().map(|(x, y)| Vec4::new(*x, *y, z, 1.0)));
     }
     v
+}
+
+/// The state of the depth-tested workloads: LESS, with depth writes unless the draw blends
+/// (`blend`: `None` for the fills, the over operator for the blended fill).
+pub fn depth_state(blend: Option<BlendState>) -> PipelineState {
+    PipelineState {
+        blend,
+        depth: Some(DepthState {
+            func: CompareFunc::Less,
+            write: blend.is_none(),
+        }),
+        ..PipelineState::default()
+    }
+}
+
+/// The textured workload's vertex shader: clip position, and (s, t) as two perspective
+/// varyings.
+pub fn textured_vs() -> impl VertexShader<Vertex = (Vec4, Vec2)> {
+    VertexFn::new(
+        &[Interpolation::Perspective; 2],
+        |v: &(Vec4, Vec2), out: &mut [f32]| {
+            out[0] = v.1.x;
+            out[1] = v.1.y;
+            v.0
+        },
+    )
 }
 
 /// The textured workload's texture: a 1024² mipmapped RGBA8 checkerboard of 32 squares per

@@ -26,7 +26,8 @@ fn cpu_seconds() -> f64 {
 #[path = "../workload.rs"]
 mod workload;
 use workload::{
-    Lookup, Textured, checker_texture, screen_triangles, small_triangles, textured_quad,
+    Lookup, Textured, checker_texture, depth_state, screen_triangles, small_triangles,
+    textured_quad, textured_vs,
 };
 
 fn main() {
@@ -70,14 +71,7 @@ fn main() {
                 continue;
             }
             let idx: Vec<u32> = (0..tris.len() as u32).collect();
-            let st = PipelineState {
-                blend,
-                depth: Some(DepthState {
-                    func: CompareFunc::Less,
-                    write: blend.is_none(),
-                }),
-                ..PipelineState::default()
-            };
+            let st = depth_state(blend);
             let (t0, c0) = (std::time::Instant::now(), cpu_seconds());
             let mut fragments = 0;
             for _ in 0..frames {
@@ -99,14 +93,7 @@ fn main() {
     }
     if which == "all" || which == "tex" {
         let (quad, idx) = textured_quad();
-        let tvs = VertexFn::new(
-            &[Interpolation::Perspective; 2],
-            |v: &(Vec4, glam::Vec2), out: &mut [f32]| {
-                out[0] = v.1.x;
-                out[1] = v.1.y;
-                v.0
-            },
-        );
+        let tvs = textured_vs();
         let sampler = infographe_texture::Sampler::trilinear();
         let mut target = RenderTarget::with_format(
             w,
