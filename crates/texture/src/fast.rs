@@ -357,19 +357,7 @@ fn bilinear4<S: Wrap, T: Wrap, D: FastTexel>(
         lane_indices(y0),
         lane_indices(y1),
     );
-    let w = l.w as usize;
-    four(|k| {
-        let (r0, r1) = (l.offset + y0[k] * w, l.offset + y1[k] * w);
-        let (x0, x1) = (x0[k], x1[k]);
-        let (t00, t10, t01, t11) = (
-            data[r0 + x0].texel(),
-            data[r0 + x1].texel(),
-            data[r1 + x0].texel(),
-            data[r1 + x1].texel(),
-        );
-        let (a, b) = (a[k], b[k]);
-        (t00 * (1.0 - a) + t10 * a) * (1.0 - b) + (t01 * (1.0 - a) + t11 * a) * b
-    })
+    four(|k| blend(data, l, (x0[k], x1[k]), (y0[k], y1[k]), a[k], b[k]))
 }
 
 /// One pixel of [`bilinear4`]'s short path: wraps of the integer floors `i`, `j`, then the
