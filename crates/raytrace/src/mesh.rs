@@ -15,7 +15,7 @@ use glam::{Vec2, Vec3};
 use infographe_math::geometry::cross;
 
 use crate::bvh::{BuildQuality, Bvh, SlabRay, closer};
-use crate::bvh8::{Isa, TriangleBvh8};
+use crate::bvh8::{Closest, Isa, TriangleBvh8};
 use crate::error::RaytraceError;
 use crate::ray::{Ray, SurfaceHit};
 use crate::triangle::{TriangleHit, TriangleRay, intersect_triangle_arrays, triangle_hit_point};
@@ -163,6 +163,22 @@ pub struct MeshHit {
     pub triangle: u32,
 }
 
+impl From<Closest> for MeshHit {
+    /// The 8-wide traversal's closest hit as a mesh hit (its primitive is the triangle index).
+    #[inline]
+    fn from(c: Closest) -> Self {
+        MeshHit {
+            hit: TriangleHit {
+                t: c.t,
+                b0: c.b[0],
+                b1: c.b[1],
+                b2: c.b[2],
+            },
+            triangle: c.prim,
+        }
+    }
+}
+
 impl MeshGeometry {
     /// Validates the mesh and builds its BVH with the default quality.
     pub fn new(mesh: TriangleMesh) -> Result<Self, RaytraceError> {
@@ -250,15 +266,7 @@ impl MeshGeometry {
         if self.bvh8.fits_stack()
             && let Some(hit) = self.bvh8.closest(isa, ray, t_max)
         {
-            return hit.map(|c| MeshHit {
-                hit: TriangleHit {
-                    t: c.t,
-                    b0: c.b[0],
-                    b1: c.b[1],
-                    b2: c.b[2],
-                },
-                triangle: c.prim,
-            });
+            return hit.map(MeshHit::from);
         }
         let tr = TriangleRay::new(ray);
         let mut best: Option<MeshHit> = None;
@@ -297,15 +305,7 @@ impl MeshGeometry {
             self.bvh8.closest_many(self.isa, chunk, t_max, buf);
             for (i, r) in buf.iter().enumerate() {
                 out.push(match r {
-                    Some(c) => c.map(|c| MeshHit {
-                        hit: TriangleHit {
-                            t: c.t,
-                            b0: c.b[0],
-                            b1: c.b[1],
-                            b2: c.b[2],
-                        },
-                        triangle: c.prim,
-                    }),
+                    Some(c) => c.map(MeshHit::from),
                     // Infinite 1/d: the binary traversal, as `intersect_fast` does.
                     None => self.intersect_fast(&rays[k * CHUNK + i], t_max),
                 });
