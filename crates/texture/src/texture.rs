@@ -139,6 +139,27 @@ pub struct Texture2D {
     storage: Storage,
 }
 
+/// [`check_size`], then that `found` channel values were given for `channels` per texel (the
+/// size is checked first, so that `w·h·channels` cannot overflow).
+fn check_layout(
+    origin: &Origin,
+    width: usize,
+    height: usize,
+    channels: usize,
+    found: usize,
+) -> Result<(), TextureError> {
+    check_size(origin, width, height)?;
+    let expected = width * height * channels;
+    if found != expected {
+        return Err(TextureError::ChannelCount {
+            origin: origin.clone(),
+            expected,
+            found,
+        });
+    }
+    Ok(())
+}
+
 fn check_size(origin: &Origin, width: usize, height: usize) -> Result<(), TextureError> {
     if width == 0 || height == 0 {
         return Err(TextureError::ZeroSize {
@@ -178,14 +199,7 @@ impl Texture2D {
         height: usize,
         texels: Vec<Vec4>,
     ) -> Result<Self, TextureError> {
-        check_size(&origin, width, height)?;
-        if texels.len() != width * height {
-            return Err(TextureError::ChannelCount {
-                origin,
-                expected: width * height * 4,
-                found: texels.len() * 4,
-            });
-        }
+        check_layout(&origin, width, height, 4, 4 * texels.len())?;
         for (k, t) in texels.iter().enumerate() {
             for c in 0..4 {
                 if !t[c].is_finite() {
@@ -206,14 +220,7 @@ impl Texture2D {
         height: usize,
         texels: Vec<f32>,
     ) -> Result<Self, TextureError> {
-        check_size(&origin, width, height)?;
-        if texels.len() != width * height {
-            return Err(TextureError::ChannelCount {
-                origin,
-                expected: width * height,
-                found: texels.len(),
-            });
-        }
+        check_layout(&origin, width, height, 1, texels.len())?;
         if let Some(k) = texels.iter().position(|v| !v.is_finite()) {
             return Err(non_finite(origin, k, width, height, 0, texels[k]));
         }
@@ -229,15 +236,7 @@ impl Texture2D {
         height: usize,
         values: &[f32],
     ) -> Result<Self, TextureError> {
-        // The size is checked first, so that `4·w·h` below cannot overflow.
-        check_size(&Origin::Memory, width, height)?;
-        if values.len() != width * height * 4 {
-            return Err(TextureError::ChannelCount {
-                origin: Origin::Memory,
-                expected: width * height * 4,
-                found: values.len(),
-            });
-        }
+        check_layout(&Origin::Memory, width, height, 4, values.len())?;
         Self::from_rgba(
             width,
             height,
@@ -268,14 +267,7 @@ impl Texture2D {
         texels: Vec<[u8; 4]>,
         encoding: ColorSpace,
     ) -> Result<Self, TextureError> {
-        check_size(&origin, width, height)?;
-        if texels.len() != width * height {
-            return Err(TextureError::ChannelCount {
-                origin,
-                expected: width * height * 4,
-                found: texels.len() * 4,
-            });
-        }
+        check_layout(&origin, width, height, 4, 4 * texels.len())?;
         // Same layout: the maps below reuse the allocation.
         let storage = match encoding {
             ColorSpace::Linear => Storage::Unorm8(Image::new(
