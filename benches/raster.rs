@@ -34,9 +34,9 @@
 //!
 //! A run twenty minutes earlier gave RGBA8 ratios 0.84 / 1.14, 0.82 / 1.09, 0.30 / 0.28,
 //! 0.57 / 0.47 for the first four rows: the machine's run-to-run spread. Where the time goes
-//! (callgrind through `crates/raster/examples/raster_profile.rs`, instructions per pixel inside
-//! `draw`): RGBA8 fill + depth 34.9, over 41.2, f32 fill 53, over 73, textured 294 of which
-//! ~208 in the texture lookup. The fills' remaining cost is the exact per-pixel depth path.
+//! (callgrind through `crates/raster/reference/callgrind_draw.sh`, instructions per pixel inside
+//! `draw`): RGBA8 fill + depth 35.5, over 41.8, f32 fill 52, over 72, textured 293 of which
+//! ~206 in the texture lookup. The fills' remaining cost is the exact per-pixel depth path.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::Vec4;
