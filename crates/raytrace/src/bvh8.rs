@@ -183,23 +183,180 @@ struct Node8 {
     child: [u32; 8],
 }
 
+/// A [`Node8`] with its child boxes quantised to bytes (Ylitie, Karras & Laine 2017; Embree's
+/// quantised nodes): per axis an origin `p` and a power-of-two scale `s = 2^(e−127)`, and per
+/// child and axis `q_lo, q_hi ∈ 0..=255` whose decoded bounds `p + q·s` (f32 arithmetic,
+/// [`decode`]) contain the exact box ([`QNode8::from_exact`] checks each one with the very
+/// expression the traversal evaluates). The slab test on the decoded box is then the
+/// conservative one of [`Node8`] on a larger box, so it reaches a superset of the triangles
+/// and the hits are the same bits.
+///
+/// 96 bytes instead of 224: the boxes and header fill 64 bytes, the children 32. The children
+/// occupy lanes `0..count` (the collapse fills them in order); the other lanes decode to some
+/// box inside the node and are masked out by `count`, not by their bytes.
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(32))]
+struct QNode8 {
+    /// `q[axis][0]` the lower bounds, `q[axis][1]` the upper ones, lane `i` for child `i`.
+    q: [[[u8; 8]; 2]; 3],
+    /// The origin per axis: the least lower bound of the children.
+    p: [f32; 3],
+    /// The biased exponent of the scale per axis, `1..=QUANT_E_MAX`.
+    e: [u8; 3],
+    /// The number of children (lanes `0..count`).
+    count: u8,
+    /// As [`Node8::child`].
+    child: [u32; 8],
+}
+
+/// The largest biased scale exponent: `255·2^(E−127)` must stay finite (`E − 127 ≤ 120`), so
+/// that `q·s` is exact for every byte `q` (at most 8 significant bits, a normal power of two
+/// as `s`, no overflow).
+const QUANT_E_MAX: u8 = 247;
+
+/// The scale `2^(e−127)` of a biased exponent `e ∈ 1..=QUANT_E_MAX` (a normal f32).
+#[inline(always)]
+fn quant_scale(e: u8) -> f32 {
+    f32::from_bits(u32::from(e) << 23)
+}
+
+/// A decoded bound `p + q·s`, as the portable slab test computes it. `q·s` is exact (see
+/// [`QUANT_E_MAX`]), so this rounds once, exactly like the fused `fma(q, s, p)` of the AVX2
+/// kernel: both versions decode the same bits.
+#[inline(always)]
+fn decode(p: f32, q: u8, e: u8) -> f32 {
+    p + f32::from(q) * quant_scale(e)
+}
+
+impl QNode8 {
+    /// Quantises `n`, or `None` when some axis's extent needs a scale beyond
+    /// [`QUANT_E_MAX`] (coordinates near `f32::MAX`; the tree then keeps exact nodes).
+    fn from_exact(n: &Node8) -> Option<Self> {
+        let lane = |a: usize, side: usize, l: usize| n.b[a][side][l / 4][l % 4];
+        let count = (0..8)
+            .take_while(|&l| lane(0, 0, l) <= lane(0, 1, l))
+            .count();
+        let mut out = QNode8 {
+            q: [[[0; 8]; 2]; 3],
+            p: [0.0; 3],
+            e: [1; 3],
+            count: count as u8,
+            child: n.child,
+        };
+        for a in 0..3 {
+            let p = (0..count)
+                .map(|l| lane(a, 0, l))
+                .fold(f32::INFINITY, f32::min);
+            let top = (0..count)
+                .map(|l| lane(a, 1, l))
+                .fold(f32::NEG_INFINITY, f32::max);
+            if !(p.is_finite() && top.is_finite()) {
+                return None;
+            }
+            // The least exponent whose largest byte reaches `top`: `decode(p, 255, e)` grows
+            // with `e` (rounding is monotone), so bisect.
+            if decode(p, 255, QUANT_E_MAX) < top {
+                return None;
+            }
+            let (mut lo, mut hi) = (1u8, QUANT_E_MAX);
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if decode(p, 255, mid) >= top {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            let e = lo;
+            out.p[a] = p;
+            out.e[a] = e;
+            for l in 0..count {
+                // Lower bound: the largest byte decoding at or below the exact one (`0`
+                // decodes to `p` itself, the least lower bound); upper bound: the smallest
+                // byte decoding at or above it (`255` reaches `top`). `decode` grows with
+                // `q` (`q·s` exact and increasing, rounding monotone), so both bisect.
+                let (x_lo, x_hi) = (lane(a, 0, l), lane(a, 1, l));
+                let (mut a0, mut b0) = (0u8, 255u8);
+                while a0 < b0 {
+                    let mid = a0 + (b0 - a0).div_ceil(2);
+                    if decode(p, mid, e) <= x_lo {
+                        a0 = mid;
+                    } else {
+                        b0 = mid - 1;
+                    }
+                }
+                let (mut a1, mut b1) = (0u8, 255u8);
+                while a1 < b1 {
+                    let mid = a1 + (b1 - a1) / 2;
+                    if decode(p, mid, e) >= x_hi {
+                        b1 = mid;
+                    } else {
+                        a1 = mid + 1;
+                    }
+                }
+                out.q[a][0][l] = a0;
+                out.q[a][1][l] = a1;
+                debug_assert!(decode(p, a0, e) <= x_lo && decode(p, a1, e) >= x_hi);
+            }
+        }
+        Some(out)
+    }
+
+    /// The decoded box of lane `l` (`None` for an empty lane).
+    fn lane_box(&self, l: usize) -> Option<([f32; 3], [f32; 3])> {
+        (l < usize::from(self.count)).then(|| {
+            (
+                [0, 1, 2].map(|a| decode(self.p[a], self.q[a][0][l], self.e[a])),
+                [0, 1, 2].map(|a| decode(self.p[a], self.q[a][1][l], self.e[a])),
+            )
+        })
+    }
+}
+
+/// What the traversal needs of a node, whichever its box format.
+trait WideNode {
+    /// The children, [`Node8::child`].
+    fn child(&self) -> &[u32; 8];
+}
+
+impl WideNode for Node8 {
+    #[inline(always)]
+    fn child(&self) -> &[u32; 8] {
+        &self.child
+    }
+}
+
+impl WideNode for QNode8 {
+    #[inline(always)]
+    fn child(&self) -> &[u32; 8] {
+        &self.child
+    }
+}
+
+impl Node8 {
+    /// The box of lane `l` (`None` for an empty lane).
+    fn lane_box(&self, l: usize) -> Option<([f32; 3], [f32; 3])> {
+        let lo = [0, 1, 2].map(|a| self.b[a][0][l / 4][l % 4]);
+        let hi = [0, 1, 2].map(|a| self.b[a][1][l / 4][l % 4]);
+        (lo[0] <= hi[0]).then_some((lo, hi))
+    }
+}
+
 /// The kernels one compiled traversal runs: the 8-wide slab test ([`TriangleBvh8::slab8`]),
 /// the child ranking ([`TriangleBvh8::rank8`]) and the prefetch hint. They are parameters so
 /// that one traversal source serves both instruction sets: the AVX2 versions are closures
 /// built inside `#[target_feature]` functions, whose features they inherit.
-struct Kernels<S, R, P> {
+struct Kernels<'a, N, S, R, P> {
+    /// The tree's nodes, in the format `slab` reads.
+    nodes: &'a [N],
     slab: S,
     rank: R,
     prefetch: P,
 }
 
-/// The baseline [`Kernels`], as function pointers to the portable kernels.
-type PortableKernels =
-    Kernels<fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]), fn([f32; 8]) -> [u32; 8], fn(*const u8)>;
-
 /// [`Kernels::slab`]: hit mask and entry distances of a node's children.
-trait Slab: Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2]) {}
-impl<F: Fn(&Node8, &Ray8, f32) -> (u32, [Vec4; 2])> Slab for F {}
+trait Slab<N>: Fn(&N, &Ray8, f32) -> (u32, [Vec4; 2]) {}
+impl<N, F: Fn(&N, &Ray8, f32) -> (u32, [Vec4; 2])> Slab<N> for F {}
 
 /// [`Kernels::rank`]: per lane, the number of nearer lanes.
 trait Rank: Fn([f32; 8]) -> [u32; 8] {}
@@ -278,7 +435,10 @@ pub struct Closest {
 /// An 8-wide BVH over triangles with their vertices in leaf batches.
 #[derive(Debug, Clone, Default)]
 pub struct TriangleBvh8 {
+    /// The nodes with exact boxes, empty when the tree is quantised.
     nodes: Vec<Node8>,
+    /// The same nodes quantised ([`QNode8`], same indices), empty when the tree is exact.
+    qnodes: Vec<QNode8>,
     batches: Vec<Triangle4>,
     /// When the whole tree is a single leaf: its batch.
     root_leaf: Option<u32>,
@@ -287,6 +447,23 @@ pub struct TriangleBvh8 {
     prefetch: bool,
     depth: usize,
 }
+
+/// How [`TriangleBvh8`] stores its child boxes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum NodeFormat {
+    /// [`NodeFormat::Quantised`] for trees with more than [`QUANTISE_ABOVE`] bytes of exact
+    /// nodes, else [`NodeFormat::Exact`].
+    #[default]
+    Auto,
+    /// f32 child boxes (224-byte nodes).
+    Exact,
+    /// Byte child boxes on a per-node power-of-two grid, rounded outwards (96-byte nodes);
+    /// exact nodes when some node cannot be quantised (coordinates near `f32::MAX`).
+    Quantised,
+}
+
+/// [`NodeFormat::Auto`] quantises trees whose exact nodes exceed this many bytes.
+pub const QUANTISE_ABOVE: usize = 4 << 20;
 
 /// A prefetch hint for the line at `p` (`prefetcht0`: a hint, it never faults or reads).
 #[cfg(target_arch = "x86_64")]
@@ -297,6 +474,56 @@ fn prefetch_line(p: *const u8) {
     _mm_prefetch::<_MM_HINT_T0>(p.cast());
 }
 
+/// Evaluates `$body` with `$k` the baseline [`Kernels`] over the tree's nodes (exact or
+/// quantised, whichever it holds) (without the prefetch hint, which only the large
+/// trees of the compiled version were measured to gain from).
+macro_rules! with_portable {
+    ($self:ident, |$k:ident| $body:expr) => {
+        if $self.qnodes.is_empty() {
+            let $k = &Kernels {
+                nodes: &$self.nodes[..],
+                slab: TriangleBvh8::slab8,
+                rank: TriangleBvh8::rank8,
+                prefetch: |_: *const u8| {},
+            };
+            $body
+        } else {
+            let $k = &Kernels {
+                nodes: &$self.qnodes[..],
+                slab: TriangleBvh8::slab8q,
+                rank: TriangleBvh8::rank8,
+                prefetch: |_: *const u8| {},
+            };
+            $body
+        }
+    };
+}
+
+/// [`with_portable`] with the AVX2 kernels: only inside `#[target_feature(enable =
+/// "avx2,fma")]` functions, whose features the closures inherit.
+#[cfg(target_arch = "x86_64")]
+macro_rules! with_avx2 {
+    ($self:ident, |$k:ident| $body:expr) => {
+        if $self.qnodes.is_empty() {
+            let $k = &Kernels {
+                nodes: &$self.nodes[..],
+                slab: |n: &Node8, r: &Ray8, t: f32| TriangleBvh8::slab8_avx(n, r, t),
+                rank: |t: [f32; 8]| TriangleBvh8::rank8_avx(t),
+                prefetch: |p: *const u8| prefetch_line(p),
+            };
+            $body
+        } else {
+            let $k = &Kernels {
+                nodes: &$self.qnodes[..],
+                slab: |n: &QNode8, r: &Ray8, t: f32| TriangleBvh8::slab8q_avx(n, r, t),
+                rank: |t: [f32; 8]| TriangleBvh8::rank8_avx(t),
+                prefetch: |p: *const u8| prefetch_line(p),
+            };
+            $body
+        }
+    };
+}
+
 impl TriangleBvh8 {
     /// Collapses `b` (whose leaf slots index `tris`, `tris[slot] = (triangle index, vertices)`)
     /// into the 8-wide tree of least SAH cost that keeps `b`'s subtrees: the dynamic programme
@@ -304,6 +531,11 @@ impl TriangleBvh8 {
     /// compressed wide BVHs") with our two kinds of children, an 8-wide node and a leaf batch of
     /// at most four triangles, priced `COST_NODE` (1) and `COST_LEAF` (1.5) per unit of area.
     pub fn build(b: &Bvh, tris: &[(u32, [[f32; 3]; 3])]) -> Self {
+        Self::build_with_format(b, tris, NodeFormat::Auto)
+    }
+
+    /// [`Self::build`] with the child boxes stored as `format` says.
+    pub fn build_with_format(b: &Bvh, tris: &[(u32, [[f32; 3]; 3])], format: NodeFormat) -> Self {
         let mut out = Self::default();
         if b.nodes.is_empty() {
             return out;
@@ -315,10 +547,36 @@ impl TriangleBvh8 {
             return out;
         }
         out.inner(b, &plan, 0, tris, 1);
-        let bytes =
-            out.nodes.len() * size_of::<Node8>() + out.batches.len() * size_of::<Triangle4>();
+        let exact_bytes = out.nodes.len() * size_of::<Node8>();
+        let quantise = match format {
+            NodeFormat::Auto => exact_bytes > QUANTISE_ABOVE,
+            NodeFormat::Exact => false,
+            NodeFormat::Quantised => true,
+        };
+        if quantise
+            && let Some(q) = out
+                .nodes
+                .iter()
+                .map(QNode8::from_exact)
+                .collect::<Option<Vec<_>>>()
+        {
+            out.qnodes = q;
+            out.nodes = Vec::new();
+        }
+        let bytes = out.nodes.len() * size_of::<Node8>()
+            + out.qnodes.len() * size_of::<QNode8>()
+            + out.batches.len() * size_of::<Triangle4>();
         out.prefetch = bytes > PREFETCH_ABOVE;
         out
+    }
+
+    /// How the child boxes are stored: [`NodeFormat::Exact`] or [`NodeFormat::Quantised`].
+    pub fn format(&self) -> NodeFormat {
+        if self.qnodes.is_empty() {
+            NodeFormat::Exact
+        } else {
+            NodeFormat::Quantised
+        }
     }
 
     /// Gathers the triangles of binary subtree `i` into one batch.
@@ -385,16 +643,20 @@ impl TriangleBvh8 {
             let e = [0, 1, 2].map(|a| f64::from(hi[a] - lo[a]).max(0.0));
             e[0] * e[1] + e[1] * e[2] + e[2] * e[0]
         };
-        let lane_box = |n: &Node8, lane: usize| {
-            let lo = [0, 1, 2].map(|a| n.b[a][0][lane / 4][lane % 4]);
-            let hi = [0, 1, 2].map(|a| n.b[a][1][lane / 4][lane % 4]);
-            (lo[0] <= hi[0]).then_some((lo, hi))
+        let count = self.nodes.len().max(self.qnodes.len());
+        let lane_box = |i: usize, lane: usize| match self.qnodes.get(i) {
+            Some(q) => q.lane_box(lane),
+            None => self.nodes[i].lane_box(lane),
+        };
+        let child = |i: usize| match self.qnodes.get(i) {
+            Some(q) => q.child,
+            None => self.nodes[i].child,
         };
         let mut total = 0.0;
-        for n in &self.nodes {
+        for n in 0..count {
             for lane in 0..8 {
                 if let Some((lo, hi)) = lane_box(n, lane) {
-                    let cost = if n.child[lane] & LEAF_BIT != 0 {
+                    let cost = if child(n)[lane] & LEAF_BIT != 0 {
                         COST_LEAF
                     } else {
                         COST_NODE
@@ -403,11 +665,11 @@ impl TriangleBvh8 {
                 }
             }
         }
-        let Some(root) = self.nodes.first() else {
+        if count == 0 {
             return 0.0;
-        };
+        }
         let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-        for (l, h) in (0..8).filter_map(|lane| lane_box(root, lane)) {
+        for (l, h) in (0..8).filter_map(|lane| lane_box(0, lane)) {
             for a in 0..3 {
                 lo[a] = lo[a].min(l[a]);
                 hi[a] = hi[a].max(h[a]);
@@ -421,14 +683,6 @@ impl TriangleBvh8 {
         }
     }
 
-    /// The baseline kernels (without the prefetch hint, which only the large trees of the
-    /// compiled version were measured to gain from).
-    const PORTABLE: PortableKernels = Kernels {
-        slab: Self::slab8,
-        rank: Self::rank8,
-        prefetch: |_| {},
-    };
-
     /// Depth of the tree (root = 1).
     pub fn depth(&self) -> usize {
         self.depth
@@ -441,7 +695,7 @@ impl TriangleBvh8 {
 
     /// Node and leaf-batch counts (statistics).
     pub fn sizes(&self) -> (usize, usize) {
-        (self.nodes.len(), self.batches.len())
+        (self.nodes.len().max(self.qnodes.len()), self.batches.len())
     }
 
     /// The lanes whose boxes meet `(0, reach]` (bit `i` for child `i`; callers pass
@@ -502,6 +756,81 @@ impl TriangleBvh8 {
         }
         let exit = _mm256_max_ps(tf, _mm256_mul_ps(tf, _mm256_set1_ps(1.0 + EXIT_WIDEN)));
         let hit = _mm256_cmp_ps::<_CMP_LE_OQ>(tn, exit);
+        let mask = _mm256_movemask_ps(hit) as u32;
+        let tn = _mm256_blendv_ps(_mm256_set1_ps(f32::NAN), tn, hit);
+        let lo = Vec4::from(_mm256_castps256_ps128(tn));
+        let hi = Vec4::from(_mm256_extractf128_ps::<1>(tn));
+        (mask, [lo, hi])
+    }
+
+    /// [`Self::slab8`] on a quantised node: each bound decoded as `p + q·s` ([`decode`]), then
+    /// the same conservative slab arithmetic; lanes at or beyond `count` are missed (NaN entry).
+    #[inline(always)]
+    fn slab8q(n: &QNode8, r: &Ray8, reach: f32) -> (u32, [Vec4; 2]) {
+        let mut mask = 0u32;
+        let mut entries = [Vec4::ZERO; 2];
+        let far_init = Vec4::splat(reach);
+        let count = Vec4::splat(f32::from(n.count));
+        for (g, entry) in entries.iter_mut().enumerate() {
+            let mut tn = Vec4::ZERO;
+            let mut tf = far_init;
+            for a in 0..3 {
+                let neg = r.neg[a];
+                let (p, s) = (Vec4::splat(n.p[a]), Vec4::splat(quant_scale(n.e[a])));
+                let bytes = |side: bool| {
+                    let q = &n.q[a][usize::from(side)];
+                    let q = [q[4 * g], q[4 * g + 1], q[4 * g + 2], q[4 * g + 3]];
+                    Vec4::from_array(q.map(f32::from))
+                };
+                let (near, far) = (p + bytes(neg) * s, p + bytes(!neg) * s);
+                tn = tn.max((near - r.o[a]) * r.inv[a]);
+                tf = tf.min((far - r.o[a]) * r.inv[a]);
+            }
+            let exit = tf.max(tf * (1.0 + EXIT_WIDEN));
+            let lane = Vec4::new(0.0, 1.0, 2.0, 3.0) + Vec4::splat(4.0 * g as f32);
+            let hit = tn.cmple(exit) & lane.cmplt(count);
+            mask |= hit.bitmask() << (4 * g);
+            *entry = Vec4::select(hit, tn, Vec4::NAN);
+        }
+        (mask, entries)
+    }
+
+    /// [`Self::slab8q`] with one AVX register per eight lanes. The decode is one
+    /// `fma(q, s, p)`: `q·s` is exact ([`QUANT_E_MAX`]), so the fused operation rounds the
+    /// same sum once, as the portable `p + q·s` does; the rest is [`Self::slab8_avx`].
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn slab8q_avx(n: &QNode8, r: &Ray8, reach: f32) -> (u32, [Vec4; 2]) {
+        use std::arch::x86_64::{
+            _CMP_LE_OQ, _CMP_LT_OQ, _mm_set_epi64x, _mm256_and_ps, _mm256_blendv_ps,
+            _mm256_castps256_ps128, _mm256_cmp_ps, _mm256_cvtepi32_ps, _mm256_cvtepu8_epi32,
+            _mm256_extractf128_ps, _mm256_fmadd_ps, _mm256_max_ps, _mm256_min_ps,
+            _mm256_movemask_ps, _mm256_mul_ps, _mm256_set_m128, _mm256_set1_ps, _mm256_setr_ps,
+            _mm256_sub_ps,
+        };
+        let splat = |v: Vec4| _mm256_set_m128(v.into(), v.into());
+        let bytes = |q: [u8; 8]| {
+            _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_set_epi64x(
+                0,
+                i64::from_le_bytes(q),
+            )))
+        };
+        let mut tn = _mm256_set1_ps(0.0);
+        let mut tf = _mm256_set1_ps(reach);
+        for a in 0..3 {
+            let neg = r.neg[a];
+            let (p, s) = (_mm256_set1_ps(n.p[a]), _mm256_set1_ps(quant_scale(n.e[a])));
+            let near = _mm256_fmadd_ps(bytes(n.q[a][usize::from(neg)]), s, p);
+            let far = _mm256_fmadd_ps(bytes(n.q[a][usize::from(!neg)]), s, p);
+            let (o, inv) = (splat(r.o[a]), splat(r.inv[a]));
+            tn = _mm256_max_ps(tn, _mm256_mul_ps(_mm256_sub_ps(near, o), inv));
+            tf = _mm256_min_ps(tf, _mm256_mul_ps(_mm256_sub_ps(far, o), inv));
+        }
+        let exit = _mm256_max_ps(tf, _mm256_mul_ps(tf, _mm256_set1_ps(1.0 + EXIT_WIDEN)));
+        let lane = _mm256_setr_ps(0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0);
+        let valid = _mm256_cmp_ps::<_CMP_LT_OQ>(lane, _mm256_set1_ps(f32::from(n.count)));
+        let hit = _mm256_and_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(tn, exit), valid);
         let mask = _mm256_movemask_ps(hit) as u32;
         let tn = _mm256_blendv_ps(_mm256_set1_ps(f32::NAN), tn, hit);
         let lo = Vec4::from(_mm256_castps256_ps128(tn));
@@ -664,12 +993,12 @@ impl TriangleBvh8 {
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
     ) -> Option<Option<Closest>> {
-        self.closest_one(ray, t_max, stack, &Self::PORTABLE)
+        with_portable!(self, |k| self.closest_one(ray, t_max, stack, k))
     }
 
     #[inline(never)]
     fn occluded_portable(&self, ray: &Ray, t_max: f32, stack: &mut [u32; STACK]) -> Option<bool> {
-        self.occluded_one(ray, t_max, stack, &Self::PORTABLE)
+        with_portable!(self, |k| self.occluded_one(ray, t_max, stack, k))
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -681,40 +1010,22 @@ impl TriangleBvh8 {
         stack: &mut [(u32, f32); STACK],
     ) -> Option<Option<Closest>> {
         // (A closure inherits its function's target features, so it may call `slab8_avx`.)
-        self.closest_one(
-            ray,
-            t_max,
-            stack,
-            &Kernels {
-                slab: |n: &Node8, r: &Ray8, t: f32| Self::slab8_avx(n, r, t),
-                rank: |t: [f32; 8]| Self::rank8_avx(t),
-                prefetch: |p: *const u8| prefetch_line(p),
-            },
-        )
+        with_avx2!(self, |k| self.closest_one(ray, t_max, stack, k))
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn occluded_avx2(&self, ray: &Ray, t_max: f32, stack: &mut [u32; STACK]) -> Option<bool> {
-        self.occluded_one(
-            ray,
-            t_max,
-            stack,
-            &Kernels {
-                slab: |n: &Node8, r: &Ray8, t: f32| Self::slab8_avx(n, r, t),
-                rank: |t: [f32; 8]| Self::rank8_avx(t),
-                prefetch: |p: *const u8| prefetch_line(p),
-            },
-        )
+        with_avx2!(self, |k| self.occluded_one(ray, t_max, stack, k))
     }
 
     #[inline(always)]
-    fn closest_one(
+    fn closest_one<N: WideNode>(
         &self,
         ray: &Ray,
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
-        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) -> Option<Option<Closest>> {
         let r8 = Ray8::new(ray.origin, ray.direction)?;
         let tr = TriangleRay::new(ray);
@@ -722,12 +1033,12 @@ impl TriangleBvh8 {
     }
 
     #[inline(always)]
-    fn occluded_one(
+    fn occluded_one<N: WideNode>(
         &self,
         ray: &Ray,
         t_max: f32,
         stack: &mut [u32; STACK],
-        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) -> Option<bool> {
         let r8 = Ray8::new(ray.origin, ray.direction)?;
         let tr = TriangleRay::new(ray);
@@ -757,7 +1068,8 @@ impl TriangleBvh8 {
                     self.closest_many_avx2(rays, t_max, out, &mut stack)
                 }
             }
-            _ => self.closest_many_impl(rays, t_max, out, &mut stack, &Self::PORTABLE),
+            _ => with_portable!(self, |k| self
+                .closest_many_impl(rays, t_max, out, &mut stack, k)),
         }
     }
 
@@ -780,7 +1092,8 @@ impl TriangleBvh8 {
                     self.occluded_many_avx2(rays, t_max, out, &mut stack)
                 }
             }
-            _ => self.occluded_many_impl(rays, t_max, out, &mut stack, &Self::PORTABLE),
+            _ => with_portable!(self, |k| self
+                .occluded_many_impl(rays, t_max, out, &mut stack, k)),
         }
     }
 
@@ -793,17 +1106,7 @@ impl TriangleBvh8 {
         out: &mut [Option<Option<Closest>>],
         stack: &mut [(u32, f32); STACK],
     ) {
-        self.closest_many_impl(
-            rays,
-            t_max,
-            out,
-            stack,
-            &Kernels {
-                slab: |n: &Node8, r: &Ray8, t: f32| Self::slab8_avx(n, r, t),
-                rank: |t: [f32; 8]| Self::rank8_avx(t),
-                prefetch: |p: *const u8| prefetch_line(p),
-            },
-        )
+        with_avx2!(self, |k| self.closest_many_impl(rays, t_max, out, stack, k))
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -815,27 +1118,18 @@ impl TriangleBvh8 {
         out: &mut [Option<bool>],
         stack: &mut [u32; STACK],
     ) {
-        self.occluded_many_impl(
-            rays,
-            t_max,
-            out,
-            stack,
-            &Kernels {
-                slab: |n: &Node8, r: &Ray8, t: f32| Self::slab8_avx(n, r, t),
-                rank: |t: [f32; 8]| Self::rank8_avx(t),
-                prefetch: |p: *const u8| prefetch_line(p),
-            },
-        )
+        with_avx2!(self, |k| self
+            .occluded_many_impl(rays, t_max, out, stack, k))
     }
 
     #[inline(always)]
-    fn closest_many_impl(
+    fn closest_many_impl<N: WideNode>(
         &self,
         rays: &[Ray],
         t_max: f32,
         out: &mut [Option<Option<Closest>>],
         stack: &mut [(u32, f32); STACK],
-        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) {
         for (ray, o) in rays.iter().zip(out.iter_mut()) {
             *o = if !ray.is_valid() {
@@ -847,13 +1141,13 @@ impl TriangleBvh8 {
     }
 
     #[inline(always)]
-    fn occluded_many_impl(
+    fn occluded_many_impl<N: WideNode>(
         &self,
         rays: &[Ray],
         t_max: f32,
         out: &mut [Option<bool>],
         stack: &mut [u32; STACK],
-        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) {
         for (ray, o) in rays.iter().zip(out.iter_mut()) {
             *o = if !ray.is_valid() {
@@ -870,20 +1164,25 @@ impl TriangleBvh8 {
     #[cold]
     #[inline(never)]
     fn closest_fresh_stack(&self, ray: &Ray, t_max: f32) -> Option<Option<Closest>> {
-        self.closest_one(ray, t_max, &mut [(0, 0.0); STACK], &Self::PORTABLE)
+        with_portable!(self, |k| self.closest_one(
+            ray,
+            t_max,
+            &mut [(0, 0.0); STACK],
+            k
+        ))
     }
 
     #[cold]
     #[inline(never)]
     fn occluded_fresh_stack(&self, ray: &Ray, t_max: f32) -> Option<bool> {
-        self.occluded_one(ray, t_max, &mut [0; STACK], &Self::PORTABLE)
+        with_portable!(self, |k| self.occluded_one(ray, t_max, &mut [0; STACK], k))
     }
 
     /// Asks for the cache lines of child `c` (a node or a leaf batch) ahead of its visit:
     /// children pushed on the stack are visited later, and on the 940k-triangle mesh a ray is
     /// bound by memory latency. Only addresses are formed (`wrapping_add`), nothing is read.
     #[inline(always)]
-    fn prefetch_child(&self, c: u32, prefetch: &impl Prefetch) {
+    fn prefetch_child<N>(&self, nodes: &[N], c: u32, prefetch: &impl Prefetch) {
         if !self.prefetch {
             return;
         }
@@ -891,8 +1190,8 @@ impl TriangleBvh8 {
             let p = self.batches.as_ptr().wrapping_add((c & !LEAF_BIT) as usize);
             (p.cast::<u8>(), size_of::<Triangle4>())
         } else {
-            let p = self.nodes.as_ptr().wrapping_add(c as usize);
-            (p.cast::<u8>(), size_of::<Node8>())
+            let p = nodes.as_ptr().wrapping_add(c as usize);
+            (p.cast::<u8>(), size_of::<N>())
         };
         for line in (0..bytes).step_by(64) {
             prefetch(p.wrapping_add(line));
@@ -930,13 +1229,13 @@ impl TriangleBvh8 {
     }
 
     #[inline(always)]
-    fn closest_impl(
+    fn closest_impl<N: WideNode>(
         &self,
         tr: &TriangleRay,
         r: &Ray8,
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
-        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) -> Option<Closest> {
         let mut best = Closest {
             prim: u32::MAX,
@@ -946,21 +1245,21 @@ impl TriangleBvh8 {
         let mut t_max = t_max;
         if let Some(batch) = self.root_leaf {
             self.leaf_closest(batch, tr, &mut t_max, &mut best);
-        } else if !self.nodes.is_empty() {
+        } else if !k.nodes.is_empty() {
             self.closest_loop(tr, r, t_max, &mut best, stack, k);
         }
         (best.prim != u32::MAX).then_some(best)
     }
 
     #[inline(always)]
-    fn closest_loop(
+    fn closest_loop<N: WideNode>(
         &self,
         tr: &TriangleRay,
         r: &Ray8,
         mut t_max: f32,
         best: &mut Closest,
         stack: &mut [(u32, f32); STACK],
-        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) {
         let mut sp = 0usize;
         let mut cur = 0u32;
@@ -970,14 +1269,15 @@ impl TriangleBvh8 {
                 self.leaf_closest(cur & !LEAF_BIT, tr, &mut t_max, best);
                 reach = t_max + t_max * TIE_SLACK;
             } else {
-                let n = &self.nodes[cur as usize];
+                let n = &k.nodes[cur as usize];
+                let child = n.child();
                 let (mask, tn) = (k.slab)(n, r, reach);
                 let tn = [tn[0].to_array(), tn[1].to_array()];
                 if mask != 0 {
                     let first = mask.trailing_zeros() as usize;
                     if mask & (mask - 1) == 0 {
                         // One child: no stack traffic.
-                        cur = n.child[first];
+                        cur = child[first];
                         continue;
                     }
                     let rest = mask & (mask - 1);
@@ -991,10 +1291,10 @@ impl TriangleBvh8 {
                         } else {
                             (first, second, tb)
                         };
-                        stack[sp] = (n.child[far], t_far);
+                        stack[sp] = (child[far], t_far);
                         sp += 1;
-                        self.prefetch_child(n.child[far], &k.prefetch);
-                        cur = n.child[near];
+                        self.prefetch_child(k.nodes, child[far], &k.prefetch);
+                        cur = child[near];
                         continue;
                     }
                     // Three or more children: each goes below the top by the number of
@@ -1018,9 +1318,9 @@ impl TriangleBvh8 {
                     while m != 0 {
                         let i = m.trailing_zeros() as usize & 7;
                         m &= m - 1;
-                        let c = n.child[i];
+                        let c = child[i];
                         stack[top - nearer[i] as usize] = (c, t8[i]);
-                        self.prefetch_child(c, &k.prefetch);
+                        self.prefetch_child(k.nodes, c, &k.prefetch);
                     }
                     sp = top + 1;
                 }
@@ -1041,28 +1341,28 @@ impl TriangleBvh8 {
     }
 
     #[inline(always)]
-    fn occluded_impl(
+    fn occluded_impl<N: WideNode>(
         &self,
         tr: &TriangleRay,
         r: &Ray8,
         t_max: f32,
         stack: &mut [u32; STACK],
-        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) -> bool {
         if let Some(batch) = self.root_leaf {
             return intersect_triangle4(tr, &self.batches[batch as usize], t_max).mask != 0;
         }
-        !self.nodes.is_empty() && self.occluded_loop(tr, r, t_max, stack, k)
+        !k.nodes.is_empty() && self.occluded_loop(tr, r, t_max, stack, k)
     }
 
     #[inline(always)]
-    fn occluded_loop(
+    fn occluded_loop<N: WideNode>(
         &self,
         tr: &TriangleRay,
         r: &Ray8,
         t_max: f32,
         stack: &mut [u32; STACK],
-        k: &Kernels<impl Slab, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) -> bool {
         let hit =
             |batch: u32| intersect_triangle4(tr, &self.batches[batch as usize], t_max).mask != 0;
@@ -1070,13 +1370,14 @@ impl TriangleBvh8 {
         let mut sp = 0usize;
         let mut cur = 0u32;
         loop {
-            let n = &self.nodes[cur as usize];
+            let n = &k.nodes[cur as usize];
+            let child = n.child();
             let (mut m, _) = (k.slab)(n, r, reach);
             // Leaves first (an early exit saves the subtrees), inner children pushed.
             while m != 0 {
                 let i = m.trailing_zeros() as usize;
                 m &= m - 1;
-                let c = n.child[i];
+                let c = child[i];
                 if c & LEAF_BIT != 0 {
                     if hit(c & !LEAF_BIT) {
                         return true;
@@ -1084,7 +1385,7 @@ impl TriangleBvh8 {
                 } else {
                     stack[sp] = c;
                     sp += 1;
-                    self.prefetch_child(c, &k.prefetch);
+                    self.prefetch_child(k.nodes, c, &k.prefetch);
                 }
             }
             if sp == 0 {
@@ -1141,6 +1442,154 @@ mod tests {
         }
     }
 
+    /// The exact and the quantised tree of one triangle list (same binary tree and collapse,
+    /// so the same node indices), as `MeshGeometry` builds them.
+    fn both_formats(tris: &[[[f32; 3]; 3]]) -> (TriangleBvh8, TriangleBvh8) {
+        let bounds: Vec<(Vec3, Vec3)> = tris
+            .iter()
+            .map(|p| {
+                let [a, b, c] = p.map(Vec3::from);
+                (a.min(b).min(c), a.max(b).max(c))
+            })
+            .collect();
+        let mut bin = Bvh::build(&bounds, BuildQuality::Fast);
+        let slots: Vec<(u32, [[f32; 3]; 3])> = bin
+            .primitives
+            .iter()
+            .map(|&k| (k, tris[k as usize]))
+            .collect();
+        bin.primitives = (0..slots.len() as u32).collect();
+        let exact = TriangleBvh8::build_with_format(&bin, &slots, NodeFormat::Exact);
+        let quant = TriangleBvh8::build_with_format(&bin, &slots, NodeFormat::Quantised);
+        assert_eq!(
+            (exact.format(), quant.format()),
+            (NodeFormat::Exact, NodeFormat::Quantised)
+        );
+        (exact, quant)
+    }
+
+    /// The test scenes: the bunny, the bunny moved to 1e5, and soups of triangles spread over
+    /// boxes from 1 to 1e3 around centres from 0 to 1e5, from ordinary ones down to a few
+    /// ulps of their coordinates (0.005 at 1e5, whose ulp is 0.0078; 1e-6 at 1). The last
+    /// two soups, of triangles of one or two ulps, mostly degenerate, are for the box test
+    /// only: no ray can aim at them.
+    fn quantise_scenes() -> Vec<Vec<[[f32; 3]; 3]>> {
+        let bunny = crate::testing::bunny();
+        let tri = |m: &crate::mesh::TriangleMesh, t: usize, off: Vec3| {
+            m.triangle(t).map(|p| (p + off).to_array())
+        };
+        let n = bunny.indices.len();
+        let mut scenes = vec![
+            (0..n).map(|t| tri(&bunny, t, Vec3::ZERO)).collect(),
+            (0..n).map(|t| tri(&bunny, t, Vec3::splat(1e5))).collect(),
+        ];
+        let mut rng = crate::testing::SplitMix::new(21);
+        for (centre, spread, size) in [
+            (0.0, 1.0, 1e-4),
+            (1e5, 1.0, 0.5),
+            (1e5, 1e3, 10.0),
+            (-3e4, 10.0, 1.0),
+            (0.0, 1.0, 1e-6),
+            (1e5, 1.0, 1e-2),
+        ] {
+            let c0 = Vec3::new(centre, -0.5 * centre, 0.25 * centre);
+            scenes.push(
+                (0..1500)
+                    .map(|_| {
+                        let c = c0 + rng.vector(spread);
+                        let s = rng.log_uniform(size * 1e-2, size);
+                        [0, 1, 2].map(|_| (c + rng.vector(s)).to_array())
+                    })
+                    .collect(),
+            );
+        }
+        scenes
+    }
+
+    #[test]
+    fn bvh8_quantised_boxes_contain_exact_ones() {
+        // Every decoded child box contains its exact box (the conservativeness the traversal
+        // relies on), the children and their count are unchanged, and the bytes are the
+        // tightest the grid allows (one step less on either side would cut the exact box), so
+        // the test also fails on a quantiser that merely gives up precision.
+        for tris in quantise_scenes() {
+            let (exact, quant) = both_formats(&tris);
+            assert_eq!(exact.nodes.len(), quant.qnodes.len());
+            for (n, q) in exact.nodes.iter().zip(&quant.qnodes) {
+                assert_eq!(n.child, q.child);
+                for l in 0..8 {
+                    let Some((lo, hi)) = n.lane_box(l) else {
+                        assert!(l >= usize::from(q.count));
+                        continue;
+                    };
+                    let (qlo, qhi) = q.lane_box(l).expect("a child lane");
+                    for a in 0..3 {
+                        assert!(qlo[a] <= lo[a] && qhi[a] >= hi[a], "{a} {l}");
+                        let (b0, b1) = (q.q[a][0][l], q.q[a][1][l]);
+                        assert!(b0 == 255 || decode(q.p[a], b0 + 1, q.e[a]) > lo[a]);
+                        assert!(b1 == 0 || decode(q.p[a], b1 - 1, q.e[a]) < hi[a]);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn bvh8_quantised_traversal_equals_exact_bit_for_bit() {
+        // Same closest hit (triangle, t and barycentrics, compared as bits) and the same
+        // occlusion answer from both formats, both instruction sets and both APIs, on random
+        // rays from around each scene and on a pinhole fan of camera rays at it.
+        let bits = |h: Option<Option<Closest>>| {
+            h.map(|h| h.map(|c| (c.prim, c.t.to_bits(), c.b.map(f32::to_bits))))
+        };
+        let mut rng = crate::testing::SplitMix::new(22);
+        let scenes = quantise_scenes();
+        for tris in &scenes[..scenes.len() - 2] {
+            let (exact, quant) = both_formats(tris);
+            let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+            for p in tris.iter().flatten() {
+                lo = lo.min(Vec3::from(*p));
+                hi = hi.max(Vec3::from(*p));
+            }
+            let (c, r) = (0.5 * (lo + hi), 0.5 * (hi - lo).length());
+            let eye = c + Vec3::new(0.3, 0.2, 1.0).normalize() * (2.6 * r);
+            let mut rays: Vec<Ray> = (0..1500)
+                .map(|_| Ray::new(c + (hi - lo) * rng.vector(0.6), rng.unit_vector()))
+                .collect();
+            rays.extend((0..1600).map(|k| {
+                let (u, v) = ((k % 40) as f32 / 39.0 - 0.5, (k / 40) as f32 / 39.0 - 0.5);
+                Ray::new(eye, c + (hi - lo) * Vec3::new(u, v, 0.0) - eye)
+            }));
+            // And rays from the eye at triangle centroids, which hit even in the soups of
+            // tiny triangles that the fan mostly misses.
+            rays.extend(tris.iter().step_by(tris.len() / 800).map(|[a, b, d]| {
+                let centroid = (Vec3::from(*a) + Vec3::from(*b) + Vec3::from(*d)) / 3.0;
+                Ray::new(eye, centroid - eye)
+            }));
+            let mut hits = 0;
+            for isa in [Isa::Portable, Isa::detect()] {
+                let (mut me, mut mq) = (vec![None; rays.len()], vec![None; rays.len()]);
+                exact.closest_many(isa, &rays, f32::INFINITY, &mut me);
+                quant.closest_many(isa, &rays, f32::INFINITY, &mut mq);
+                let (mut oe, mut oq) = (vec![None; rays.len()], vec![None; rays.len()]);
+                exact.occluded_many(isa, &rays, f32::INFINITY, &mut oe);
+                quant.occluded_many(isa, &rays, f32::INFINITY, &mut oq);
+                for (i, ray) in rays.iter().enumerate() {
+                    let e = bits(exact.closest(isa, ray, f32::INFINITY));
+                    assert_eq!(e, bits(quant.closest(isa, ray, f32::INFINITY)), "{i}");
+                    assert_eq!((e, e), (bits(me[i]), bits(mq[i])), "{i}");
+                    let o = exact.occluded(isa, ray, f32::INFINITY);
+                    assert_eq!(o, quant.occluded(isa, ray, f32::INFINITY), "{i}");
+                    assert_eq!((o, o), (oe[i], oq[i]), "{i}");
+                    hits += usize::from(matches!(e, Some(Some(_))));
+                }
+            }
+            // Not vacuous: measured 1898 to 6060 hit answers per scene (two instruction sets,
+            // 3900–4600 rays, of which 800 at centroids); at least 1000 required.
+            assert!(hits > 1000, "{hits}");
+        }
+    }
+
     #[test]
     fn bvh8_leaves_hold_every_triangle_once() {
         // A random soup: every triangle must sit in exactly one leaf (padding lanes repeat a
@@ -1164,7 +1613,8 @@ mod tests {
             bin.primitives.iter().map(|&k| tris[k as usize]).collect();
         let mut bin = bin;
         bin.primitives = (0..slots.len() as u32).collect();
-        let wide = TriangleBvh8::build(&bin, &slots);
+        // Exact boxes: the priced tree (quantised boxes are larger, see the next test).
+        let wide = TriangleBvh8::build_with_format(&bin, &slots, NodeFormat::Exact);
         assert!(wide.fits_stack());
         let mut seen = vec![0u32; tris.len()];
         for b in &wide.batches {
