@@ -1,7 +1,8 @@
 //! Criterion benches of infographe-raster on the workloads, at 1920×1080, single
 //! thread and two threads (this machine's core count):
 //!
-//! - `small_tris`: 1M triangles of ~10 px each, depth test (unorm24, LESS), flat colour.
+//! - `small_tris`: 1M triangles of ~10 px each, depth test (unorm24, LESS), flat colour
+//!   (`ConstantColor`, the shader llvmpipe runs: `color = c` with a uniform `c`).
 //! - `fill_depth`: screen-sized triangles (each half the screen), depth test, every fragment
 //!   passing (drawn far to near), flat colour: fill rate.
 //! - `fill_over`: the same with the course's "over" blending (α = 0.5), depth test without
@@ -82,7 +83,9 @@ fn bench(c: &mut Criterion) {
 
 fn bench_format(c: &mut Criterion, format: ColorFormat, suffix: &str) {
     let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
-    let fs = FragmentFn::new(|_| Some(Vec4::new(0.2, 0.5, 0.8, 1.0)));
+    // The flat shader: `ConstantColor` shades whole blocks with one colour, as a shader
+    // compiler does with llvmpipe's `color = c` for a uniform `c`.
+    let fs = ConstantColor(Vec4::new(0.2, 0.5, 0.8, 1.0));
     let mut target =
         RenderTarget::with_format(W, H, DepthFormat::Unorm24, SamplePattern::Single, format)
             .unwrap();
@@ -121,7 +124,7 @@ fn bench_format(c: &mut Criterion, format: ColorFormat, suffix: &str) {
         ("fill_depth", None),
         ("fill_over", Some(BlendState::over())),
     ] {
-        let fs_a = FragmentFn::new(|_| Some(Vec4::new(0.2, 0.5, 0.8, 0.5)));
+        let fs_a = ConstantColor(Vec4::new(0.2, 0.5, 0.8, 0.5));
         let st = depth_state(blend);
         let mut g = c.benchmark_group(format!("{name}{suffix}"));
         g.sample_size(10);

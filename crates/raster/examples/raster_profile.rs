@@ -42,7 +42,12 @@ fn main() {
         .build()
         .expect("a one-thread pool");
     let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
-    let fs = FragmentFn::new(|_| Some(Vec4::new(0.2, 0.5, 0.8, 0.5)));
+    // The benches' flat shader, or with `RASTER_PROFILE_SHADER=closure` the same colour from
+    // a per-fragment closure (the pipeline then detects the uniform block itself).
+    let colour = Vec4::new(0.2, 0.5, 0.8, 0.5);
+    let closure = FragmentFn::new(move |_| Some(colour));
+    let constant = ConstantColor(colour);
+    let by_closure = std::env::var("RASTER_PROFILE_SHADER").is_ok_and(|s| s == "closure");
     let small = small_triangles(w, h);
     // `RASTER_PROFILE_SCREEN=n` draws n screen-sized triangles instead of 100 (smaller runs
     // under callgrind); `RASTER_PROFILE_FORMAT=8` or `=f32` keeps one colour format.
@@ -77,9 +82,12 @@ fn main() {
             for _ in 0..frames {
                 pool.install(|| {
                     target.clear_depth(1.0);
-                    fragments = draw(&mut target, &st, &vs, &fs, tris, &idx)
-                        .expect("valid draw")
-                        .fragments;
+                    let stats = if by_closure {
+                        draw(&mut target, &st, &vs, &closure, tris, &idx)
+                    } else {
+                        draw(&mut target, &st, &vs, &constant, tris, &idx)
+                    };
+                    fragments = stats.expect("valid draw").fragments;
                 });
             }
             let cpu = (cpu_seconds() - c0) / frames as f64;

@@ -74,8 +74,9 @@ pub use pipeline::{DrawStats, draw};
 pub use sample::SamplePattern;
 pub use setup::{FillConvention, PixelRect, TriangleSetup};
 pub use shader::{
-    BlockInput, BlockOutput, FragmentFn, FragmentInput, FragmentOutput, FragmentScratch,
-    FragmentShader, Interpolation, VertexFn, VertexShader, shade_block_per_fragment,
+    BlockInput, BlockOutput, ConstantColor, FragmentFn, FragmentInput, FragmentOutput,
+    FragmentScratch, FragmentShader, Interpolation, VertexFn, VertexShader,
+    shade_block_per_fragment,
 };
 pub use state::{
     CompareFunc, CullMode, DepthState, FrontFace, PipelineState, ProvokingVertex, Viewport,

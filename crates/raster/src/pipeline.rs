@@ -59,8 +59,8 @@ pub struct DrawStats {
 #[derive(Debug, Clone, Copy)]
 struct Prim {
     setup: TriangleSetup,
-    /// Window depth at the oriented vertices.
-    z: [f32; 3],
+    /// Window depth over the triangle.
+    depth: DepthPlane,
     /// `1/w` at the oriented vertices.
     q: [f32; 3],
     /// Offset of `3·n` varyings (oriented order) in the batch arena.
@@ -504,7 +504,7 @@ fn emit(
     st.rasterized += 1;
     prims.push(Prim {
         setup,
-        z: order.map(|k| z[k as usize]),
+        depth: DepthPlane::new(&setup, order.map(|k| z[k as usize])),
         q: order.map(|k| q[k as usize]),
         var,
         order,
@@ -590,6 +590,65 @@ fn barycentrics(s: &TriangleSetup, inv_area: f64, sx: i64, sy: i64) -> [f32; 3] 
         (e[1] as f64 * inv_area) as f32,
         (e[2] as f64 * inv_area) as f32,
     ]
+}
+
+/// A primitive's window depth as a plane over sub-pixel positions relative to its vertex 0:
+/// `z(X, Y) = (z₀ + dx·X) + dy·Y`, with `X, Y` the sample's offsets from vertex 0 in
+/// sub-pixels (exact integers in f64) and the gradients those of
+/// `z₀ + λ₁(z₁ − z₀) + λ₂(z₂ − z₀)` (linear in screen space), in f64.
+///
+/// Why this form: f64 leaves 29 bits of headroom over the f32 result, so the plane's own
+/// error, ≤ 2⁻⁵²·(|z₀| + |dx·X| + |dy·Y|), stays far below the one rounding to f32 (½ ulp)
+/// for any triangle whose depth change across its bounding box is below 2²⁰; computing z
+/// from the f32 barycentrics instead rounded three more times. And a block evaluates it as
+/// four column values plus four row values, one add per pixel, where the barycentric form
+/// needed two edge sums, a product and a conversion per pixel and edge. Every path (scalar,
+/// block lanes, multi-sample) goes through [`DepthPlane::col`] and [`DepthPlane::row`] in
+/// this order, so they agree bit for bit.
+#[derive(Debug, Clone, Copy)]
+struct DepthPlane {
+    z0: f64,
+    dx: f64,
+    dy: f64,
+    /// Vertex 0 in sub-pixels.
+    ox: i64,
+    oy: i64,
+}
+
+impl DepthPlane {
+    /// The plane of the oriented triangle `s` with window depths `z` at its vertices.
+    fn new(s: &TriangleSetup, z: [f32; 3]) -> Self {
+        let z0 = f64::from(z[0]);
+        let (d1, d2) = (f64::from(z[1]) - z0, f64::from(z[2]) - z0);
+        // λₖ = Eₖ/area, and Eₖ changes by (a, b) per sub-pixel step in (x, y).
+        let area = s.area as f64;
+        let (e1, e2) = (&s.edges[1], &s.edges[2]);
+        DepthPlane {
+            z0,
+            dx: (f64::from(e1.a) * d1 + f64::from(e2.a) * d2) / area,
+            dy: (f64::from(e1.b) * d1 + f64::from(e2.b) * d2) / area,
+            ox: i64::from(s.v[0][0]),
+            oy: i64::from(s.v[0][1]),
+        }
+    }
+
+    /// The part of the depth that depends on the column: `z₀ + dx·X`.
+    #[inline(always)]
+    fn col(&self, sx: i64) -> f64 {
+        self.z0 + self.dx * (sx - self.ox) as f64
+    }
+
+    /// The part that depends on the row: `dy·Y`.
+    #[inline(always)]
+    fn row(&self, sy: i64) -> f64 {
+        self.dy * (sy - self.oy) as f64
+    }
+
+    /// The window depth at the sample `(sx, sy)` (sub-pixels).
+    #[inline(always)]
+    fn at(&self, sx: i64, sy: i64) -> f32 {
+        (self.col(sx) + self.row(sy)) as f32
+    }
 }
 
 /// Interpolates the varyings at barycentrics `l` (screen space), relative to vertex 0.
@@ -788,7 +847,6 @@ fn shade_block_single<FS: FragmentShader>(
     );
     let stepx = s.edges.map(|e| i64::from(e.a) * SUBPIXEL_ONE);
     let stepy = s.edges.map(|e| i64::from(e.b) * SUBPIXEL_ONE);
-    let (dz1, dz2) = (p.z[1] - p.z[0], p.z[2] - p.z[0]);
     let depth = ctx.state.depth;
     let derivs = fs.uses_derivatives();
     let zero = [0.0f32; MAX_VARYINGS];
@@ -806,10 +864,11 @@ fn shade_block_single<FS: FragmentShader>(
             let t = bits.trailing_zeros() as usize;
             bits &= bits - 1;
             let (i, j) = (t & 3, t >> 2);
-            let e = |k: usize| e0[k] + stepx[k] * i as i64 + stepy[k] * j as i64;
-            let l1 = (e(1) as f64 * inv_area) as f32;
-            let l2 = (e(2) as f64 * inv_area) as f32;
-            let z = p.z[0] + l1 * dz1 + l2 * dz2;
+            let (x, y) = (bx + i as i32, by + j as i32);
+            let z = p.depth.at(
+                i64::from(x) * SUBPIXEL_ONE + SUBPIXEL_HALF,
+                i64::from(y) * SUBPIXEL_ONE + SUBPIXEL_HALF,
+            );
             let code = format.encode(z);
             let idx = (ly0 + j) * TILE as usize + lx0 + i;
             if let Some(ds) = depth {
@@ -817,9 +876,13 @@ fn shade_block_single<FS: FragmentShader>(
                     continue;
                 }
             }
-            let l = [(e(0) as f64 * inv_area) as f32, l1, l2];
+            let e = |k: usize| (e0[k] + stepx[k] * i as i64 + stepy[k] * j as i64) as f64;
+            let l = [
+                (e(0) * inv_area) as f32,
+                (e(1) * inv_area) as f32,
+                (e(2) * inv_area) as f32,
+            ];
             interpolate(ctx.kinds, p, arena, l, &mut quad[0][..n]);
-            let (x, y) = (bx + i as i32, by + j as i32);
             let frag = fragment_input(
                 p,
                 (x, y),
@@ -847,14 +910,21 @@ fn shade_block_single<FS: FragmentShader>(
             if qm == 0 {
                 continue;
             }
-            // λ at the quad's four pixel centres, from exact stepped edge functions.
+            // λ and z at the quad's four pixel centres, from exact stepped edge functions.
             let mut lam = [[0.0f32; 3]; 4];
+            let mut zq = [0.0f32; 4];
             for (d, l) in lam.iter_mut().enumerate() {
                 let (i, j) = ((2 * qi + (d & 1)) as i64, (2 * qj + (d >> 1)) as i64);
-                for k in 0..3 {
-                    let e = e0[k] + stepx[k] * i + stepy[k] * j;
-                    l[k] = (e as f64 * inv_area) as f32;
-                }
+                let e = |k: usize| (e0[k] + stepx[k] * i + stepy[k] * j) as f64;
+                *l = [
+                    (e(0) * inv_area) as f32,
+                    (e(1) * inv_area) as f32,
+                    (e(2) * inv_area) as f32,
+                ];
+                zq[d] = p.depth.at(
+                    i64::from(bx) * SUBPIXEL_ONE + SUBPIXEL_HALF + i * SUBPIXEL_ONE,
+                    i64::from(by) * SUBPIXEL_ONE + SUBPIXEL_HALF + j * SUBPIXEL_ONE,
+                );
             }
             if derivs {
                 for d in 0..4 {
@@ -869,8 +939,7 @@ fn shade_block_single<FS: FragmentShader>(
                 if qm & (1 << ((d & 1) + 4 * (d >> 1))) == 0 {
                     continue;
                 }
-                let l = lam[d];
-                let z = p.z[0] + l[1] * dz1 + l[2] * dz2;
+                let (l, z) = (lam[d], zq[d]);
                 let code = format.encode(z);
                 let (i, j) = (2 * qi + (d & 1), 2 * qj + (d >> 1));
                 let idx = (ly0 + j) * TILE as usize + lx0 + i;
@@ -985,24 +1054,24 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     by: i32,
 ) -> u64 {
     let n = ctx.n;
-    let mut lam = [[0.0f32; 16]; 3];
     let inv_area = fset.inv_area;
-    let (rows0, cols0) = fset.rows_cols(0, bx, by);
-    for k in 1..3 {
-        let (rows, cols) = fset.rows_cols(k, bx, by);
-        for t in 0..16 {
-            lam[k][t] = lane_lambda(&rows, &cols, inv_area, t);
-        }
-    }
-    if n > 0 {
-        for t in 0..16 {
-            lam[0][t] = lane_lambda(&rows0, &cols0, inv_area, t);
-        }
-    }
-    let (dz1, dz2) = (p.z[1] - p.z[0], p.z[2] - p.z[0]);
+    // Written out: `[0, 1, 2].map(..)` was left as a call per element (callgrind).
+    let edges = [
+        fset.rows_cols(0, bx, by),
+        fset.rows_cols(1, bx, by),
+        fset.rows_cols(2, bx, by),
+    ];
+    // Depth: four column parts plus four row parts ([`DepthPlane::at`], term for term).
+    let (sx, sy) = (
+        i64::from(bx) * SUBPIXEL_ONE + SUBPIXEL_HALF,
+        i64::from(by) * SUBPIXEL_ONE + SUBPIXEL_HALF,
+    );
+    let d = &p.depth;
+    let cols = [0, 1, 2, 3].map(|i| d.col(sx + i * SUBPIXEL_ONE));
+    let rows = [0, 1, 2, 3].map(|j| d.row(sy + j * SUBPIXEL_ONE));
     let mut z = [0.0f32; 16];
     for t in 0..16 {
-        z[t] = p.z[0] + lam[1][t] * dz1 + lam[2][t] * dz2;
+        z[t] = (cols[t & 3] + rows[t >> 2]) as f32;
     }
     let mut code = [0u32; 16];
     format.encode_16(&z, &mut code);
@@ -1019,6 +1088,12 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     // NV = 0 when nothing is interpolated, so that no varying storage is even zeroed.
     let mut vary = [[0.0f32; 16]; NV];
     if n > 0 {
+        let mut lam = [[0.0f32; 16]; 3];
+        for (k, (rows, cols)) in edges.iter().enumerate() {
+            for t in 0..16 {
+                lam[k][t] = lane_lambda(rows, cols, inv_area, t);
+            }
+        }
         interpolate_16(ctx.kinds, p, arena, &lam, &mut vary[..n]);
     }
     let input = BlockInput {
@@ -1027,15 +1102,15 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         mask,
         depth: &z,
         varyings: &vary[..n],
-        lam: &lam,
-        lam0: (rows0, cols0, inv_area),
+        edges,
+        inv_area,
         order: p.order,
         front_facing: p.front,
         primitive: p.id,
     };
-    out.mask = 0;
+    out.clear();
     fs.shade_block(&input, out);
-    store_block(ctx, tile, base, &code, out.mask & mask, out);
+    store_block(ctx, tile, base, &code, out.mask() & mask, out);
     u64::from(mask.count_ones())
 }
 
@@ -1051,7 +1126,7 @@ fn store_block(
     base: usize,
     code: &[u32; 16],
     m: u16,
-    out: &BlockOutput,
+    out: &mut BlockOutput,
 ) {
     if m == 0 {
         return;
@@ -1060,14 +1135,16 @@ fn store_block(
     if ctx.state.depth.is_some_and(|d| d.write) {
         store_rows(&mut tile.depth, base, m, code);
     }
-    let uniform = crate::lanes::uniform(&out.color);
+    let uniform = out
+        .uniform()
+        .or_else(|| crate::lanes::uniform(out.colors()));
     if ctx.color == ColorFormat::Rgba32F {
         // Over one bounds-checked span of the tile.
         let span = &mut tile.color[base..base + 3 * TILE as usize + 4];
         for t in 0..16 {
             if m & (1 << t) != 0 {
                 let dst = &mut span[(t >> 2) * TILE as usize + (t & 3)];
-                *dst = color_f32(ctx, uniform.unwrap_or(out.color[t]), *dst);
+                *dst = color_f32(ctx, uniform.unwrap_or(out.colors()[t]), *dst);
             }
         }
         return;
@@ -1077,14 +1154,24 @@ fn store_block(
         while bits != 0 {
             let t = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            write_color(ctx, tile, at(t), uniform.unwrap_or(out.color[t]));
+            write_color(ctx, tile, at(t), uniform.unwrap_or(out.colors()[t]));
         }
         return;
     }
-    let uniform = uniform.map(crate::color::unorm8_encode4);
+    let uniform = uniform.map(|c| {
+        let key = [c.x.to_bits(), c.y.to_bits(), c.z.to_bits(), c.w.to_bits()];
+        match out.memo8 {
+            Some((k, code)) if k == key => code,
+            _ => {
+                let code = crate::color::unorm8_encode4(c);
+                out.memo8 = Some((key, code));
+                code
+            }
+        }
+    });
     let res = match (&ctx.state.blend, uniform) {
         (None, Some(c)) => [c; 16],
-        (None, None) => crate::lanes::encode_unorm8(&out.color),
+        (None, None) => crate::lanes::encode_unorm8(out.colors()),
         (Some(b), _) => {
             let dst = load_rows(&tile.color8, base);
             match uniform {
@@ -1093,7 +1180,7 @@ fn store_block(
                 }
                 Some(c) => std::array::from_fn(|t| blend_packed_unorm8(ctx, b, c, dst[t])),
                 None => {
-                    let src = crate::lanes::encode_unorm8(&out.color);
+                    let src = crate::lanes::encode_unorm8(out.colors());
                     if ctx.over {
                         // The opaque skip would give the same bytes (S.α = 255 ⇒ S).
                         crate::blend::over_unorm8_16(&src, &dst)
@@ -1295,13 +1382,12 @@ fn shade_block<FS: FragmentShader>(
                     if m & (1 << k) == 0 {
                         continue;
                     }
-                    let l = barycentrics(
-                        s,
-                        inv_area,
+                    let (sx, sy) = (
                         i64::from(x) * SUBPIXEL_ONE + o[0],
                         i64::from(y) * SUBPIXEL_ONE + o[1],
                     );
-                    let z = p.z[0] + l[1] * (p.z[1] - p.z[0]) + l[2] * (p.z[2] - p.z[0]);
+                    let l = barycentrics(s, inv_area, sx, sy);
+                    let z = p.depth.at(sx, sy);
                     lams[k] = l;
                     zs[k] = z;
                     let code = format.encode(z);
@@ -1325,24 +1411,19 @@ fn shade_block<FS: FragmentShader>(
                     }
                     let out = if per_sample || shaded_once.is_none() {
                         // Shade at the pixel centre (MSAA) or at the sample (super-sampling).
-                        let (l, sxy) = if per_sample {
-                            (lams[k], offsets[k])
+                        let ((l, zc), sxy) = if per_sample {
+                            ((lams[k], zs[k]), offsets[k])
                         } else if ns == 1 {
-                            (lams[0], offsets[0])
+                            ((lams[0], zs[0]), offsets[0])
                         } else {
                             let c = [SUBPIXEL_HALF, SUBPIXEL_HALF];
-                            (
-                                barycentrics(
-                                    s,
-                                    inv_area,
-                                    i64::from(x) * SUBPIXEL_ONE + c[0],
-                                    i64::from(y) * SUBPIXEL_ONE + c[1],
-                                ),
-                                c,
-                            )
+                            let (sx, sy) = (
+                                i64::from(x) * SUBPIXEL_ONE + c[0],
+                                i64::from(y) * SUBPIXEL_ONE + c[1],
+                            );
+                            ((barycentrics(s, inv_area, sx, sy), p.depth.at(sx, sy)), c)
                         };
                         interpolate(ctx.kinds, p, arena, l, &mut vary[..n]);
-                        let zc = p.z[0] + l[1] * (p.z[1] - p.z[0]) + l[2] * (p.z[2] - p.z[0]);
                         let position = Vec2::new(
                             (i64::from(x) * SUBPIXEL_ONE + sxy[0]) as f32 / SUBPIXEL_ONE as f32,
                             (i64::from(y) * SUBPIXEL_ONE + sxy[1]) as f32 / SUBPIXEL_ONE as f32,
@@ -1428,7 +1509,7 @@ mod tests {
             seed = splitmix64(seed);
             (seed >> 40) as f32 / (1u64 << 24) as f32
         };
-        let mut worst = 0u32;
+        let (mut worst, mut worst_z) = (0u32, 0u32);
         for _ in 0..500 {
             let mut tri = [ClipVertex {
                 p: Vec4::ZERO,
@@ -1438,7 +1519,8 @@ mod tests {
                 // A pixel centre, at a random w.
                 let (x, y) = ((rnd() * 64.0).floor() + 0.5, (rnd() * 64.0).floor() + 0.5);
                 let w = 0.25 + 3.0 * rnd();
-                c.p = Vec4::new((x / 32.0 - 1.0) * w, (1.0 - y / 32.0) * w, 0.0, w);
+                let z = 2.0 * rnd() - 1.0;
+                c.p = Vec4::new((x / 32.0 - 1.0) * w, (1.0 - y / 32.0) * w, z * w, w);
                 for k in 0..4 {
                     c.v[k] = (1 + k) as f32 + rnd();
                 }
@@ -1446,10 +1528,21 @@ mod tests {
             let (mut prims, mut arena, mut st) = (Vec::new(), Vec::new(), DrawStats::default());
             emit(&ctx, tri, 0, &mut prims, &mut arena, &mut st);
             let Some(p) = prims.first() else { continue };
+            // Window depths as `emit` forms them (depth range [0, 1]).
+            let zs = tri.map(|c| 0.5 * (c.p.z / c.p.w) + 0.5);
             let inv_area = 1.0 / p.setup.area as f64;
             for k in 0..3 {
                 let [sx, sy] = p.setup.v[k];
                 let l = barycentrics(&p.setup, inv_area, i64::from(sx), i64::from(sy));
+                // At a vertex the f64 plane is off by a few 2⁻⁵² of its terms (here ≤ ~10:
+                // depth changes ≤ 1 over triangles of ≤ 64 px), below half an ulp of any
+                // window depth above ~2⁻²⁰, so its one rounding to f32 gives the vertex's
+                // depth exactly in all but rare draws, and 1 ulp off in those.
+                let z = p.depth.at(i64::from(sx), i64::from(sy));
+                worst_z = worst_z.max(infographe_math::float::ulps_between(
+                    z,
+                    zs[p.order[k] as usize],
+                ));
                 let mut out = [0.0f32; 4];
                 interpolate(&kinds, p, &arena, l, &mut out);
                 let want = tri[p.order[k] as usize].v;
@@ -1459,5 +1552,6 @@ mod tests {
             }
         }
         assert!(worst <= 2, "worst {worst} ulp");
+        assert!(worst_z <= 1, "depth at a vertex: {worst_z} ulp");
     }
 }

@@ -190,12 +190,13 @@ pub struct BlockInput<'a> {
     pub depth: &'a [f32; 16],
     /// The interpolated varyings, one 16-lane row per declared varying (`varyings[k][t]`).
     pub varyings: &'a [[f32; 16]],
-    /// Screen-space (linear) barycentrics of the triangle's vertices in the oriented order
-    /// (row 0 is only filled when there are varyings; [`BlockInput::barycentric`] forms λ₀
-    /// from `lam0` otherwise, with the same expression).
-    pub(crate) lam: &'a [[f32; 16]; 3],
-    /// Edge 0's row starts, column offsets and the inverse area (see `pipeline::FullSetup`).
-    pub(crate) lam0: ([f64; 4], [f64; 4], f64),
+    /// Each edge's exact values at the block as row starts and column offsets (see
+    /// `pipeline::FullSetup::rows_cols`): [`BlockInput::barycentric`] forms the screen-space
+    /// barycentrics from them on demand, with the expression the pipeline's interpolation
+    /// uses ([`lane_lambda`]), so that shaders that never read them cost nothing.
+    pub(crate) edges: [([f64; 4], [f64; 4]); 3],
+    /// The inverse of the triangle's doubled area in edge-function units.
+    pub(crate) inv_area: f64,
     /// For each oriented vertex, its input position.
     pub(crate) order: [u8; 3],
     /// Whether the triangle is front-facing.
@@ -236,12 +237,8 @@ impl BlockInput<'_> {
     /// ([`FragmentInput::barycentric`]).
     #[inline(always)]
     pub fn barycentric(&self, t: usize) -> Vec3 {
-        let (rows, cols, inv_area) = &self.lam0;
-        let l = [
-            lane_lambda(rows, cols, *inv_area, t),
-            self.lam[1][t],
-            self.lam[2][t],
-        ];
+        let lane = |k: usize| lane_lambda(&self.edges[k].0, &self.edges[k].1, self.inv_area, t);
+        let l = [lane(0), lane(1), lane(2)];
         input_barycentrics(&self.order, |k| l[k])
     }
 
@@ -318,15 +315,20 @@ impl Default for FragmentScratch {
     }
 }
 
-/// What a block shader returns: a linear RGBA colour per pixel (`color[t]`) and the pixels it
-/// wrote (a subset of the input mask; the others are discarded).
+/// What a block shader returns: a linear RGBA colour per pixel and the pixels it wrote (a
+/// subset of the input mask; the others are discarded). Written through [`BlockOutput::set`],
+/// [`BlockOutput::set_planes`] or, for one colour over the whole block,
+/// [`BlockOutput::set_uniform`], which lets the pipeline quantise and blend that colour once
+/// instead of finding out lane by lane that all sixteen are equal.
 #[derive(Debug, Clone, Copy)]
 pub struct BlockOutput {
-    /// The colours, pixel by pixel.
-    pub color: [Vec4; 16],
-    /// The pixels whose colour is valid (not discarded). Colours outside it are unspecified
-    /// (the pipeline reuses one output across blocks and only clears the mask).
-    pub mask: u16,
+    color: [Vec4; 16],
+    mask: u16,
+    /// `Some(c)` when every written pixel has colour `c` (then `color` is not read).
+    uniform: Option<Vec4>,
+    /// The last uniform colour's unorm8 encoding, kept across the blocks of a primitive
+    /// (quantising exactly costs ~45 instructions; comparing, 3).
+    pub(crate) memo8: Option<([u32; 4], u32)>,
 }
 
 impl Default for BlockOutput {
@@ -334,6 +336,8 @@ impl Default for BlockOutput {
         BlockOutput {
             color: [Vec4::ZERO; 16],
             mask: 0,
+            uniform: None,
+            memo8: None,
         }
     }
 }
@@ -342,6 +346,7 @@ impl BlockOutput {
     /// Sets pixel `t`'s colour and marks it written.
     #[inline(always)]
     pub fn set(&mut self, t: usize, c: Vec4) {
+        self.flatten();
         self.color[t] = c;
         self.mask |= 1 << t;
     }
@@ -350,10 +355,88 @@ impl BlockOutput {
     /// shader computing across lanes produces, and marks the pixels `mask` written.
     #[inline(always)]
     pub fn set_planes(&mut self, planes: &[[f32; 16]; 4], mask: u16) {
+        self.flatten();
         for (t, c) in self.color.iter_mut().enumerate() {
             *c = Vec4::new(planes[0][t], planes[1][t], planes[2][t], planes[3][t]);
         }
         self.mask |= mask;
+    }
+
+    /// Sets the pixels `mask` to colour `c`: with no other write to the block, it is shaded
+    /// uniformly (a later [`set`](Self::set) or [`set_planes`](Self::set_planes) keeps `c` in
+    /// the pixels it does not overwrite).
+    #[inline(always)]
+    pub fn set_uniform(&mut self, c: Vec4, mask: u16) {
+        if self.mask == 0 {
+            self.uniform = Some(c);
+        } else {
+            self.flatten();
+            for t in 0..16 {
+                if mask & (1 << t) != 0 {
+                    self.color[t] = c;
+                }
+            }
+        }
+        self.mask |= mask;
+    }
+
+    /// The pixels written.
+    #[inline(always)]
+    pub fn mask(&self) -> u16 {
+        self.mask
+    }
+
+    /// Pixel `t`'s colour (meaningful when `t` is in [`mask`](Self::mask)).
+    #[inline(always)]
+    pub fn color(&self, t: usize) -> Vec4 {
+        self.uniform.unwrap_or(self.color[t])
+    }
+
+    /// The colour of every written pixel, when the block was shaded uniformly.
+    #[inline(always)]
+    pub(crate) fn uniform(&self) -> Option<Vec4> {
+        self.uniform
+    }
+
+    /// The colours as 16 lanes (only meaningful when not [`uniform`](Self::uniform)).
+    #[inline(always)]
+    pub(crate) fn colors(&self) -> &[Vec4; 16] {
+        &self.color
+    }
+
+    /// Starts a block: nothing written.
+    #[inline(always)]
+    pub(crate) fn clear(&mut self) {
+        self.mask = 0;
+        self.uniform = None;
+    }
+
+    /// Turns a uniform block into per-pixel colours before a per-pixel write.
+    #[inline(always)]
+    fn flatten(&mut self) {
+        if let Some(c) = self.uniform.take() {
+            self.color = [c; 16];
+        }
+    }
+}
+
+/// A fragment shader writing one colour everywhere: the course's flat fill, and what a
+/// shader compiler makes of `color = c` with a uniform `c`. Its block entry point shades a
+/// block with one [`BlockOutput::set_uniform`].
+#[derive(Debug, Clone, Copy)]
+pub struct ConstantColor(pub Vec4);
+
+impl FragmentShader for ConstantColor {
+    fn shade(&self, _: &FragmentInput<'_>) -> Option<FragmentOutput> {
+        Some(FragmentOutput {
+            color: self.0,
+            depth: None,
+        })
+    }
+
+    #[inline(always)]
+    fn shade_block(&self, block: &BlockInput<'_>, out: &mut BlockOutput) {
+        out.set_uniform(self.0, block.mask);
     }
 }
 
@@ -368,19 +451,22 @@ pub fn shade_block_per_fragment<FS: FragmentShader + ?Sized>(
     out: &mut BlockOutput,
 ) {
     if !fs.uses_derivatives() {
-        let shade = |t: usize, f: &FragmentInput<'_>, out: &mut BlockOutput| {
-            if let Some(o) = fs.shade(f) {
-                out.set(t, o.color);
+        let mut scratch = FragmentScratch::default();
+        // A full mask as a straight loop over the 16 lanes (which the compiler unrolls, and
+        // for a shader that ignores its input reduces to the stores of one colour), others
+        // bit by bit. Plain loops over an always-inlined body: the same code through a
+        // closure was left as a call per lane, computing the inputs nobody read.
+        if block.mask == u16::MAX {
+            for t in 0..16 {
+                shade_lane(fs, block, t, &mut scratch, out);
             }
-        };
-        if block.varyings.is_empty() {
-            // No varyings: no scratch to fill.
-            for_each_lane(block.mask, |t| shade(t, &block.fragment_flat(t), out));
         } else {
-            let mut scratch = FragmentScratch::default();
-            for_each_lane(block.mask, |t| {
-                shade(t, &block.fragment(t, false, &mut scratch), out);
-            });
+            let mut bits = block.mask;
+            while bits != 0 {
+                let t = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                shade_lane(fs, block, t, &mut scratch, out);
+            }
         }
         return;
     }
@@ -409,22 +495,23 @@ pub fn shade_block_per_fragment<FS: FragmentShader + ?Sized>(
     }
 }
 
-/// Calls `f` on the lanes set in `mask`, in order: a full mask as a straight loop over the 16
-/// lanes (which the compiler can unroll, and for a shader that ignores its input reduce to
-/// the stores of one colour), others bit by bit.
+/// Shades pixel `t` of a block one fragment at a time (no derivatives).
 #[inline(always)]
-fn for_each_lane(mask: u16, mut f: impl FnMut(usize)) {
-    if mask == u16::MAX {
-        for t in 0..16 {
-            f(t);
-        }
-        return;
-    }
-    let mut bits = mask;
-    while bits != 0 {
-        let t = bits.trailing_zeros() as usize;
-        bits &= bits - 1;
-        f(t);
+fn shade_lane<FS: FragmentShader + ?Sized>(
+    fs: &FS,
+    block: &BlockInput<'_>,
+    t: usize,
+    scratch: &mut FragmentScratch,
+    out: &mut BlockOutput,
+) {
+    // No varyings: no scratch to fill.
+    let shaded = if block.varyings.is_empty() {
+        fs.shade(&block.fragment_flat(t))
+    } else {
+        fs.shade(&block.fragment(t, false, scratch))
+    };
+    if let Some(o) = shaded {
+        out.set(t, o.color);
     }
 }
 

@@ -1492,3 +1492,90 @@ fn block_shader_equals_per_fragment_shading() {
         }
     }
 }
+
+#[test]
+fn constant_color_equals_per_fragment_closure() {
+    // The uniform block path (`ConstantColor`: one quantisation and one blend operand per
+    // block, memoised across blocks) against the same colour from a closure (per-pixel
+    // colours, uniformity detected by the pipeline): identical bytes in every colour format,
+    // for no blending, over and a non-over equation, opaque and translucent, on a draw with
+    // full and partial blocks and overlapping triangles of different colours (so the memo
+    // must change colour between primitives).
+    let tris = [
+        Vec4::new(-1.0, -1.0, 0.5, 1.0),
+        Vec4::new(3.0, -1.0, 0.5, 1.0),
+        Vec4::new(-1.0, 3.0, 0.5, 1.0),
+        Vec4::new(-0.7, -0.9, 0.1, 1.0),
+        Vec4::new(0.9, -0.2, 0.3, 1.0),
+        Vec4::new(-0.1, 0.8, 0.2, 1.0),
+    ];
+    let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
+    let add = BlendState {
+        color_equation: BlendEquation::ReverseSubtract,
+        src_color: BlendFactor::SrcAlpha,
+        dst_color: BlendFactor::One,
+        ..BlendState::over()
+    };
+    for format in [
+        ColorFormat::Rgba32F,
+        ColorFormat::Rgba8Unorm,
+        ColorFormat::Rgba8Srgb,
+    ] {
+        for blend in [None, Some(BlendState::over()), Some(add)] {
+            for alpha in [1.0, 0.37] {
+                let colours = [
+                    Vec4::new(0.2, 0.5, 0.8, alpha),
+                    Vec4::new(0.9, 0.1, 0.3, alpha),
+                ];
+                let render = |closure: bool| {
+                    let mut t = RenderTarget::with_format(
+                        53,
+                        41,
+                        DepthFormat::Unorm24,
+                        SamplePattern::Single,
+                        format,
+                    )
+                    .unwrap();
+                    t.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
+                    let st = PipelineState {
+                        blend,
+                        ..PipelineState::default()
+                    };
+                    for (k, c) in colours.into_iter().enumerate() {
+                        let tri = &tris[3 * k..3 * k + 3];
+                        let idx = [0, 1, 2];
+                        if closure {
+                            let fs = FragmentFn::new(move |_| Some(c));
+                            draw(&mut t, &st, &vs, &fs, tri, &idx).unwrap();
+                        } else {
+                            draw(&mut t, &st, &vs, &ConstantColor(c), tri, &idx).unwrap();
+                        }
+                    }
+                    let mut bits = target_bits(&t);
+                    bits.extend(t.resolve_rgba8().iter().map(|b| u32::from_le_bytes(*b)));
+                    bits
+                };
+                assert!(
+                    render(true) == render(false),
+                    "{format:?} {blend:?} α {alpha}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn block_output_uniform_then_per_pixel_writes() {
+    // `set_uniform` alone shades the block uniformly; a later `set` keeps the uniform colour
+    // in the other written pixels; a second `set_uniform` writes only its own mask.
+    let (a, b) = (Vec4::new(0.1, 0.2, 0.3, 0.4), Vec4::new(0.9, 0.8, 0.7, 0.6));
+    let mut out = BlockOutput::default();
+    out.set_uniform(a, 0x0ff0);
+    assert_eq!(out.mask(), 0x0ff0);
+    assert!((4..12).all(|t| out.color(t) == a));
+    out.set(5, b);
+    assert_eq!((out.color(5), out.color(6), out.color(11)), (b, a, a));
+    out.set_uniform(b, 0x0003);
+    assert_eq!(out.mask(), 0x0ff3);
+    assert_eq!((out.color(0), out.color(1), out.color(4)), (b, b, a));
+}
