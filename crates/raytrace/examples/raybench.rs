@@ -6,7 +6,8 @@
 //! directions uniform on the sphere), closest hit and occlusion, single-threaded, writes the
 //! mesh and rays to `target/raybench/`, runs `reference/embree_bench.py` on them (needs
 //! `pip install embreex`), and prints both throughputs, their ratio and the share of rays on
-//! which both report the same triangle. `--no-embree` skips the peer (for profiling ours).
+//! which both report the same triangle. `--no-embree` skips the peer (for profiling ours),
+//! `--quantised` traces the tree with quantised child boxes (`NodeFormat::Quantised`).
 
 // A measurement tool: its output is the table.
 #![allow(clippy::print_stdout)]
@@ -18,6 +19,7 @@ use std::time::Instant;
 
 use glam::Vec3;
 use infographe_raytrace::bvh::BuildQuality;
+use infographe_raytrace::bvh8::NodeFormat;
 use infographe_raytrace::kdtree::KdTree;
 use infographe_raytrace::mesh::{MeshGeometry, TriangleMesh};
 use infographe_raytrace::ray::Ray;
@@ -80,6 +82,13 @@ fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     // `--no-embree`: ours only (for profiling: `perf record` then sees no Python).
     let no_embree = std::env::args().any(|a| a == "--no-embree");
+    // `--quantised`: the 8-wide tree with quantised child boxes (default exact, as
+    // `MeshGeometry::new`).
+    let format = if std::env::args().any(|a| a == "--quantised") {
+        NodeFormat::Quantised
+    } else {
+        NodeFormat::Exact
+    };
     // `--medium` / `--slow`: obvhs build quality (default fast, as `MeshGeometry::new`).
     let quality = if std::env::args().any(|a| a == "--slow") {
         BuildQuality::Slow
@@ -108,7 +117,7 @@ fn main() {
     let mut per_ray = Vec::new();
     for (name, mesh) in meshes {
         let t = Instant::now();
-        let g = MeshGeometry::with_quality(mesh.clone(), quality).expect("mesh");
+        let g = MeshGeometry::with_format(mesh.clone(), quality, format).expect("mesh");
         let build_ms = t.elapsed().as_secs_f64() * 1e3;
         let floats: Vec<f32> = mesh.positions.iter().flat_map(|p| p.to_array()).collect();
         let ints: Vec<u32> = mesh.indices.iter().flatten().copied().collect();

@@ -8,12 +8,14 @@
 //! 65 536) and the build quality Q, `fast` (default, as `MeshGeometry::new`), `medium` or `slow`. Instruction counts
 //! under callgrind are deterministic, so they compare traversal variants on a loaded machine
 //! where timings are not: (count − count with `none`) / N is instructions per ray. A sixth
-//! argument R repeats the query R times and prints the best rate (thread CPU time).
+//! argument R repeats the query R times and prints the best rate (thread CPU time); a seventh,
+//! `exact` (default) or `quantised`, picks the 8-wide tree's node format.
 
 // A measurement tool: its output is the count.
 #![allow(clippy::print_stdout)]
 
 use infographe_raytrace::bvh::BuildQuality;
+use infographe_raytrace::bvh8::NodeFormat;
 use infographe_raytrace::mesh::MeshGeometry;
 
 #[path = "../workload.rs"]
@@ -34,7 +36,12 @@ fn main() {
         "slow" => BuildQuality::Slow,
         _ => BuildQuality::Fast,
     };
-    let g = MeshGeometry::with_quality(mesh, quality).expect("mesh");
+    // Optional seventh argument: the node format, `exact` (default) or `quantised`.
+    let format = match arg(6, "exact").as_str() {
+        "quantised" => NodeFormat::Quantised,
+        _ => NodeFormat::Exact,
+    };
+    let g = MeshGeometry::with_format(mesh, quality, format).expect("mesh");
     let (lo, hi) = g.bounds().expect("non-empty");
     let side = (n as f64).sqrt().ceil() as u32;
     let rays = if arg(1, "camera") == "random" {

@@ -191,20 +191,22 @@ struct Node8 {
 /// conservative one of [`Node8`] on a larger box, so it reaches a superset of the triangles
 /// and the hits are the same bits.
 ///
-/// 96 bytes instead of 224: the boxes and header fill 64 bytes, the children 32. The children
-/// occupy lanes `0..count` (the collapse fills them in order); the other lanes decode to some
-/// box inside the node and are masked out by `count`, not by their bytes.
+/// 128 bytes aligned to 64 instead of 224 (two cache lines instead of four). The scales are
+/// stored as floats (a broadcast from memory, where exponent bytes took four instructions per
+/// axis to decode) and the count as a 32-bit lane; at 96 bytes the node would still touch two
+/// lines. The children occupy lanes `0..count` (the collapse fills them in order); the other
+/// lanes decode to some box inside the node and are masked out by `count`, not by their bytes.
 #[derive(Debug, Clone, Copy)]
-#[repr(C, align(32))]
+#[repr(C, align(64))]
 struct QNode8 {
     /// `q[axis][0]` the lower bounds, `q[axis][1]` the upper ones, lane `i` for child `i`.
     q: [[[u8; 8]; 2]; 3],
     /// The origin per axis: the least lower bound of the children.
     p: [f32; 3],
-    /// The biased exponent of the scale per axis, `1..=QUANT_E_MAX`.
-    e: [u8; 3],
+    /// The scale per axis, `quant_scale(e)` for a biased exponent `e ∈ 1..=QUANT_E_MAX`.
+    s: [f32; 3],
     /// The number of children (lanes `0..count`).
-    count: u8,
+    count: u32,
     /// As [`Node8::child`].
     child: [u32; 8],
 }
@@ -220,12 +222,12 @@ fn quant_scale(e: u8) -> f32 {
     f32::from_bits(u32::from(e) << 23)
 }
 
-/// A decoded bound `p + q·s`, as the portable slab test computes it. `q·s` is exact (see
-/// [`QUANT_E_MAX`]), so this rounds once, exactly like the fused `fma(q, s, p)` of the AVX2
-/// kernel: both versions decode the same bits.
+/// A decoded bound `p + q·s`, as the portable slab test computes it. With `s` a scale of
+/// [`quant_scale`], `q·s` is exact (see [`QUANT_E_MAX`]), so this rounds once, exactly like
+/// the fused `fma(q, s, p)` of the AVX2 kernel: both versions decode the same bits.
 #[inline(always)]
-fn decode(p: f32, q: u8, e: u8) -> f32 {
-    p + f32::from(q) * quant_scale(e)
+fn decode(p: f32, q: u8, s: f32) -> f32 {
+    p + f32::from(q) * s
 }
 
 impl QNode8 {
@@ -239,8 +241,8 @@ impl QNode8 {
         let mut out = QNode8 {
             q: [[[0; 8]; 2]; 3],
             p: [0.0; 3],
-            e: [1; 3],
-            count: count as u8,
+            s: [1.0; 3],
+            count: count as u32,
             child: n.child,
         };
         for a in 0..3 {
@@ -255,21 +257,21 @@ impl QNode8 {
             }
             // The least exponent whose largest byte reaches `top`: `decode(p, 255, e)` grows
             // with `e` (rounding is monotone), so bisect.
-            if decode(p, 255, QUANT_E_MAX) < top {
+            if decode(p, 255, quant_scale(QUANT_E_MAX)) < top {
                 return None;
             }
             let (mut lo, mut hi) = (1u8, QUANT_E_MAX);
             while lo < hi {
                 let mid = lo + (hi - lo) / 2;
-                if decode(p, 255, mid) >= top {
+                if decode(p, 255, quant_scale(mid)) >= top {
                     hi = mid;
                 } else {
                     lo = mid + 1;
                 }
             }
-            let e = lo;
+            let e = quant_scale(lo);
             out.p[a] = p;
-            out.e[a] = e;
+            out.s[a] = e;
             for l in 0..count {
                 // Lower bound: the largest byte decoding at or below the exact one (`0`
                 // decodes to `p` itself, the least lower bound); upper bound: the smallest
@@ -304,10 +306,10 @@ impl QNode8 {
 
     /// The decoded box of lane `l` (`None` for an empty lane).
     fn lane_box(&self, l: usize) -> Option<([f32; 3], [f32; 3])> {
-        (l < usize::from(self.count)).then(|| {
+        (l < self.count as usize).then(|| {
             (
-                [0, 1, 2].map(|a| decode(self.p[a], self.q[a][0][l], self.e[a])),
-                [0, 1, 2].map(|a| decode(self.p[a], self.q[a][1][l], self.e[a])),
+                [0, 1, 2].map(|a| decode(self.p[a], self.q[a][0][l], self.s[a])),
+                [0, 1, 2].map(|a| decode(self.p[a], self.q[a][1][l], self.s[a])),
             )
         })
     }
@@ -448,22 +450,23 @@ pub struct TriangleBvh8 {
     depth: usize,
 }
 
-/// How [`TriangleBvh8`] stores its child boxes.
+/// How [`TriangleBvh8`] stores its child boxes. The hits are the same bits in both formats.
+///
+/// Exact is the default: quantised nodes halve the node cache lines and cut the simulated
+/// misses of the 940k-triangle mesh's random rays by a third, but add ~110 instructions per
+/// ray for the decode, and on this machine (4 MiB L2, 480 MiB L3) the 940k mesh's random
+/// rays ran as fast (+2–3%, within the noise) and its camera rays 10–13% slower
+/// (`reference/README.md`). A machine with a smaller last-level cache, or a larger scene,
+/// may decide otherwise: `MeshGeometry::with_format` and `raybench --quantised` measure it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum NodeFormat {
-    /// [`NodeFormat::Quantised`] for trees with more than [`QUANTISE_ABOVE`] bytes of exact
-    /// nodes, else [`NodeFormat::Exact`].
-    #[default]
-    Auto,
     /// f32 child boxes (224-byte nodes).
+    #[default]
     Exact,
-    /// Byte child boxes on a per-node power-of-two grid, rounded outwards (96-byte nodes);
+    /// Byte child boxes on a per-node power-of-two grid, rounded outwards (128-byte nodes);
     /// exact nodes when some node cannot be quantised (coordinates near `f32::MAX`).
     Quantised,
 }
-
-/// [`NodeFormat::Auto`] quantises trees whose exact nodes exceed this many bytes.
-pub const QUANTISE_ABOVE: usize = 4 << 20;
 
 /// A prefetch hint for the line at `p` (`prefetcht0`: a hint, it never faults or reads).
 #[cfg(target_arch = "x86_64")]
@@ -474,12 +477,13 @@ fn prefetch_line(p: *const u8) {
     _mm_prefetch::<_MM_HINT_T0>(p.cast());
 }
 
-/// Evaluates `$body` with `$k` the baseline [`Kernels`] over the tree's nodes (exact or
-/// quantised, whichever it holds) (without the prefetch hint, which only the large
+/// Evaluates `$body` with `$k` the baseline [`Kernels`] over the tree's exact or quantised
+/// nodes, as `$quantised` says (a constant in the compiled entry points, so that each holds
+/// one format's code: both in one function cost the exact format ~8 instructions per ray) (without the prefetch hint, which only the large
 /// trees of the compiled version were measured to gain from).
 macro_rules! with_portable {
-    ($self:ident, |$k:ident| $body:expr) => {
-        if $self.qnodes.is_empty() {
+    ($quantised:expr, $self:ident, |$k:ident| $body:expr) => {
+        if !$quantised {
             let $k = &Kernels {
                 nodes: &$self.nodes[..],
                 slab: TriangleBvh8::slab8,
@@ -503,8 +507,8 @@ macro_rules! with_portable {
 /// "avx2,fma")]` functions, whose features the closures inherit.
 #[cfg(target_arch = "x86_64")]
 macro_rules! with_avx2 {
-    ($self:ident, |$k:ident| $body:expr) => {
-        if $self.qnodes.is_empty() {
+    ($quantised:expr, $self:ident, |$k:ident| $body:expr) => {
+        if !$quantised {
             let $k = &Kernels {
                 nodes: &$self.nodes[..],
                 slab: |n: &Node8, r: &Ray8, t: f32| TriangleBvh8::slab8_avx(n, r, t),
@@ -531,7 +535,7 @@ impl TriangleBvh8 {
     /// compressed wide BVHs") with our two kinds of children, an 8-wide node and a leaf batch of
     /// at most four triangles, priced `COST_NODE` (1) and `COST_LEAF` (1.5) per unit of area.
     pub fn build(b: &Bvh, tris: &[(u32, [[f32; 3]; 3])]) -> Self {
-        Self::build_with_format(b, tris, NodeFormat::Auto)
+        Self::build_with_format(b, tris, NodeFormat::Exact)
     }
 
     /// [`Self::build`] with the child boxes stored as `format` says.
@@ -547,12 +551,7 @@ impl TriangleBvh8 {
             return out;
         }
         out.inner(b, &plan, 0, tris, 1);
-        let exact_bytes = out.nodes.len() * size_of::<Node8>();
-        let quantise = match format {
-            NodeFormat::Auto => exact_bytes > QUANTISE_ABOVE,
-            NodeFormat::Exact => false,
-            NodeFormat::Quantised => true,
-        };
+        let quantise = format == NodeFormat::Quantised;
         if quantise
             && let Some(q) = out
                 .nodes
@@ -770,13 +769,13 @@ impl TriangleBvh8 {
         let mut mask = 0u32;
         let mut entries = [Vec4::ZERO; 2];
         let far_init = Vec4::splat(reach);
-        let count = Vec4::splat(f32::from(n.count));
+        let count = Vec4::splat(n.count as f32);
         for (g, entry) in entries.iter_mut().enumerate() {
             let mut tn = Vec4::ZERO;
             let mut tf = far_init;
             for a in 0..3 {
                 let neg = r.neg[a];
-                let (p, s) = (Vec4::splat(n.p[a]), Vec4::splat(quant_scale(n.e[a])));
+                let (p, s) = (Vec4::splat(n.p[a]), Vec4::splat(n.s[a]));
                 let bytes = |side: bool| {
                     let q = &n.q[a][usize::from(side)];
                     let q = [q[4 * g], q[4 * g + 1], q[4 * g + 2], q[4 * g + 3]];
@@ -803,11 +802,11 @@ impl TriangleBvh8 {
     #[inline]
     fn slab8q_avx(n: &QNode8, r: &Ray8, reach: f32) -> (u32, [Vec4; 2]) {
         use std::arch::x86_64::{
-            _CMP_LE_OQ, _CMP_LT_OQ, _mm_set_epi64x, _mm256_and_ps, _mm256_blendv_ps,
-            _mm256_castps256_ps128, _mm256_cmp_ps, _mm256_cvtepi32_ps, _mm256_cvtepu8_epi32,
-            _mm256_extractf128_ps, _mm256_fmadd_ps, _mm256_max_ps, _mm256_min_ps,
-            _mm256_movemask_ps, _mm256_mul_ps, _mm256_set_m128, _mm256_set1_ps, _mm256_setr_ps,
-            _mm256_sub_ps,
+            _CMP_LE_OQ, _mm_set_epi64x, _mm256_and_ps, _mm256_blendv_ps, _mm256_castps256_ps128,
+            _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cmpgt_epi32, _mm256_cvtepi32_ps,
+            _mm256_cvtepu8_epi32, _mm256_extractf128_ps, _mm256_fmadd_ps, _mm256_max_ps,
+            _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_set_m128, _mm256_set1_epi32,
+            _mm256_set1_ps, _mm256_setr_epi32, _mm256_sub_ps,
         };
         let splat = |v: Vec4| _mm256_set_m128(v.into(), v.into());
         let bytes = |q: [u8; 8]| {
@@ -820,7 +819,7 @@ impl TriangleBvh8 {
         let mut tf = _mm256_set1_ps(reach);
         for a in 0..3 {
             let neg = r.neg[a];
-            let (p, s) = (_mm256_set1_ps(n.p[a]), _mm256_set1_ps(quant_scale(n.e[a])));
+            let (p, s) = (_mm256_set1_ps(n.p[a]), _mm256_set1_ps(n.s[a]));
             let near = _mm256_fmadd_ps(bytes(n.q[a][usize::from(neg)]), s, p);
             let far = _mm256_fmadd_ps(bytes(n.q[a][usize::from(!neg)]), s, p);
             let (o, inv) = (splat(r.o[a]), splat(r.inv[a]));
@@ -828,8 +827,9 @@ impl TriangleBvh8 {
             tf = _mm256_min_ps(tf, _mm256_mul_ps(_mm256_sub_ps(far, o), inv));
         }
         let exit = _mm256_max_ps(tf, _mm256_mul_ps(tf, _mm256_set1_ps(1.0 + EXIT_WIDEN)));
-        let lane = _mm256_setr_ps(0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0);
-        let valid = _mm256_cmp_ps::<_CMP_LT_OQ>(lane, _mm256_set1_ps(f32::from(n.count)));
+        let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        let valid =
+            _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(n.count as i32), lane));
         let hit = _mm256_and_ps(_mm256_cmp_ps::<_CMP_LE_OQ>(tn, exit), valid);
         let mask = _mm256_movemask_ps(hit) as u32;
         let tn = _mm256_blendv_ps(_mm256_set1_ps(f32::NAN), tn, hit);
@@ -943,10 +943,20 @@ impl TriangleBvh8 {
                 // `Isa::detect` constructs, right after `is_x86_feature_detected!` confirmed
                 // that this CPU has both.
                 unsafe {
-                    self.closest_avx2(ray, t_max, stack)
+                    if self.qnodes.is_empty() {
+                        self.closest_avx2::<false>(ray, t_max, stack)
+                    } else {
+                        self.closest_avx2::<true>(ray, t_max, stack)
+                    }
                 }
             }
-            _ => self.closest_portable(ray, t_max, stack),
+            _ => {
+                if self.qnodes.is_empty() {
+                    self.closest_portable::<false>(ray, t_max, stack)
+                } else {
+                    self.closest_portable::<true>(ray, t_max, stack)
+                }
+            }
         }
     }
 
@@ -974,10 +984,20 @@ impl TriangleBvh8 {
                 // SAFETY: `occluded_avx2` only needs AVX2 and FMA; holding an `Isa::Avx2Fma`
                 // proves `Isa::detect` checked both (see `closest_isa`).
                 unsafe {
-                    self.occluded_avx2(ray, t_max, stack)
+                    if self.qnodes.is_empty() {
+                        self.occluded_avx2::<false>(ray, t_max, stack)
+                    } else {
+                        self.occluded_avx2::<true>(ray, t_max, stack)
+                    }
                 }
             }
-            _ => self.occluded_portable(ray, t_max, stack),
+            _ => {
+                if self.qnodes.is_empty() {
+                    self.occluded_portable::<false>(ray, t_max, stack)
+                } else {
+                    self.occluded_portable::<true>(ray, t_max, stack)
+                }
+            }
         }
     }
 
@@ -987,36 +1007,46 @@ impl TriangleBvh8 {
     // instructions per camera ray, 641 → 598 per random ray; closest hit, whose `with` stays
     // out of line, 549 → 544).
     #[inline(never)]
-    fn closest_portable(
+    fn closest_portable<const Q: bool>(
         &self,
         ray: &Ray,
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
     ) -> Option<Option<Closest>> {
-        with_portable!(self, |k| self.closest_one(ray, t_max, stack, k))
+        with_portable!(Q, self, |k| self.closest_one(ray, t_max, stack, k))
     }
 
     #[inline(never)]
-    fn occluded_portable(&self, ray: &Ray, t_max: f32, stack: &mut [u32; STACK]) -> Option<bool> {
-        with_portable!(self, |k| self.occluded_one(ray, t_max, stack, k))
+    fn occluded_portable<const Q: bool>(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        stack: &mut [u32; STACK],
+    ) -> Option<bool> {
+        with_portable!(Q, self, |k| self.occluded_one(ray, t_max, stack, k))
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn closest_avx2(
+    fn closest_avx2<const Q: bool>(
         &self,
         ray: &Ray,
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
     ) -> Option<Option<Closest>> {
         // (A closure inherits its function's target features, so it may call `slab8_avx`.)
-        with_avx2!(self, |k| self.closest_one(ray, t_max, stack, k))
+        with_avx2!(Q, self, |k| self.closest_one(ray, t_max, stack, k))
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn occluded_avx2(&self, ray: &Ray, t_max: f32, stack: &mut [u32; STACK]) -> Option<bool> {
-        with_avx2!(self, |k| self.occluded_one(ray, t_max, stack, k))
+    fn occluded_avx2<const Q: bool>(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        stack: &mut [u32; STACK],
+    ) -> Option<bool> {
+        with_avx2!(Q, self, |k| self.occluded_one(ray, t_max, stack, k))
     }
 
     #[inline(always)]
@@ -1065,10 +1095,14 @@ impl TriangleBvh8 {
                 // SAFETY: `closest_many_avx2` only needs AVX2 and FMA; holding an
                 // `Isa::Avx2Fma` proves `Isa::detect` checked both (see `closest_isa`).
                 unsafe {
-                    self.closest_many_avx2(rays, t_max, out, &mut stack)
+                    if self.qnodes.is_empty() {
+                        self.closest_many_avx2::<false>(rays, t_max, out, &mut stack)
+                    } else {
+                        self.closest_many_avx2::<true>(rays, t_max, out, &mut stack)
+                    }
                 }
             }
-            _ => with_portable!(self, |k| self
+            _ => with_portable!(!self.qnodes.is_empty(), self, |k| self
                 .closest_many_impl(rays, t_max, out, &mut stack, k)),
         }
     }
@@ -1089,36 +1123,41 @@ impl TriangleBvh8 {
                 // SAFETY: `occluded_many_avx2` only needs AVX2 and FMA; holding an
                 // `Isa::Avx2Fma` proves `Isa::detect` checked both (see `closest_isa`).
                 unsafe {
-                    self.occluded_many_avx2(rays, t_max, out, &mut stack)
+                    if self.qnodes.is_empty() {
+                        self.occluded_many_avx2::<false>(rays, t_max, out, &mut stack)
+                    } else {
+                        self.occluded_many_avx2::<true>(rays, t_max, out, &mut stack)
+                    }
                 }
             }
-            _ => with_portable!(self, |k| self
+            _ => with_portable!(!self.qnodes.is_empty(), self, |k| self
                 .occluded_many_impl(rays, t_max, out, &mut stack, k)),
         }
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn closest_many_avx2(
+    fn closest_many_avx2<const Q: bool>(
         &self,
         rays: &[Ray],
         t_max: f32,
         out: &mut [Option<Option<Closest>>],
         stack: &mut [(u32, f32); STACK],
     ) {
-        with_avx2!(self, |k| self.closest_many_impl(rays, t_max, out, stack, k))
+        with_avx2!(Q, self, |k| self
+            .closest_many_impl(rays, t_max, out, stack, k))
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn occluded_many_avx2(
+    fn occluded_many_avx2<const Q: bool>(
         &self,
         rays: &[Ray],
         t_max: f32,
         out: &mut [Option<bool>],
         stack: &mut [u32; STACK],
     ) {
-        with_avx2!(self, |k| self
+        with_avx2!(Q, self, |k| self
             .occluded_many_impl(rays, t_max, out, stack, k))
     }
 
@@ -1164,7 +1203,7 @@ impl TriangleBvh8 {
     #[cold]
     #[inline(never)]
     fn closest_fresh_stack(&self, ray: &Ray, t_max: f32) -> Option<Option<Closest>> {
-        with_portable!(self, |k| self.closest_one(
+        with_portable!(!self.qnodes.is_empty(), self, |k| self.closest_one(
             ray,
             t_max,
             &mut [(0, 0.0); STACK],
@@ -1175,7 +1214,12 @@ impl TriangleBvh8 {
     #[cold]
     #[inline(never)]
     fn occluded_fresh_stack(&self, ray: &Ray, t_max: f32) -> Option<bool> {
-        with_portable!(self, |k| self.occluded_one(ray, t_max, &mut [0; STACK], k))
+        with_portable!(!self.qnodes.is_empty(), self, |k| self.occluded_one(
+            ray,
+            t_max,
+            &mut [0; STACK],
+            k
+        ))
     }
 
     /// Asks for the cache lines of child `c` (a node or a leaf batch) ahead of its visit:
@@ -1519,15 +1563,15 @@ mod tests {
                 assert_eq!(n.child, q.child);
                 for l in 0..8 {
                     let Some((lo, hi)) = n.lane_box(l) else {
-                        assert!(l >= usize::from(q.count));
+                        assert!(l >= q.count as usize);
                         continue;
                     };
                     let (qlo, qhi) = q.lane_box(l).expect("a child lane");
                     for a in 0..3 {
                         assert!(qlo[a] <= lo[a] && qhi[a] >= hi[a], "{a} {l}");
                         let (b0, b1) = (q.q[a][0][l], q.q[a][1][l]);
-                        assert!(b0 == 255 || decode(q.p[a], b0 + 1, q.e[a]) > lo[a]);
-                        assert!(b1 == 0 || decode(q.p[a], b1 - 1, q.e[a]) < hi[a]);
+                        assert!(b0 == 255 || decode(q.p[a], b0 + 1, q.s[a]) > lo[a]);
+                        assert!(b1 == 0 || decode(q.p[a], b1 - 1, q.s[a]) < hi[a]);
                     }
                 }
             }

@@ -15,7 +15,7 @@ use glam::{Vec2, Vec3};
 use infographe_math::geometry::cross;
 
 use crate::bvh::{BuildQuality, Bvh, SlabRay, closer};
-use crate::bvh8::{Closest, Isa, TriangleBvh8};
+use crate::bvh8::{Closest, Isa, NodeFormat, TriangleBvh8};
 use crate::error::RaytraceError;
 use crate::ray::{Ray, SurfaceHit};
 use crate::triangle::{TriangleHit, TriangleRay, intersect_triangle_arrays, triangle_hit_point};
@@ -190,6 +190,19 @@ impl MeshGeometry {
     /// # Errors
     /// As [`TriangleMesh::validate`].
     pub fn with_quality(mesh: TriangleMesh, quality: BuildQuality) -> Result<Self, RaytraceError> {
+        Self::with_format(mesh, quality, NodeFormat::Exact)
+    }
+
+    /// [`Self::with_quality`] with the 8-wide tree's child boxes stored as `format` says (the
+    /// hits are the same bits in every format; see [`TriangleBvh8`]).
+    ///
+    /// # Errors
+    /// As [`TriangleMesh::validate`].
+    pub fn with_format(
+        mesh: TriangleMesh,
+        quality: BuildQuality,
+        format: NodeFormat,
+    ) -> Result<Self, RaytraceError> {
         mesh.validate()?;
         let mut kept = Vec::with_capacity(mesh.indices.len());
         let mut bounds = Vec::with_capacity(mesh.indices.len());
@@ -218,7 +231,7 @@ impl MeshGeometry {
             .copied()
             .zip(packed.iter().copied())
             .collect();
-        let bvh8 = Box::new(TriangleBvh8::build(&bvh, &tris));
+        let bvh8 = Box::new(TriangleBvh8::build_with_format(&bvh, &tris, format));
         Ok(Self {
             mesh,
             bvh,
