@@ -144,8 +144,15 @@ impl FastTexel for Unorm8 {
     }
     #[inline(always)]
     fn channels(t: [Self; 4]) -> [Vec4; 4] {
-        let w = words(t.map(|x| x.0));
-        four(|c| unorm_lanes(byte_lanes(w, c as u32)))
+        // Written out: `four` with a closure here stayed an out-of-line call per channel
+        // (seen in callgrind).
+        let w = words([t[0].0, t[1].0, t[2].0, t[3].0]);
+        [
+            unorm_lanes(byte_lanes(w, 0)),
+            unorm_lanes(byte_lanes(w, 1)),
+            unorm_lanes(byte_lanes(w, 2)),
+            unorm_lanes(byte_lanes(w, 3)),
+        ]
     }
 }
 
@@ -559,6 +566,316 @@ fn bilinear4_soa<S: Wrap, T: Wrap, D: FastTexel>(
     four(|c| (t00[c] * oma + t10[c] * a) * omb + (t01[c] * oma + t11[c] * a) * b)
 }
 
+/// `⌊x⌋` of four lanes with `|x| < 2^21`, as f32 and as i32 lanes: truncation by the SSE2
+/// conversion `cvttps2dq` (exact below 2^31), back by `cvtdq2ps` (exact below 2^24), and
+/// one taken off where truncation went up (negative non-integers).
+#[inline(always)]
+fn floor_lanes(x: Vec4) -> (Vec4, wide::i32x4) {
+    use wide::f32x4;
+    let x = f32x4::new(x.to_array());
+    let i = x.fast_trunc_int();
+    let t = f32x4::from_i32x4(i);
+    let up = t.simd_gt(x);
+    let fl = t - (up & f32x4::ONE);
+    // `up` is all ones (−1 as an integer) where truncation went up.
+    let i = i + wide::bytemuck::cast::<f32x4, wide::i32x4>(up);
+    (Vec4::from_array(fl.to_array()), i)
+}
+
+/// The bilinear footprints of four points on level `l` when none straddles the level's edge:
+/// `x₀ = wrap(⌊u − ½⌋)` in `[0, w − 2]` and the same along t, for every lane. Then
+/// `wrap(⌊u − ½⌋ + 1) = x₀ + 1` for both wraps (repeat on a power of two, clamp-to-edge),
+/// and point `k`'s four texels are `i_k`, `i_k + 1`, `i_k + w`, `i_k + w + 1` of the level
+/// (row-major from its first texel), `i_k` its top-left one. Returns the `i_k` and the weights `(a, b)`, exactly the general
+/// path's (`|u − ½| < 2^21`: the floor is exact and `u − ½ − ⌊u − ½⌋ ∈ [0, 1)` needs no
+/// clamp), or `None` when some lane is on an edge column or row (1 to 2 lanes in a thousand
+/// on the bench's 1024² texture), large, infinite or NaN, or the level has more than 2^24
+/// texels (the row-major index is computed in f32, exact below that), for the per-lane
+/// kernels.
+#[inline(always)]
+fn interior<S: Wrap, T: Wrap>(l: LevelInfo, sx: Vec4, sy: Vec4) -> Option<([u32; 4], Vec4, Vec4)> {
+    use wide::i32x4;
+    let uu = sx * l.wf - Vec4::splat(0.5);
+    let vv = sy * l.hf - Vec4::splat(0.5);
+    // `w·h` rounded: at most 2^24 exactly when the true product is at most 2^24 + 1, whose
+    // indices (< w·h) are all exact in f32.
+    if !all_small(uu, vv) || l.wf * l.hf > 16_777_216.0 {
+        return None;
+    }
+    let (fu, iu) = floor_lanes(uu);
+    let (fv, iv) = floor_lanes(vv);
+    // Repeat on a power of two is a mask; clamp-to-edge is the identity on interior lanes.
+    let x0 = if S::REPEAT {
+        iu & i32x4::splat(l.w - 1)
+    } else {
+        iu
+    };
+    let y0 = if T::REPEAT {
+        iv & i32x4::splat(l.h - 1)
+    } else {
+        iv
+    };
+    let inside = x0.simd_gt(i32x4::splat(-1))
+        & i32x4::splat(l.w - 1).simd_gt(x0)
+        & y0.simd_gt(i32x4::splat(-1))
+        & i32x4::splat(l.h - 1).simd_gt(y0);
+    if !inside.all() {
+        return None;
+    }
+    let (xf, yf) = (wide::f32x4::from_i32x4(x0), wide::f32x4::from_i32x4(y0));
+    let i = (yf * wide::f32x4::splat(l.wf) + xf)
+        .fast_trunc_int()
+        .to_array();
+    Some((i.map(|i| i as u32), uu - fu, vv - fv))
+}
+
+/// The 2×2 footprint at `i`, `i + 1`, `i + w`, `i + w + 1` of a level (`level` starts at its
+/// first texel), as `(t00, t10, t01, t11)`: one bounds check for the four reads (the indices
+/// are 32-bit, so `i + w + 2` cannot wrap and the window's length `w + 2` covers them).
+#[inline(always)]
+fn footprint<D: Copy>(level: &[D], w: u32, i: u32) -> (D, D, D, D) {
+    let (i, w) = (i as usize, w as usize);
+    let win = &level[i..i + w + 2];
+    (win[0], win[1], win[w], win[w + 1])
+}
+
+/// [`bilinear4`] (colours per point, channels in the lanes) on an [`interior`] footprint of
+/// a level starting at `level` (`w` texels wide).
+#[inline(always)]
+fn bilinear4_interior<D: FastTexel>(
+    level: &[D],
+    w: u32,
+    i: [u32; 4],
+    a: Vec4,
+    b: Vec4,
+) -> [Vec4; 4] {
+    let (oma, omb) = (Vec4::ONE - a, Vec4::ONE - b);
+    [
+        interior_pixel(level, w, i[0], a.x, b.x, oma.x, omb.x),
+        interior_pixel(level, w, i[1], a.y, b.y, oma.y, omb.y),
+        interior_pixel(level, w, i[2], a.z, b.z, oma.z, omb.z),
+        interior_pixel(level, w, i[3], a.w, b.w, oma.w, omb.w),
+    ]
+}
+
+/// One point of [`bilinear4_interior`]: the general path's blend of its [`footprint`] (a
+/// named function: as a closure it stayed an out-of-line call per point, seen in callgrind).
+#[inline(always)]
+fn interior_pixel<D: FastTexel>(
+    level: &[D],
+    w: u32,
+    i: u32,
+    a: f32,
+    b: f32,
+    oma: f32,
+    omb: f32,
+) -> Vec4 {
+    let (t00, t10, t01, t11) = footprint(level, w, i);
+    (t00.texel() * oma + t10.texel() * a) * omb + (t01.texel() * oma + t11.texel() * a) * b
+}
+
+/// [`bilinear4_soa`] (colours per channel, points in the lanes) on an [`interior`] footprint.
+#[inline(always)]
+fn bilinear4_soa_interior<D: FastTexel>(
+    level: &[D],
+    w: u32,
+    i: [u32; 4],
+    a: Vec4,
+    b: Vec4,
+) -> [Vec4; 4] {
+    let p = [
+        footprint(level, w, i[0]),
+        footprint(level, w, i[1]),
+        footprint(level, w, i[2]),
+        footprint(level, w, i[3]),
+    ];
+    let t00 = D::channels([p[0].0, p[1].0, p[2].0, p[3].0]);
+    let t10 = D::channels([p[0].1, p[1].1, p[2].1, p[3].1]);
+    let t01 = D::channels([p[0].2, p[1].2, p[2].2, p[3].2]);
+    let t11 = D::channels([p[0].3, p[1].3, p[2].3, p[3].3]);
+    let (oma, omb) = (Vec4::ONE - a, Vec4::ONE - b);
+    [
+        (t00[0] * oma + t10[0] * a) * omb + (t01[0] * oma + t11[0] * a) * b,
+        (t00[1] * oma + t10[1] * a) * omb + (t01[1] * oma + t11[1] * a) * b,
+        (t00[2] * oma + t10[2] * a) * omb + (t01[2] * oma + t11[2] * a) * b,
+        (t00[3] * oma + t10[3] * a) * omb + (t01[3] * oma + t11[3] * a) * b,
+    ]
+}
+
+/// [`bilinear4`] with the [`interior`] shortcut.
+#[inline(always)]
+fn bilinear4_fast<S: Wrap, T: Wrap, D: FastTexel>(
+    data: &[D],
+    l: LevelInfo,
+    sx: Vec4,
+    sy: Vec4,
+) -> [Vec4; 4] {
+    match interior::<S, T>(l, sx, sy) {
+        Some((i, a, b)) => bilinear4_interior(&data[l.offset..], l.w as u32, i, a, b),
+        None => bilinear4::<S, T, D>(data, l, sx, sy),
+    }
+}
+
+/// [`bilinear4_soa`] with the [`interior`] shortcut.
+#[inline(always)]
+fn bilinear4_soa_fast<S: Wrap, T: Wrap, D: FastTexel>(
+    data: &[D],
+    l: LevelInfo,
+    sx: Vec4,
+    sy: Vec4,
+) -> [Vec4; 4] {
+    match interior::<S, T>(l, sx, sy) {
+        Some((i, a, b)) => bilinear4_soa_interior(&data[l.offset..], l.w as u32, i, a, b),
+        None => bilinear4_soa::<S, T, D>(data, l, sx, sy),
+    }
+}
+
+/// The trilinear block when every quad reads the same levels (the usual case: λ varies
+/// slowly across a 4×4 block) and no pixel's footprint straddles a level's edge: the block
+/// is then filtered row by row (lanes = the four pixels of a block row, as `s`, `t` and
+/// `out` are laid out) with one [`LevelInfo`] per level for all 16 pixels, the
+/// [`interior`] texel addressing and the trilinear weight of each pixel's quad in its lane.
+/// The same IEEE operations on the same values per pixel as [`quad_colours`] (so the same
+/// bits); returns `false`, having written nothing, when the block does not qualify.
+#[inline(always)]
+fn block_rows<S: Wrap, T: Wrap, D: FastTexel>(
+    img: &Image<D>,
+    lambda: &[f32; 4],
+    s: &[f32; 16],
+    t: &[f32; 16],
+    mask: u16,
+    out: &mut [[f32; 16]; 4],
+) -> bool {
+    let (base, l0) = img.base();
+    // The levels: `la` for every quad, `lb` (the next one) where a quad's weight `f` is
+    // not 0. λ ≤ 0 reads level 0 only, which is the base (see `block_k`).
+    let (data, la, lb, f): (&[D], LevelInfo, Option<LevelInfo>, [f32; 4]);
+    if lambda.iter().all(|&x| x <= 0.0) {
+        (data, la, lb, f) = (base, l0, None, [0.0; 4]);
+    } else {
+        let (block, info) = img.chain().parts();
+        let q_last = (info.len() - 1) as u32;
+        let lv = four(|q| {
+            if lambda[q] <= 0.0 {
+                return (0, 0.0);
+            }
+            let (d1, d2, f) = lod::linear_levels(lambda[q], q_last);
+            (d1, if d2 == d1 { 0.0 } else { f })
+        });
+        let d1 = lv[0].0;
+        if lv[1].0 != d1 || lv[2].0 != d1 || lv[3].0 != d1 {
+            return false;
+        }
+        f = [lv[0].1, lv[1].1, lv[2].1, lv[3].1];
+        data = block;
+        la = info[d1 as usize];
+        // `f ≠ 0` only when `d1 < q_last` (`linear_levels` then reads `d1 + 1`).
+        lb = if f.iter().any(|&x| x != 0.0) {
+            Some(info[d1 as usize + 1])
+        } else {
+            None
+        };
+    }
+    let zero_nan = |v: Vec4| Vec4::select(v.is_nan_mask(), Vec4::ZERO, v);
+    let (rs, rt) = (rows(s), rows(t));
+    let (rs, rt) = (four(|r| zero_nan(rs[r])), four(|r| zero_nan(rt[r])));
+    let fa = [
+        interior::<S, T>(la, rs[0], rt[0]),
+        interior::<S, T>(la, rs[1], rt[1]),
+        interior::<S, T>(la, rs[2], rt[2]),
+        interior::<S, T>(la, rs[3], rt[3]),
+    ];
+    let [Some(fa0), Some(fa1), Some(fa2), Some(fa3)] = fa else {
+        return false;
+    };
+    let fb = match lb {
+        None => None,
+        Some(lb) => {
+            let fb = [
+                interior::<S, T>(lb, rs[0], rt[0]),
+                interior::<S, T>(lb, rs[1], rt[1]),
+                interior::<S, T>(lb, rs[2], rt[2]),
+                interior::<S, T>(lb, rs[3], rt[3]),
+            ];
+            let [Some(b0), Some(b1), Some(b2), Some(b3)] = fb else {
+                return false;
+            };
+            Some((&data[lb.offset..], lb.w as u32, [b0, b1, b2, b3]))
+        }
+    };
+    let fa = [fa0, fa1, fa2, fa3];
+    let (da, wa) = (&data[la.offset..], la.w as u32);
+    // The quads' weights per row: row r's lanes are quads (r/2)·2 and (r/2)·2 + 1, two each.
+    let f_rows = [
+        Vec4::new(f[0], f[0], f[1], f[1]),
+        Vec4::new(f[2], f[2], f[3], f[3]),
+    ];
+    let f_splat = four(|q| (f[q] == 0.0, Vec4::splat(1.0 - f[q]), Vec4::splat(f[q])));
+    // Quads without an active pixel come out 0, as in `block_k`.
+    let live = |q: usize| mask & (0x33 << QUAD_SHIFT[q]) != 0;
+    let keep = [
+        glam::BVec4A::new(live(0), live(0), live(1), live(1)),
+        glam::BVec4A::new(live(2), live(2), live(3), live(3)),
+    ];
+    macro_rules! row {
+        ($r:expr) => {{
+            let (i, a, b) = fa[$r];
+            let fr = f_rows[$r / 2];
+            let c = if D::SOA {
+                let ca = bilinear4_soa_interior(da, wa, i, a, b);
+                match fb {
+                    None => ca,
+                    Some((db, wb, fb)) => {
+                        let (i, a, b) = fb[$r];
+                        let cb = bilinear4_soa_interior(db, wb, i, a, b);
+                        let (omf, zero) = (Vec4::ONE - fr, fr.cmpeq(Vec4::ZERO));
+                        four(|ch| Vec4::select(zero, ca[ch], ca[ch] * omf + cb[ch] * fr))
+                    }
+                }
+            } else {
+                let ca = bilinear4_interior(da, wa, i, a, b);
+                let c = match fb {
+                    None => ca,
+                    Some((db, wb, fb)) => {
+                        let (i, a, b) = fb[$r];
+                        let cb = bilinear4_interior(db, wb, i, a, b);
+                        // Two quads per row, their weights splatted once each.
+                        let (q0, q1) = (f_splat[$r / 2 * 2], f_splat[$r / 2 * 2 + 1]);
+                        [
+                            lerp_level(ca[0], cb[0], q0),
+                            lerp_level(ca[1], cb[1], q0),
+                            lerp_level(ca[2], cb[2], q1),
+                            lerp_level(ca[3], cb[3], q1),
+                        ]
+                    }
+                };
+                <Vec4 as FastTexel>::channels(c)
+            };
+            let k = keep[$r / 2];
+            for (ch, o) in out.iter_mut().enumerate() {
+                let v = if mask == u16::MAX {
+                    c[ch]
+                } else {
+                    Vec4::select(k, c[ch], Vec4::ZERO)
+                };
+                v.write_to_slice(&mut o[4 * $r..4 * $r + 4]);
+            }
+        }};
+    }
+    row!(0);
+    row!(1);
+    row!(2);
+    row!(3);
+    true
+}
+
+/// The general path's level blend `a·(1 − f) + b·f`, or `a` alone for `f = 0`, with
+/// `(f = 0, 1 − f, f)` splatted.
+#[inline(always)]
+fn lerp_level(a: Vec4, b: Vec4, (zero, omf, f): (bool, Vec4, Vec4)) -> Vec4 {
+    if zero { a } else { a * omf + b * f }
+}
+
 /// [`quad_k`] for the four quads of a 4×4 block (row-major SoA coordinates, one derivative
 /// pair per quad, quads without an active pixel in `mask` skipped and left 0), colours in
 /// SoA form: per quad λ and the levels once, then [`bilinear4_soa`] on each level and the
@@ -584,6 +901,9 @@ fn block_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
     let mut data = base;
     if K == 2 {
         let lambda = lod::lambda_sized4(dx, dy, l.wf, l.hf, lod);
+        if block_rows::<S, T, D>(img, &lambda, s, t, mask, out) {
+            return;
+        }
         if lambda.iter().any(|&x| x > 0.0) {
             let (block, info) = img.chain().parts();
             let q_last = (info.len() - 1) as u32;
@@ -646,21 +966,21 @@ fn quad_colours<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
         1 => <Vec4 as FastTexel>::channels(bilinear4::<S, T, _>(base, l, sx, sy)),
         _ if !D::SOA => {
             let (l1, l2, f) = levels;
-            let a = bilinear4::<S, T, _>(data, l1, sx, sy);
+            let a = bilinear4_fast::<S, T, _>(data, l1, sx, sy);
             <Vec4 as FastTexel>::channels(if f == 0.0 {
                 a
             } else {
-                let b = bilinear4::<S, T, _>(data, l2, sx, sy);
+                let b = bilinear4_fast::<S, T, _>(data, l2, sx, sy);
                 four(|k| a[k] * (1.0 - f) + b[k] * f)
             })
         }
         _ => {
             let (l1, l2, f) = levels;
-            let a = bilinear4_soa::<S, T, _>(data, l1, sx, sy);
+            let a = bilinear4_soa_fast::<S, T, _>(data, l1, sx, sy);
             if f == 0.0 {
                 a
             } else {
-                let b = bilinear4_soa::<S, T, _>(data, l2, sx, sy);
+                let b = bilinear4_soa_fast::<S, T, _>(data, l2, sx, sy);
                 let (omf, f) = (Vec4::splat(1.0 - f), Vec4::splat(f));
                 four(|ch| a[ch] * omf + b[ch] * f)
             }
@@ -1123,6 +1443,107 @@ mod tests {
             }
         }
         assert!(fast_blocks > 0);
+    }
+
+    #[test]
+    fn fast_block_rows_equals_quads() {
+        // Screen-like blocks (neighbouring pixels, small steps: λ from about −3 to 2.5 on the
+        // 256-texel side, so magnified, one-level and two-level blocks) on a power-of-two
+        // texture in each storage, for every trilinear wrap pair and LOD clamp, full and
+        // partial masks: the row-by-row block (`block_rows`, taken when every quad reads the
+        // same levels away from the edges) equals `sample_quad` per quad bit for bit. Its
+        // direct use on the f32 image is counted, so that the test cannot pass without it.
+        let mut rng = SplitMix64::new(41);
+        let mut textures = vec![random_texture(256, 128, rng.next_u64())];
+        for encoding in [ColorSpace::Linear, ColorSpace::Srgb] {
+            textures.push(random_texture8(256, 128, rng.next_u64(), encoding));
+        }
+        let trilinear: Vec<Sampler> = samplers()
+            .into_iter()
+            .filter(|s| s.mip == MipFilter::Linear)
+            .collect();
+        let mut rows_taken = 0;
+        let mut blocks = 0;
+        for tex in &textures {
+            for s in &trilinear {
+                let b = tex.bind(s);
+                for n in 0..60 {
+                    // Inside the texture along clamped axes (outside, every footprint is
+                    // on the edge and takes the per-lane kernels, tested elsewhere).
+                    let mut origin = |w: WrapMode| match w {
+                        WrapMode::Repeat => rng.uniform_f32(-3.0, 3.0),
+                        _ => rng.uniform_f32(0.02, 0.9),
+                    };
+                    let o = Vec2::new(origin(s.wrap_s), origin(s.wrap_t));
+                    let step = Vec2::new(
+                        2f32.powf(rng.uniform_f32(-11.0, -5.5)),
+                        2f32.powf(rng.uniform_f32(-11.0, -5.5)),
+                    );
+                    let st: [Vec2; 16] = std::array::from_fn(|k| {
+                        o + Vec2::new((k % 4) as f32 * step.x, (k / 4) as f32 * step.y)
+                    });
+                    // Each quad's own differences, as a rasterizer's coarse derivatives.
+                    let dx: [Vec2; 4] =
+                        std::array::from_fn(|q| st[BLOCK_QUADS[q][1]] - st[BLOCK_QUADS[q][0]]);
+                    let dy: [Vec2; 4] =
+                        std::array::from_fn(|q| st[BLOCK_QUADS[q][2]] - st[BLOCK_QUADS[q][0]]);
+                    let mask = if n % 4 == 0 {
+                        rng.next_u64() as u16
+                    } else {
+                        u16::MAX
+                    };
+                    let (ss, ts) = (st.map(|p| p.x), st.map(|p| p.y));
+                    let out = b.sample_block(&ss, &ts, &dx, &dy, mask);
+                    let mut direct = None;
+                    if let Some(img) = tex.rgba_image() {
+                        let (_, l) = img.base();
+                        let lambda = lod::lambda_sized4(&dx, &dy, l.wf, l.hf, &s.lod);
+                        let mut o = [[0.0f32; 16]; 4];
+                        let taken = match (s.wrap_s, s.wrap_t) {
+                            (WrapMode::Repeat, WrapMode::Repeat) => {
+                                block_rows::<RepeatPow2, RepeatPow2, _>(
+                                    img, &lambda, &ss, &ts, mask, &mut o,
+                                )
+                            }
+                            (WrapMode::Repeat, _) => block_rows::<RepeatPow2, ClampEdge, _>(
+                                img, &lambda, &ss, &ts, mask, &mut o,
+                            ),
+                            (_, WrapMode::Repeat) => block_rows::<ClampEdge, RepeatPow2, _>(
+                                img, &lambda, &ss, &ts, mask, &mut o,
+                            ),
+                            _ => block_rows::<ClampEdge, ClampEdge, _>(
+                                img, &lambda, &ss, &ts, mask, &mut o,
+                            ),
+                        };
+                        blocks += 1;
+                        if taken {
+                            rows_taken += 1;
+                            direct = Some(o);
+                        }
+                    }
+                    for (q, px) in BLOCK_QUADS.iter().enumerate() {
+                        let active = px.iter().any(|&k| mask & (1 << k) != 0);
+                        let want = if active {
+                            b.sample_quad(px.map(|k| st[k]), dx[q], dy[q])
+                        } else {
+                            [Vec4::ZERO; 4]
+                        };
+                        for (i, &k) in px.iter().enumerate() {
+                            let got = Vec4::new(out[0][k], out[1][k], out[2][k], out[3][k]);
+                            let what =
+                                format!("{:?} {s:?} quad {q} pixel {k} {st:?}", tex.format());
+                            assert_eq!(bits(got), bits(want[i]), "{what}");
+                            if let Some(o) = direct {
+                                let d = Vec4::new(o[0][k], o[1][k], o[2][k], o[3][k]);
+                                assert_eq!(bits(d), bits(want[i]), "rows {what}");
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // Most of these blocks qualify (the others straddle an edge or a level change).
+        assert!(rows_taken * 4 > blocks * 3, "{rows_taken} of {blocks}");
     }
 
     #[test]
