@@ -19,7 +19,7 @@ use crate::color::ColorFormat;
 use crate::error::RasterError;
 use crate::setup::{
     EdgeWidth, FillConvention, PixelRect, SUBPIXEL_HALF, SUBPIXEL_ONE, TriangleSetup,
-    for_each_block, signed_area2, snap,
+    for_each_block, for_each_block_run, signed_area2, snap,
 };
 use crate::shader::{
     BlockInput, BlockOutput, FragmentInput, FragmentOutput, FragmentShader, Interpolation,
@@ -644,6 +644,30 @@ impl DepthPlane {
         self.dy * (sy - self.oy) as f64
     }
 
+    /// [`DepthPlane::col`] at the pixel centres of the four columns from `bx`.
+    #[inline(always)]
+    fn cols4(&self, bx: i32) -> [f64; 4] {
+        let sx = i64::from(bx) * SUBPIXEL_ONE + SUBPIXEL_HALF;
+        [
+            self.col(sx),
+            self.col(sx + SUBPIXEL_ONE),
+            self.col(sx + 2 * SUBPIXEL_ONE),
+            self.col(sx + 3 * SUBPIXEL_ONE),
+        ]
+    }
+
+    /// [`DepthPlane::row`] at the pixel centres of the four rows from `by`.
+    #[inline(always)]
+    fn rows4(&self, by: i32) -> [f64; 4] {
+        let sy = i64::from(by) * SUBPIXEL_ONE + SUBPIXEL_HALF;
+        [
+            self.row(sy),
+            self.row(sy + SUBPIXEL_ONE),
+            self.row(sy + 2 * SUBPIXEL_ONE),
+            self.row(sy + 3 * SUBPIXEL_ONE),
+        ]
+    }
+
     /// The window depth at the sample `(sx, sy)` (sub-pixels).
     #[inline(always)]
     fn at(&self, sx: i64, sy: i64) -> f32 {
@@ -767,32 +791,79 @@ fn raster_prim<FS: FragmentShader>(
         // One output buffer for all the primitive's full blocks (its colours outside the
         // written mask are never read, so it is not cleared between blocks).
         let mut out = BlockOutput::default();
-        for_each_block(
+        for_each_block_run(
             &p.setup,
             rect,
             offsets[0],
             EdgeWidth::Auto,
-            &mut |bx, by, m| {
+            &mut |bx, by, m, run| {
                 let full = if m == u16::MAX {
                     fset.get_or_insert_with(|| FullSetup::new(p, &rect))
                         .as_ref()
                 } else {
                     None
                 };
+                let o = &mut out;
+                // The loops over a run's blocks are inside each branch so that the
+                // compiler hoists the per-draw loads out of them; the depth rows are shared.
+                let dr = &p.depth.rows4(by);
+                let at = |k: i32| (bx + 4 * k, by);
                 count += match full {
-                    Some(f) => {
-                        let o = &mut out;
-                        if ctx.n == 0 {
-                            shade_full_block::<FS, 0>(ctx, fs, tile, p, arena, format, f, o, bx, by)
-                        } else if ctx.n <= 4 {
-                            shade_full_block::<FS, 4>(ctx, fs, tile, p, arena, format, f, o, bx, by)
-                        } else {
-                            shade_full_block::<FS, MAX_VARYINGS>(
-                                ctx, fs, tile, p, arena, format, f, o, bx, by,
+                    Some(f) if ctx.n == 0 => (0..run as i32)
+                        .map(|k| {
+                            shade_full_block::<FS, 0>(
+                                ctx,
+                                fs,
+                                tile,
+                                p,
+                                arena,
+                                format,
+                                f,
+                                o,
+                                at(k),
+                                dr,
                             )
-                        }
-                    }
-                    _ => shade_block_single(ctx, fs, tile, p, arena, format, bx, by, m),
+                        })
+                        .sum::<u64>(),
+                    Some(f) if ctx.n <= 4 => (0..run as i32)
+                        .map(|k| {
+                            shade_full_block::<FS, 4>(
+                                ctx,
+                                fs,
+                                tile,
+                                p,
+                                arena,
+                                format,
+                                f,
+                                o,
+                                at(k),
+                                dr,
+                            )
+                        })
+                        .sum::<u64>(),
+                    Some(f) => (0..run as i32)
+                        .map(|k| {
+                            shade_full_block::<FS, MAX_VARYINGS>(
+                                ctx,
+                                fs,
+                                tile,
+                                p,
+                                arena,
+                                format,
+                                f,
+                                o,
+                                at(k),
+                                dr,
+                            )
+                        })
+                        .sum::<u64>(),
+                    // Runs are of full blocks only; a full block may still land here when
+                    // its edge values are too large for the f64 stepping.
+                    None => (0..run as i32)
+                        .map(|k| {
+                            shade_block_single(ctx, fs, tile, p, arena, format, bx + 4 * k, by, m)
+                        })
+                        .sum::<u64>(),
                 };
             },
         );
@@ -1050,8 +1121,8 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     format: crate::target::DepthFormat,
     fset: &FullSetup,
     out: &mut BlockOutput,
-    bx: i32,
-    by: i32,
+    (bx, by): (i32, i32),
+    drows: &[f64; 4],
 ) -> u64 {
     let n = ctx.n;
     let inv_area = fset.inv_area;
@@ -1061,17 +1132,12 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         fset.rows_cols(1, bx, by),
         fset.rows_cols(2, bx, by),
     ];
-    // Depth: four column parts plus four row parts ([`DepthPlane::at`], term for term).
-    let (sx, sy) = (
-        i64::from(bx) * SUBPIXEL_ONE + SUBPIXEL_HALF,
-        i64::from(by) * SUBPIXEL_ONE + SUBPIXEL_HALF,
-    );
-    let d = &p.depth;
-    let cols = [0, 1, 2, 3].map(|i| d.col(sx + i * SUBPIXEL_ONE));
-    let rows = [0, 1, 2, 3].map(|j| d.row(sy + j * SUBPIXEL_ONE));
+    // Depth: four column parts plus the row's four parts (`drows`, [`DepthPlane::rows4`],
+    // the same for a run's blocks), term for term [`DepthPlane::at`].
+    let cols = p.depth.cols4(bx);
     let mut z = [0.0f32; 16];
     for t in 0..16 {
-        z[t] = (cols[t & 3] + rows[t >> 2]) as f32;
+        z[t] = (cols[t & 3] + drows[t >> 2]) as f32;
     }
     let mut code = [0u32; 16];
     format.encode_16(&z, &mut code);
@@ -1111,7 +1177,12 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     out.clear();
     fs.shade_block(&input, out);
     store_block(ctx, tile, base, &code, out.mask() & mask, out);
-    u64::from(mask.count_ones())
+    // Baseline x86-64 has no popcnt: counting a full block's bits cost ~18 instructions.
+    if mask == u16::MAX {
+        16
+    } else {
+        u64::from(mask.count_ones())
+    }
 }
 
 /// Depth write and colour store (blended as the draw says) of the pixels `m` of a block whose

@@ -82,6 +82,12 @@ impl PixelRect {
             y1: self.y1.min(o.y1),
         }
     }
+
+    /// Whether the 16×16 pixels from `(x, y)` all lie inside.
+    #[inline]
+    fn contains_block16(&self, x: i32, y: i32) -> bool {
+        x >= self.x0 && y >= self.y0 && x + 15 <= self.x1 && y + 15 <= self.y1
+    }
 }
 
 /// One edge function `E(p) = a·(p.x − x) + b·(p.y − y) − bias`; a sample is inside the edge's
@@ -307,14 +313,73 @@ pub fn for_each_block(
     width: EdgeWidth,
     emit: &mut dyn FnMut(i32, i32, u16),
 ) {
+    for_each_block_run(tri, rect, offset, width, &mut |bx, by, m, n| {
+        for k in 0..n as i32 {
+            emit(bx + 4 * k, by, m);
+        }
+    });
+}
+
+/// [`for_each_block`] with horizontally adjacent fully covered blocks merged into runs:
+/// `emit(bx, by, mask, n)` stands for the `n` blocks `(bx + 4k, by)`, `k < n`, each with
+/// `mask` (`n > 1` only for full masks), in the same order. The rasterizer's full-block
+/// path then pays its per-call set-up once per run instead of once per block.
+pub fn for_each_block_run(
+    tri: &TriangleSetup,
+    rect: PixelRect,
+    offset: [i64; 2],
+    width: EdgeWidth,
+    emit: &mut dyn FnMut(i32, i32, u16, u32),
+) {
     let rect = rect.intersect(&tri.bbox);
     if rect.is_empty() {
         return;
     }
+    let mut runs = Runs {
+        emit,
+        bx: 0,
+        by: 0,
+        m: 0,
+        n: 0,
+    };
     if tri.small && width == EdgeWidth::Auto && offset_in_pixel(offset) {
-        walk::<i32>(tri, rect, offset, emit);
+        walk::<i32>(tri, rect, offset, &mut runs);
     } else {
-        walk::<i64>(tri, rect, offset, emit);
+        walk::<i64>(tri, rect, offset, &mut runs);
+    }
+    runs.flush();
+}
+
+/// The pending run of [`for_each_block_run`].
+struct Runs<'a> {
+    emit: &'a mut dyn FnMut(i32, i32, u16, u32),
+    bx: i32,
+    by: i32,
+    m: u16,
+    n: u32,
+}
+
+impl Runs<'_> {
+    /// Adds block `(bx, by)` with mask `m`: extends the run when both are full and adjacent,
+    /// emits the run and starts a new one otherwise.
+    #[inline]
+    fn push(&mut self, bx: i32, by: i32, m: u16) {
+        if m == u16::MAX && self.m == u16::MAX && by == self.by && bx == self.bx + 4 * self.n as i32
+        {
+            self.n += 1;
+            return;
+        }
+        self.flush();
+        (self.bx, self.by, self.m, self.n) = (bx, by, m, 1);
+    }
+
+    /// Emits the pending run, if any.
+    #[inline]
+    fn flush(&mut self) {
+        if self.n > 0 {
+            (self.emit)(self.bx, self.by, self.m, self.n);
+            (self.m, self.n) = (0, 0);
+        }
     }
 }
 
@@ -340,12 +405,7 @@ fn rect_mask(rect: &PixelRect, bx: i32, by: i32) -> u16 {
 }
 
 /// The generic hierarchical walk (see [`for_each_block`]).
-fn walk<T: EdgeInt>(
-    tri: &TriangleSetup,
-    rect: PixelRect,
-    offset: [i64; 2],
-    emit: &mut dyn FnMut(i32, i32, u16),
-) {
+fn walk<T: EdgeInt>(tri: &TriangleSetup, rect: PixelRect, offset: [i64; 2], runs: &mut Runs<'_>) {
     let bx0 = rect.x0 & !15;
     let by0 = rect.y0 & !15;
     // Edge values at the sample of pixel (bx0, by0), computed exactly in i64 relative to each
@@ -381,7 +441,7 @@ fn walk<T: EdgeInt>(
                     Class::Partial => T::pixel_mask(&w) & rm,
                 };
                 if m != 0 {
-                    emit(bx, by, m);
+                    runs.push(bx, by, m);
                 }
                 bx += 4;
             }
@@ -399,17 +459,24 @@ fn walk<T: EdgeInt>(
             }
             match classify(&w, 15) {
                 Class::Outside => {}
+                Class::Inside if rect.contains_block16(bx16, by16) => {
+                    // Four full rows of four blocks: one run each, without the merge tests.
+                    runs.flush();
+                    for j in (0..16).step_by(4) {
+                        (runs.emit)(bx16, by16 + j, u16::MAX, 4);
+                    }
+                }
                 Class::Inside => {
                     for j in (0..16).step_by(4) {
                         for i in (0..16).step_by(4) {
                             let m = rect_mask(&rect, bx16 + i, by16 + j);
                             if m != 0 {
-                                emit(bx16 + i, by16 + j, m);
+                                runs.push(bx16 + i, by16 + j, m);
                             }
                         }
                     }
                 }
-                Class::Partial => walk_4x4(&w, &rect, bx16, by16, emit),
+                Class::Partial => walk_4x4(&w, &rect, bx16, by16, runs),
             }
             bx16 += 16;
         }
@@ -455,7 +522,7 @@ fn walk_4x4<T: EdgeInt>(
     rect: &PixelRect,
     bx16: i32,
     by16: i32,
-    emit: &mut dyn FnMut(i32, i32, u16),
+    runs: &mut Runs<'_>,
 ) {
     let t = |k: i32| T::from_i64(i64::from(k));
     for j in (0..16).step_by(4) {
@@ -482,7 +549,7 @@ fn walk_4x4<T: EdgeInt>(
                 Class::Partial => T::pixel_mask(&w) & rm,
             };
             if m != 0 {
-                emit(bx, by, m);
+                runs.push(bx, by, m);
             }
         }
     }
@@ -618,6 +685,40 @@ mod tests {
         }
         // The i32 path must actually have been exercised.
         assert!(small_seen > 400, "{small_seen}");
+    }
+
+    #[test]
+    fn runs_are_of_adjacent_full_blocks_in_visit_order() {
+        // A large triangle: its runs expand to exactly the blocks `for_each_block` visits
+        // (it is built on them, so this checks the run contract itself: only full masks
+        // are merged, and merging happened).
+        let v = [[100, 200], [900 * 256, 300], [5000, 700 * 256]];
+        let t = TriangleSetup::new(v, FillConvention::TopLeftYDown).unwrap();
+        let rect = rect_of(&t);
+        let (mut runs, mut merged) = (Vec::new(), 0);
+        for_each_block_run(
+            &t,
+            rect,
+            [SUBPIXEL_HALF; 2],
+            EdgeWidth::Auto,
+            &mut |bx, by, m, n| {
+                assert!(n == 1 || m == u16::MAX, "a run of partial blocks");
+                merged += usize::from(n > 1);
+                runs.extend((0..n as i32).map(|k| (bx + 4 * k, by, m)));
+            },
+        );
+        let mut single = Vec::new();
+        for_each_block(
+            &t,
+            rect,
+            [SUBPIXEL_HALF; 2],
+            EdgeWidth::Auto,
+            &mut |bx, by, m| {
+                single.push((bx, by, m));
+            },
+        );
+        assert_eq!(runs, single);
+        assert!(merged > 100, "{merged}");
     }
 
     /// Counts, per pixel of `rect`, how many of `tris` cover its centre.
