@@ -740,38 +740,32 @@ fn bilinear4_soa_fast<S: Wrap, T: Wrap, D: FastTexel>(
 #[inline(always)]
 fn block_rows<S: Wrap, T: Wrap, D: FastTexel>(
     img: &Image<D>,
-    lambda: &[f32; 4],
+    lod: &LodParams,
+    half_log2_rho: [f32; 4],
     s: &[f32; 16],
     t: &[f32; 16],
     mask: u16,
     out: &mut [[f32; 16]; 4],
 ) -> bool {
     let (base, l0) = img.base();
+    let lambda = apply_lod4(Vec4::from_array(half_log2_rho), lod);
     // The levels: `la` for every quad, `lb` (the next one) where a quad's weight `f` is
     // not 0. λ ≤ 0 reads level 0 only, which is the base (see `block_k`).
     let (data, la, lb, f): (&[D], LevelInfo, Option<LevelInfo>, [f32; 4]);
-    if lambda.iter().all(|&x| x <= 0.0) {
+    if lambda.cmple(Vec4::ZERO).all() {
         (data, la, lb, f) = (base, l0, None, [0.0; 4]);
     } else {
         let (block, info) = img.chain().parts();
-        let q_last = (info.len() - 1) as u32;
-        let lv = four(|q| {
-            if lambda[q] <= 0.0 {
-                return (0, 0.0);
-            }
-            let (d1, d2, f) = lod::linear_levels(lambda[q], q_last);
-            (d1, if d2 == d1 { 0.0 } else { f })
-        });
-        let d1 = lv[0].0;
-        if lv[1].0 != d1 || lv[2].0 != d1 || lv[3].0 != d1 {
+        let (d, fl) = linear_levels4(lambda, (info.len() - 1) as u32);
+        if d.iter().any(|&x| x != d[0]) {
             return false;
         }
-        f = [lv[0].1, lv[1].1, lv[2].1, lv[3].1];
+        f = fl.to_array();
         data = block;
-        la = info[d1 as usize];
-        // `f ≠ 0` only when `d1 < q_last` (`linear_levels` then reads `d1 + 1`).
-        lb = if f.iter().any(|&x| x != 0.0) {
-            Some(info[d1 as usize + 1])
+        la = info[d[0] as usize];
+        // `f ≠ 0` only when `d < q` (`linear_levels` then reads `d + 1`).
+        lb = if fl.cmpne(Vec4::ZERO).any() {
+            Some(info[d[0] as usize + 1])
         } else {
             None
         };
@@ -869,6 +863,40 @@ fn block_rows<S: Wrap, T: Wrap, D: FastTexel>(
     true
 }
 
+/// [`lod::apply_lod_params`] on four lanes: the same value per lane (up to the sign of a
+/// zero, which no level choice distinguishes). `maxps(c, x)` / `minps(c, x)` return `x` when
+/// either is NaN, as `f32::max` / `min` drop a NaN clamp; a NaN λ takes the clamped 0.
+#[inline(always)]
+fn apply_lod4(half_log2_rho: Vec4, p: &LodParams) -> Vec4 {
+    let biased = half_log2_rho + Vec4::splat(p.bias.clamp(-lod::MAX_LOD_BIAS, lod::MAX_LOD_BIAS));
+    let clamped = Vec4::splat(p.max_lod).min(Vec4::splat(p.min_lod).max(biased));
+    let nan = Vec4::splat(0.0f32.max(p.min_lod).min(p.max_lod));
+    Vec4::select(biased.is_nan_mask(), nan, clamped)
+}
+
+/// [`lod::linear_levels`] of four non-NaN λ lanes, as the first level and the weight of the
+/// next (0 where only the first is read, including λ ≤ 0 and λ ≥ q).
+#[inline(always)]
+fn linear_levels4(lambda: Vec4, q: u32) -> ([i32; 4], Vec4) {
+    let l = lambda.max(Vec4::ZERO);
+    let last = l.cmpge(Vec4::splat(q as f32));
+    // `0 ≤ l < q ≤ 24` in the lanes that keep it: truncation is the floor.
+    let d = wide::f32x4::new(l.to_array()).fast_trunc_int();
+    let df = Vec4::from_array(wide::f32x4::from_i32x4(d).to_array());
+    let d = d.to_array();
+    let q = q as i32;
+    let last_a = [last.test(0), last.test(1), last.test(2), last.test(3)];
+    (
+        [
+            if last_a[0] { q } else { d[0] },
+            if last_a[1] { q } else { d[1] },
+            if last_a[2] { q } else { d[2] },
+            if last_a[3] { q } else { d[3] },
+        ],
+        Vec4::select(last, Vec4::ZERO, l - df),
+    )
+}
+
 /// The general path's level blend `a·(1 − f) + b·f`, or `a` alone for `f = 0`, with
 /// `(f = 0, 1 − f, f)` splatted.
 #[inline(always)]
@@ -900,10 +928,11 @@ fn block_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
     let mut levels = [(l, l, 0.0f32); 4];
     let mut data = base;
     if K == 2 {
-        let lambda = lod::lambda_sized4(dx, dy, l.wf, l.hf, lod);
-        if block_rows::<S, T, D>(img, &lambda, s, t, mask, out) {
+        let hl = lod::half_log2_rho4(dx, dy, l.wf, l.hf);
+        if block_rows::<S, T, D>(img, lod, hl, s, t, mask, out) {
             return;
         }
+        let lambda = hl.map(|h| lod::apply_lod_params(h, lod));
         if lambda.iter().any(|&x| x > 0.0) {
             let (block, info) = img.chain().parts();
             let q_last = (info.len() - 1) as u32;
@@ -1446,6 +1475,40 @@ mod tests {
     }
 
     #[test]
+    fn fast_lod_lanes_equal_scalar() {
+        // `apply_lod4` and `linear_levels4` against `apply_lod_params` and `linear_levels`
+        // lane by lane, for every LOD clamp of `samplers()` (including NaN and infinite
+        // clamps) and λ_base from ordinary, integer, huge, infinite and NaN values: the same
+        // first level, the same weight (0 where one level is read), the same λ ≤ 0 decision.
+        let mut rng = SplitMix64::new(51);
+        let lods: Vec<LodParams> = samplers().iter().map(|s| s.lod).collect();
+        for p in &lods {
+            for _ in 0..500 {
+                let hl: [f32; 4] = std::array::from_fn(|_| match rng.next_u64() % 6 {
+                    0..=2 => rng.uniform_f32(-20.0, 20.0),
+                    3 => (rng.next_u64() % 30) as f32 - 10.0,
+                    4 => {
+                        [f32::INFINITY, f32::NEG_INFINITY, f32::NAN][(rng.next_u64() % 3) as usize]
+                    }
+                    _ => rng.uniform_f32(-1.0, 1.0) * 1e30,
+                });
+                let lanes = apply_lod4(Vec4::from_array(hl), p).to_array();
+                for q in [0, 1, 5, 10] {
+                    let (d, f) = linear_levels4(Vec4::from_array(lanes), q);
+                    for k in 0..4 {
+                        let lambda = lod::apply_lod_params(hl[k], p);
+                        assert_eq!(lanes[k], lambda, "{p:?} {hl:?}");
+                        assert_eq!(lanes[k] <= 0.0, lambda <= 0.0);
+                        let (d1, d2, f1) = lod::linear_levels(lambda, q);
+                        let want = if d2 == d1 { 0.0 } else { f1 };
+                        assert_eq!((d[k] as u32, f[k]), (d1, want), "{p:?} {hl:?} q = {q}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn fast_block_rows_equals_quads() {
         // Screen-like blocks (neighbouring pixels, small steps: λ from about −3 to 2.5 on the
         // 256-texel side, so magnified, one-level and two-level blocks) on a power-of-two
@@ -1497,22 +1560,22 @@ mod tests {
                     let mut direct = None;
                     if let Some(img) = tex.rgba_image() {
                         let (_, l) = img.base();
-                        let lambda = lod::lambda_sized4(&dx, &dy, l.wf, l.hf, &s.lod);
+                        let hl = lod::half_log2_rho4(&dx, &dy, l.wf, l.hf);
                         let mut o = [[0.0f32; 16]; 4];
                         let taken = match (s.wrap_s, s.wrap_t) {
                             (WrapMode::Repeat, WrapMode::Repeat) => {
                                 block_rows::<RepeatPow2, RepeatPow2, _>(
-                                    img, &lambda, &ss, &ts, mask, &mut o,
+                                    img, &s.lod, hl, &ss, &ts, mask, &mut o,
                                 )
                             }
                             (WrapMode::Repeat, _) => block_rows::<RepeatPow2, ClampEdge, _>(
-                                img, &lambda, &ss, &ts, mask, &mut o,
+                                img, &s.lod, hl, &ss, &ts, mask, &mut o,
                             ),
                             (_, WrapMode::Repeat) => block_rows::<ClampEdge, RepeatPow2, _>(
-                                img, &lambda, &ss, &ts, mask, &mut o,
+                                img, &s.lod, hl, &ss, &ts, mask, &mut o,
                             ),
                             _ => block_rows::<ClampEdge, ClampEdge, _>(
-                                img, &lambda, &ss, &ts, mask, &mut o,
+                                img, &s.lod, hl, &ss, &ts, mask, &mut o,
                             ),
                         };
                         blocks += 1;

@@ -130,7 +130,9 @@ pub(crate) fn lambda_sized(dst_dx: Vec2, dst_dy: Vec2, wf: f32, hf: f32, p: &Lod
 /// (the same IEEE operations per lane; lanes outside `half_log2`'s table range take the
 /// scalar function), the bias and clamps per lane. Four independent chains in one keep the
 /// latency of the λ → level → address chain once per block instead of once per quad.
-#[inline(always)]
+/// (The block lookup uses [`half_log2_rho4`] and applies the clamps in lanes; this is the
+/// definition its tests compare with.)
+#[cfg(test)]
 pub(crate) fn lambda_sized4(
     dx: &[Vec2; 4],
     dy: &[Vec2; 4],
@@ -138,6 +140,18 @@ pub(crate) fn lambda_sized4(
     hf: f32,
     p: &LodParams,
 ) -> [f32; 4] {
+    let hl = half_log2_rho4(dx, dy, wf, hf);
+    [
+        apply_lod_params(hl[0], p),
+        apply_lod_params(hl[1], p),
+        apply_lod_params(hl[2], p),
+        apply_lod_params(hl[3], p),
+    ]
+}
+
+/// The `½·log2 ρ²` lanes of [`lambda_sized4`], before the bias and clamps.
+#[inline(always)]
+pub(crate) fn half_log2_rho4(dx: &[Vec2; 4], dy: &[Vec2; 4], wf: f32, hf: f32) -> [f32; 4] {
     let lanes = |f: &dyn Fn(usize) -> f32| Vec4::new(f(0), f(1), f(2), f(3));
     let ux = lanes(&|q| dx[q].x) * wf;
     let vx = lanes(&|q| dx[q].y) * hf;
@@ -152,7 +166,7 @@ pub(crate) fn lambda_sized4(
         Vec4::select(b.is_nan_mask(), a, a.max(b)),
     );
     let ok = rho2.cmpge(Vec4::splat(f32::MIN_POSITIVE)) & rho2.cmplt(Vec4::splat(f32::INFINITY));
-    let hl = if ok.all() {
+    if ok.all() {
         half_log2_normal4(rho2)
     } else {
         let r = rho2.to_array();
@@ -162,13 +176,7 @@ pub(crate) fn lambda_sized4(
             half_log2(r[2]),
             half_log2(r[3]),
         ]
-    };
-    [
-        apply_lod_params(hl[0], p),
-        apply_lod_params(hl[1], p),
-        apply_lod_params(hl[2], p),
-        apply_lod_params(hl[3], p),
-    ]
+    }
 }
 
 /// [`half_log2`] of four normal positive finite lanes: its table and cubic with the
