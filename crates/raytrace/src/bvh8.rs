@@ -434,6 +434,42 @@ pub struct Closest {
     pub b: [f32; 3],
 }
 
+/// Rays the slice API traces at once on large trees ([`TriangleBvh8::closest_many`]).
+const INTERLEAVE: usize = 8;
+
+/// One ray's closest-hit traversal in progress, so that the slice API can advance several
+/// rays in turn ([`TriangleBvh8::closest_step`]).
+#[derive(Clone, Copy)]
+struct ClosestWalk {
+    tr: TriangleRay,
+    r: Ray8,
+    t_max: f32,
+    reach: f32,
+    best: Closest,
+    cur: u32,
+    sp: usize,
+    stack: [(u32, f32); STACK],
+}
+
+/// [`ClosestWalk`] for occlusion rays ([`TriangleBvh8::occluded_step`]).
+#[derive(Clone, Copy)]
+struct AnyWalk {
+    tr: TriangleRay,
+    r: Ray8,
+    t_max: f32,
+    reach: f32,
+    cur: u32,
+    sp: usize,
+    stack: [u32; STACK],
+}
+
+/// The closest hit of a finished walk, none when `best` was never set.
+const NO_HIT: Closest = Closest {
+    prim: u32::MAX,
+    t: f32::INFINITY,
+    b: [0.0; 3],
+};
+
 /// An 8-wide BVH over triangles with their vertices in leaf batches.
 #[derive(Debug, Clone, Default)]
 pub struct TriangleBvh8 {
@@ -447,6 +483,9 @@ pub struct TriangleBvh8 {
     /// Whether traversal prefetches pushed children: only for trees larger than
     /// [`PREFETCH_ABOVE`], where it pays (cache-resident trees only pay its instructions).
     prefetch: bool,
+    /// Whether the slice API interleaves rays ([`Self::closest_many_interleaved`]): on the
+    /// same trees as `prefetch`.
+    interleave: bool,
     depth: usize,
 }
 
@@ -566,6 +605,7 @@ impl TriangleBvh8 {
             + out.qnodes.len() * size_of::<QNode8>()
             + out.batches.len() * size_of::<Triangle4>();
         out.prefetch = bytes > PREFETCH_ABOVE;
+        out.interleave = out.prefetch;
         out
     }
 
@@ -1161,6 +1201,238 @@ impl TriangleBvh8 {
             .occluded_many_impl(rays, t_max, out, stack, k))
     }
 
+    /// [`Self::closest_many_impl`] advancing [`INTERLEAVE`] rays in turn, one node or leaf
+    /// per step, each step ending with a prefetch of the walk's next node: on a tree far
+    /// larger than the caches a ray waits on one dependent load per level, and the other
+    /// rays' steps fill that wait. Each ray's walk is exactly the one `closest_loop` makes, so
+    /// the results are the same bits.
+    #[inline(always)]
+    fn closest_many_interleaved<N: WideNode>(
+        &self,
+        rays: &[Ray],
+        t_max: f32,
+        out: &mut [Option<Option<Closest>>],
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+    ) {
+        let any = Ray::new(Vec3::ZERO, Vec3::X);
+        let idle = ClosestWalk {
+            tr: TriangleRay::new(&any),
+            r: Ray8::new(any.origin, any.direction).unwrap_or(Ray8 {
+                o: [Vec4::ZERO; 3],
+                inv: [Vec4::ONE; 3],
+                neg: [false; 3],
+            }),
+            t_max,
+            reach: t_max,
+            best: NO_HIT,
+            cur: 0,
+            sp: 0,
+            stack: [(0, 0.0); STACK],
+        };
+        let mut walks = [idle; INTERLEAVE];
+        let mut lane_ray = [usize::MAX; INTERLEAVE];
+        let mut next = 0usize;
+        loop {
+            let mut active = false;
+            for (w, lane) in walks.iter_mut().zip(lane_ray.iter_mut()) {
+                while *lane == usize::MAX && next < rays.len() {
+                    let (i, ray) = (next, &rays[next]);
+                    next += 1;
+                    if !ray.is_valid() {
+                        out[i] = Some(None);
+                    } else if let Some(r8) = Ray8::new(ray.origin, ray.direction) {
+                        w.tr = TriangleRay::new(ray);
+                        w.r = r8;
+                        w.t_max = t_max;
+                        w.reach = t_max + t_max * TIE_SLACK;
+                        w.best = NO_HIT;
+                        w.cur = 0;
+                        w.sp = 0;
+                        *lane = i;
+                    } else {
+                        out[i] = None;
+                    }
+                }
+                if *lane == usize::MAX {
+                    continue;
+                }
+                active = true;
+                if !self.closest_step(w, k) {
+                    out[*lane] = Some((w.best.prim != u32::MAX).then_some(w.best));
+                    *lane = usize::MAX;
+                }
+            }
+            if !active {
+                return;
+            }
+        }
+    }
+
+    /// One step of `closest_loop` on `w`: visits `w.cur` and moves it to the next child to
+    /// visit (prefetched), or returns false when the stack is exhausted.
+    #[inline(always)]
+    fn closest_step<N: WideNode>(
+        &self,
+        w: &mut ClosestWalk,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+    ) -> bool {
+        if w.cur & LEAF_BIT != 0 {
+            self.leaf_closest(w.cur & !LEAF_BIT, &w.tr, &mut w.t_max, &mut w.best);
+            w.reach = w.t_max + w.t_max * TIE_SLACK;
+        } else {
+            let n = &k.nodes[w.cur as usize];
+            let child = n.child();
+            let (mask, tn) = (k.slab)(n, &w.r, w.reach);
+            let tn = [tn[0].to_array(), tn[1].to_array()];
+            if mask != 0 {
+                let first = mask.trailing_zeros() as usize;
+                if mask & (mask - 1) == 0 {
+                    w.cur = child[first];
+                    self.prefetch_child(k.nodes, w.cur, &k.prefetch);
+                    return true;
+                }
+                let rest = mask & (mask - 1);
+                if rest & (rest - 1) == 0 {
+                    let second = rest.trailing_zeros() as usize;
+                    let (ta, tb) = (tn[first >> 2][first & 3], tn[second >> 2][second & 3]);
+                    let (near, far, t_far) = if tb < ta {
+                        (second, first, ta)
+                    } else {
+                        (first, second, tb)
+                    };
+                    w.stack[w.sp] = (child[far], t_far);
+                    w.sp += 1;
+                    self.prefetch_child(k.nodes, child[far], &k.prefetch);
+                    w.cur = child[near];
+                    self.prefetch_child(k.nodes, w.cur, &k.prefetch);
+                    return true;
+                }
+                // As in `closest_loop`.
+                let t8 = [
+                    tn[0][0], tn[0][1], tn[0][2], tn[0][3], tn[1][0], tn[1][1], tn[1][2], tn[1][3],
+                ];
+                let nearer = (k.rank)(t8);
+                let top = w.sp + mask.count_ones() as usize - 1;
+                let mut m = mask;
+                while m != 0 {
+                    let i = m.trailing_zeros() as usize & 7;
+                    m &= m - 1;
+                    let c = child[i];
+                    w.stack[top - nearer[i] as usize] = (c, t8[i]);
+                    self.prefetch_child(k.nodes, c, &k.prefetch);
+                }
+                w.sp = top + 1;
+            }
+        }
+        loop {
+            if w.sp == 0 {
+                return false;
+            }
+            w.sp -= 1;
+            let (c, t) = w.stack[w.sp];
+            if t <= w.reach {
+                w.cur = c;
+                return true;
+            }
+        }
+    }
+
+    /// [`Self::closest_many_interleaved`] for occlusion rays.
+    #[inline(always)]
+    fn occluded_many_interleaved<N: WideNode>(
+        &self,
+        rays: &[Ray],
+        t_max: f32,
+        out: &mut [Option<bool>],
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+    ) {
+        let any = Ray::new(Vec3::ZERO, Vec3::X);
+        let idle = AnyWalk {
+            tr: TriangleRay::new(&any),
+            r: Ray8::new(any.origin, any.direction).unwrap_or(Ray8 {
+                o: [Vec4::ZERO; 3],
+                inv: [Vec4::ONE; 3],
+                neg: [false; 3],
+            }),
+            t_max,
+            reach: t_max,
+            cur: 0,
+            sp: 0,
+            stack: [0; STACK],
+        };
+        let mut walks = [idle; INTERLEAVE];
+        let mut lane_ray = [usize::MAX; INTERLEAVE];
+        let mut next = 0usize;
+        loop {
+            let mut active = false;
+            for (w, lane) in walks.iter_mut().zip(lane_ray.iter_mut()) {
+                while *lane == usize::MAX && next < rays.len() {
+                    let (i, ray) = (next, &rays[next]);
+                    next += 1;
+                    if !ray.is_valid() {
+                        out[i] = Some(false);
+                    } else if let Some(r8) = Ray8::new(ray.origin, ray.direction) {
+                        w.tr = TriangleRay::new(ray);
+                        w.r = r8;
+                        w.t_max = t_max;
+                        w.reach = t_max + t_max * TIE_SLACK;
+                        w.cur = 0;
+                        w.sp = 0;
+                        *lane = i;
+                    } else {
+                        out[i] = None;
+                    }
+                }
+                if *lane == usize::MAX {
+                    continue;
+                }
+                active = true;
+                if let Some(hit) = self.occluded_step(w, k) {
+                    out[*lane] = Some(hit);
+                    *lane = usize::MAX;
+                }
+            }
+            if !active {
+                return;
+            }
+        }
+    }
+
+    /// One step of `occluded_loop` on `w` (one node and its leaves): `Some` with the answer
+    /// when the walk ends, else `w.cur` is the next node (prefetched).
+    #[inline(always)]
+    fn occluded_step<N: WideNode>(
+        &self,
+        w: &mut AnyWalk,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+    ) -> Option<bool> {
+        let n = &k.nodes[w.cur as usize];
+        let child = n.child();
+        let (mut m, _) = (k.slab)(n, &w.r, w.reach);
+        while m != 0 {
+            let i = m.trailing_zeros() as usize;
+            m &= m - 1;
+            let c = child[i];
+            if c & LEAF_BIT != 0 {
+                if intersect_triangle4(&w.tr, &self.batches[(c & !LEAF_BIT) as usize], w.t_max).mask
+                    != 0
+                {
+                    return Some(true);
+                }
+            } else {
+                w.stack[w.sp] = c;
+                w.sp += 1;
+                self.prefetch_child(k.nodes, c, &k.prefetch);
+            }
+        }
+        if w.sp == 0 {
+            return Some(false);
+        }
+        w.sp -= 1;
+        w.cur = w.stack[w.sp];
+        None
+    }
+
     #[inline(always)]
     fn closest_many_impl<N: WideNode>(
         &self,
@@ -1170,6 +1442,9 @@ impl TriangleBvh8 {
         stack: &mut [(u32, f32); STACK],
         k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) {
+        if self.interleave && self.root_leaf.is_none() && !k.nodes.is_empty() {
+            return self.closest_many_interleaved(rays, t_max, out, k);
+        }
         for (ray, o) in rays.iter().zip(out.iter_mut()) {
             *o = if !ray.is_valid() {
                 Some(None)
@@ -1188,6 +1463,9 @@ impl TriangleBvh8 {
         stack: &mut [u32; STACK],
         k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) {
+        if self.interleave && self.root_leaf.is_none() && !k.nodes.is_empty() {
+            return self.occluded_many_interleaved(rays, t_max, out, k);
+        }
         for (ray, o) in rays.iter().zip(out.iter_mut()) {
             *o = if !ray.is_valid() {
                 Some(false)
@@ -1631,6 +1909,59 @@ mod tests {
             // Not vacuous: measured 1898 to 6060 hit answers per scene (two instruction sets,
             // 3900–4600 rays, of which 800 at centroids); at least 1000 required.
             assert!(hits > 1000, "{hits}");
+        }
+    }
+
+    #[test]
+    fn bvh8_interleaved_slice_api_equals_per_ray() {
+        // The slice API's interleaved walks (on by default only for trees above 2 MiB) give
+        // each ray the bits of the per-ray traversal, in both formats and instruction sets,
+        // including the rays they skip: invalid ones and those with an infinite 1/d (handed
+        // back as `None`), placed at the start, in the middle and at the end of the slice.
+        let mut rng = crate::testing::SplitMix::new(23);
+        let scenes = quantise_scenes();
+        let bits = |h: Option<Option<Closest>>| {
+            h.map(|h| h.map(|c| (c.prim, c.t.to_bits(), c.b.map(f32::to_bits))))
+        };
+        for tris in [&scenes[0], &scenes[3]] {
+            let (exact, quant) = both_formats(tris);
+            let c = Vec3::from(tris[0][0]);
+            let mut rays: Vec<Ray> = (0..3000)
+                .map(|_| Ray::new(c + rng.vector(0.1), rng.unit_vector()))
+                .collect();
+            for at in [0, 1, 1500, 2999] {
+                rays.insert(at, Ray::new(c, Vec3::ZERO));
+                rays.insert(at, Ray::new(c - Vec3::X, Vec3::X));
+            }
+            rays.push(Ray::new(c, Vec3::new(0.0, f32::NAN, 1.0)));
+            for mut tree in [exact, quant] {
+                tree.interleave = true;
+                let mut hits = 0;
+                for isa in [Isa::Portable, Isa::detect()] {
+                    let mut many = vec![None; rays.len()];
+                    tree.closest_many(isa, &rays, f32::INFINITY, &mut many);
+                    let mut occ = vec![None; rays.len()];
+                    tree.occluded_many(isa, &rays, f32::INFINITY, &mut occ);
+                    for (i, ray) in rays.iter().enumerate() {
+                        let one = if ray.is_valid() {
+                            tree.closest(isa, ray, f32::INFINITY)
+                        } else {
+                            Some(None)
+                        };
+                        assert_eq!(bits(many[i]), bits(one), "{i}");
+                        let one = if ray.is_valid() {
+                            tree.occluded(isa, ray, f32::INFINITY)
+                        } else {
+                            Some(false)
+                        };
+                        assert_eq!(occ[i], one, "{i}");
+                        hits += usize::from(matches!(one, Some(true)));
+                    }
+                }
+                // Rays from near a vertex of the scene: measured 1988 and 4142 hits of ~6000
+                // occlusion answers (two instruction sets).
+                assert!(hits > 1000, "{hits}");
+            }
         }
     }
 
