@@ -1201,6 +1201,20 @@ impl TriangleBvh8 {
             .occluded_many_impl(rays, t_max, out, stack, k))
     }
 
+    /// Whether the slice API interleaves `rays`: on large trees, unless all the rays share
+    /// one origin (camera rays, rays from a point light). Such a bundle is coherent, so
+    /// consecutive rays find their nodes in the cache and interleaving only adds its
+    /// bookkeeping: on the 940k-triangle mesh's camera rays it cost 7% (closest hit; ±0 for
+    /// occlusion), where it gains 80% (closest) and 35% (occlusion) on random rays.
+    #[inline(always)]
+    fn interleave_for(&self, rays: &[Ray]) -> bool {
+        self.interleave
+            && self.root_leaf.is_none()
+            && rays
+                .first()
+                .is_some_and(|r0| rays.iter().any(|r| r.origin != r0.origin))
+    }
+
     /// [`Self::closest_many_impl`] advancing [`INTERLEAVE`] rays in turn, one node or leaf
     /// per step, each step ending with a prefetch of the walk's next node: on a tree far
     /// larger than the caches a ray waits on one dependent load per level, and the other
@@ -1442,7 +1456,7 @@ impl TriangleBvh8 {
         stack: &mut [(u32, f32); STACK],
         k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) {
-        if self.interleave && self.root_leaf.is_none() && !k.nodes.is_empty() {
+        if self.interleave_for(rays) && !k.nodes.is_empty() {
             return self.closest_many_interleaved(rays, t_max, out, k);
         }
         for (ray, o) in rays.iter().zip(out.iter_mut()) {
@@ -1463,7 +1477,7 @@ impl TriangleBvh8 {
         stack: &mut [u32; STACK],
         k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) {
-        if self.interleave && self.root_leaf.is_none() && !k.nodes.is_empty() {
+        if self.interleave_for(rays) && !k.nodes.is_empty() {
             return self.occluded_many_interleaved(rays, t_max, out, k);
         }
         for (ray, o) in rays.iter().zip(out.iter_mut()) {
