@@ -44,6 +44,31 @@ pub fn depth_mask(func: CompareFunc, new: &[u32; 16], stored: &[u32; 16]) -> u16
     m as u16
 }
 
+/// The depth test decided for a whole block whose new codes all lie in `[lo, hi]`:
+/// `Some(true)` when every pixel passes whatever its code in the range, `Some(false)` when
+/// none can, `None` when it depends on the pixel (and for `Equal` and `NotEqual`, never
+/// decided here). The ordering tests are monotone in the new code, so a block passes for
+/// every code in the range exactly when it passes for the range's worst end, and fails
+/// exactly when it fails for its best end: two tests of a uniform code, ~12 instructions
+/// each (the stored range's min and max cost ~55 without SSE4.1's `pminud`).
+#[inline(always)]
+pub fn block_verdict(func: CompareFunc, (lo, hi): (u32, u32), stored: &[u32; 16]) -> Option<bool> {
+    let (worst, best) = match func {
+        CompareFunc::Never => return Some(false),
+        CompareFunc::Always => return Some(true),
+        CompareFunc::Less | CompareFunc::LessEqual => (hi, lo),
+        CompareFunc::Greater | CompareFunc::GreaterEqual => (lo, hi),
+        CompareFunc::Equal | CompareFunc::NotEqual => return None,
+    };
+    if depth_mask(func, &[worst; 16], stored) == u16::MAX {
+        Some(true)
+    } else if depth_mask(func, &[best; 16], stored) == 0 {
+        Some(false)
+    } else {
+        None
+    }
+}
+
 /// The colour of every pixel of a block if all 16 hold the same bits (a flat shader's block),
 /// else `None`: the store then quantises or blends one colour for the whole block.
 #[inline(always)]
@@ -135,6 +160,52 @@ mod tests {
     use super::*;
     use crate::blend::over_unorm8;
     use infographe_math::random::SplitMix64;
+
+    #[test]
+    fn block_verdict_agrees_with_every_code_in_range() {
+        // Stored blocks and new-code ranges over codes 0..6 (so that ties, equal ends and
+        // empty overlaps are common): a verdict must hold for every pixel and every code in
+        // the range; the ordering tests must also be exact (`None` only when some pixel's
+        // outcome depends on the code or differs between pixels).
+        let mut r = SplitMix64::new(3);
+        let funcs = [
+            CompareFunc::Never,
+            CompareFunc::Less,
+            CompareFunc::Equal,
+            CompareFunc::LessEqual,
+            CompareFunc::Greater,
+            CompareFunc::NotEqual,
+            CompareFunc::GreaterEqual,
+            CompareFunc::Always,
+        ];
+        for _ in 0..3000 {
+            let base = (r.next_u64() % 6) as u32;
+            let spread = (r.next_u64() % 4) as u32;
+            let stored: [u32; 16] =
+                std::array::from_fn(|_| base + (r.next_u64() % u64::from(spread + 1)) as u32);
+            let lo = (r.next_u64() % 8) as u32;
+            let hi = lo + (r.next_u64() % 3) as u32;
+            for f in funcs {
+                let all = |want: bool| {
+                    stored
+                        .iter()
+                        .all(|&s| (lo..=hi).all(|c| f.passes(c, s) == want))
+                };
+                let exact = if all(true) {
+                    Some(true)
+                } else if all(false) {
+                    Some(false)
+                } else {
+                    None
+                };
+                let got = block_verdict(f, (lo, hi), &stored);
+                match f {
+                    CompareFunc::Equal | CompareFunc::NotEqual => assert_eq!(got, None),
+                    _ => assert_eq!(got, exact, "{f:?} [{lo}, {hi}] {stored:?}"),
+                }
+            }
+        }
+    }
 
     #[test]
     fn depth_mask_equals_compare_func() {

@@ -1106,6 +1106,28 @@ impl FullSetup {
     }
 }
 
+/// The range of the depth codes of a block's 16 pixels, whose depths are
+/// `(cols[i] + rows[j]) as f32` ([`DepthPlane::at`]), from its corners alone: f64 addition,
+/// the rounding to f32 and every format's encoding are monotone (non-decreasing), and `cols`
+/// and `rows` are each monotone along the block (the plane's terms `z₀ + dx·X` and `dy·Y`
+/// are rounded products and sums of monotone steps), so the smallest pixel value is
+/// `min(cols) + min(rows)` of the two end values, the largest likewise.
+#[inline(always)]
+fn block_depth_range(
+    format: crate::target::DepthFormat,
+    cols: &[f64; 4],
+    rows: &[f64; 4],
+) -> (u32, u32) {
+    // Plain comparisons: the terms are never NaN (finite vertex depths, finite gradients),
+    // and `f64::min` pays for NaN handling.
+    let ends = |a: f64, b: f64| if a <= b { (a, b) } else { (b, a) };
+    let ((c0, c1), (r0, r1)) = (ends(cols[0], cols[3]), ends(rows[0], rows[3]));
+    (
+        format.encode((c0 + r0) as f32),
+        format.encode((c1 + r1) as f32),
+    )
+}
+
 /// A fully covered 4×4 block, single sample, early depth: the same values as
 /// [`shade_block_single`] bit for bit, computed in arrays the compiler vectorises, with the
 /// exact edge functions stepped in f64 ([`FullSetup`]). λ₀ is only formed when varyings need
@@ -1135,17 +1157,36 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     // Depth: four column parts plus the row's four parts (`drows`, [`DepthPlane::rows4`],
     // the same for a run's blocks), term for term [`DepthPlane::at`].
     let cols = p.depth.cols4(bx);
-    let mut z = [0.0f32; 16];
-    for t in 0..16 {
-        z[t] = (cols[t & 3] + drows[t >> 2]) as f32;
-    }
-    let mut code = [0u32; 16];
-    format.encode_16(&z, &mut code);
     let lx0 = (bx as u32 - tile.x0) as usize;
     let ly0 = (by as u32 - tile.y0) as usize;
     let base = ly0 * TILE as usize + lx0;
+    let mut code = [0u32; 16];
     let mask = match ctx.state.depth {
-        Some(ds) => crate::lanes::depth_mask(ds.func, &code, &load_rows(&tile.depth, base)),
+        // Without depth writes the codes are only needed for the test, which a block whose
+        // code range lies wholly on one side of the stored range decides at once (see
+        // `block_depth_range`).
+        Some(ds)
+            if !ds.write
+                && let Some(all) = crate::lanes::block_verdict(
+                    ds.func,
+                    block_depth_range(format, &cols, drows),
+                    &load_rows(&tile.depth, base),
+                ) =>
+        {
+            if all {
+                u16::MAX
+            } else {
+                0
+            }
+        }
+        Some(ds) => {
+            let mut z = [0.0f32; 16];
+            for t in 0..16 {
+                z[t] = (cols[t & 3] + drows[t >> 2]) as f32;
+            }
+            format.encode_16(&z, &mut code);
+            crate::lanes::depth_mask(ds.func, &code, &load_rows(&tile.depth, base))
+        }
         None => u16::MAX,
     };
     if mask == 0 {
@@ -1166,7 +1207,7 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         x: bx as u32,
         y: by as u32,
         mask,
-        depth: &z,
+        depth: (cols, *drows),
         varyings: &vary[..n],
         edges,
         inv_area,
@@ -1539,6 +1580,43 @@ mod tests {
     use super::*;
     use crate::sample::splitmix64;
     use crate::state::Viewport;
+    use crate::target::DepthFormat;
+
+    #[test]
+    fn block_depth_range_holds_every_pixel() {
+        // The corner argument of `block_depth_range`: over random planes (gradients from
+        // flat to ~2⁻¹⁰ per sub-pixel, i.e. a full depth range over 4 px), vertex offsets
+        // up to 2^14 px and every format, each pixel's code lies in the range, and the range
+        // is attained (its ends are the codes of two corner pixels).
+        let mut seed = 5u64;
+        let mut rnd = || {
+            seed = splitmix64(seed);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for it in 0..3000 {
+            let g = 2f64.powi(-10 - it % 30);
+            let d = DepthPlane {
+                z0: rnd(),
+                dx: g * (2.0 * rnd() - 1.0),
+                dy: g * (2.0 * rnd() - 1.0),
+                ox: (rnd() * f64::from(1 << 22)) as i64,
+                oy: (rnd() * f64::from(1 << 22)) as i64,
+            };
+            let (bx, by) = ((rnd() * 4096.0) as i32 * 4, (rnd() * 4096.0) as i32 * 4);
+            let (cols, rows) = (d.cols4(bx), d.rows4(by));
+            for format in [DepthFormat::Unorm24, DepthFormat::Unorm16, DepthFormat::F32] {
+                let (lo, hi) = block_depth_range(format, &cols, &rows);
+                let codes: Vec<u32> = (0..16)
+                    .map(|t| format.encode((cols[t & 3] + rows[t >> 2]) as f32))
+                    .collect();
+                assert!(
+                    codes.iter().all(|c| (lo..=hi).contains(c)),
+                    "{d:?} {format:?}"
+                );
+                assert!(codes.contains(&lo) && codes.contains(&hi));
+            }
+        }
+    }
 
     #[test]
     fn interpolation_reproduces_vertex_values() {

@@ -186,8 +186,8 @@ pub struct BlockInput<'a> {
     /// test. The other lanes hold the same kind of values (they are the block's helper
     /// invocations) and may be shaded; their results are ignored.
     pub mask: u16,
-    /// Window depth per pixel.
-    pub depth: &'a [f32; 16],
+    /// The window depth's column and row terms ([`BlockInput::depth`]).
+    pub(crate) depth: ([f64; 4], [f64; 4]),
     /// The interpolated varyings, one 16-lane row per declared varying (`varyings[k][t]`).
     pub varyings: &'a [[f32; 16]],
     /// Each edge's exact values at the block as row starts and column offsets (see
@@ -206,6 +206,13 @@ pub struct BlockInput<'a> {
 }
 
 impl BlockInput<'_> {
+    /// Pixel `t`'s window depth (formed on demand: a block whose depth test was decided
+    /// for the whole block never computed it otherwise).
+    #[inline(always)]
+    pub fn depth(&self, t: usize) -> f32 {
+        (self.depth.0[t & 3] + self.depth.1[t >> 2]) as f32
+    }
+
     /// The first (top-left) pixel of quad `q` (0..4): 0, 2, 8, 10.
     #[inline(always)]
     pub fn quad_origin(q: usize) -> usize {
@@ -286,7 +293,7 @@ impl BlockInput<'_> {
             x,
             y,
             position: pixel_centre(x as i32, y as i32),
-            depth: self.depth[t],
+            depth: self.depth(t),
             varyings,
             ddx,
             ddy,

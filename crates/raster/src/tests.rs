@@ -1423,7 +1423,7 @@ impl FragmentShader for LaneShader {
             let (u, v) = (b.varyings[0][t], b.varyings[1][t]);
             planes[0][t] = u * v;
             planes[1][t] = u + v;
-            planes[2][t] = b.depth[t];
+            planes[2][t] = b.depth(t);
             planes[3][t] = 0.6;
             keep |= u16::from(u > 0.1) << t;
         }
@@ -1578,4 +1578,79 @@ fn block_output_uniform_then_per_pixel_writes() {
     out.set_uniform(b, 0x0003);
     assert_eq!(out.mask(), 0x0ff3);
     assert_eq!((out.color(0), out.color(1), out.color(4)), (b, b, a));
+}
+
+#[test]
+fn block_depth_verdict_equals_per_pixel_test() {
+    // Depth writes off, every compare function and depth format: the full-block path decides
+    // whole blocks from the block's code range against the stored range where it can (all
+    // pass: no per-pixel depth at all; all fail: nothing shaded), per pixel elsewhere. The
+    // general per-sample path (`Grid(1)`) tests every pixel. A first pass writes a bumpy
+    // depth buffer (random overlapping triangles), so that the second pass's big triangles
+    // meet blocks of all three kinds; its shader reads the depth, so the lazily formed depth
+    // is checked too. Identical bytes and statistics required.
+    let mut r = Rng(57);
+    let mut tris = |n: usize, scale: f32| -> Vec<V> {
+        (0..3 * n)
+            .map(|_| {
+                let z = 2.0 * r.f() - 1.0;
+                v(
+                    Vec4::new(
+                        scale * (2.0 * r.f() - 1.0),
+                        scale * (2.0 * r.f() - 1.0),
+                        z,
+                        1.0,
+                    ),
+                    [0.0; 4],
+                )
+            })
+            .collect()
+    };
+    let (under, over) = (tris(40, 1.3), tris(12, 3.0));
+    let funcs = [
+        CompareFunc::Never,
+        CompareFunc::Less,
+        CompareFunc::Equal,
+        CompareFunc::LessEqual,
+        CompareFunc::Greater,
+        CompareFunc::NotEqual,
+        CompareFunc::GreaterEqual,
+        CompareFunc::Always,
+    ];
+    for format in [DepthFormat::Unorm24, DepthFormat::Unorm16, DepthFormat::F32] {
+        for func in funcs {
+            let render = |pattern| {
+                let mut t =
+                    RenderTarget::with_format(96, 80, format, pattern, ColorFormat::Rgba8Unorm)
+                        .unwrap();
+                let first = PipelineState::default();
+                let idx: Vec<u32> = (0..under.len() as u32).collect();
+                draw(
+                    &mut t,
+                    &first,
+                    &pass_vs(&[]),
+                    &ConstantColor(Vec4::ONE),
+                    &under,
+                    &idx,
+                )
+                .unwrap();
+                let st = PipelineState {
+                    blend: Some(BlendState::over()),
+                    depth: Some(DepthState { func, write: false }),
+                    ..PipelineState::default()
+                };
+                let idx: Vec<u32> = (0..over.len() as u32).collect();
+                let flat = ConstantColor(Vec4::new(0.2, 0.5, 0.8, 0.5));
+                let s1 = draw(&mut t, &st, &pass_vs(&[]), &flat, &over, &idx).unwrap();
+                let fs = FragmentFn::new(|f| Some(Vec4::new(f.depth, 0.3, 0.6, 0.4)));
+                let s2 = draw(&mut t, &st, &pass_vs(&[]), &fs, &over, &idx).unwrap();
+                (target_bits(&t), s1, s2)
+            };
+            let (a, b) = (
+                render(SamplePattern::Single),
+                render(SamplePattern::Grid(1)),
+            );
+            assert!(a == b, "{format:?} {func:?}");
+        }
+    }
 }
