@@ -5,7 +5,7 @@
 //! 16-lane arrays, see `crates/raster/examples/raster_profile.rs`).
 //!
 //! Every kernel computes exactly what its scalar definition computes — the tests compare
-//! them lane by lane: [`depth_mask`] is [`CompareFunc::passes`], [`over_uniform`] is
+//! them lane by lane: [`depth_mask`] is [`CompareFunc::passes`], [`OverSource::apply`] is
 //! [`crate::blend::over_unorm8`], [`encode_unorm8`] is [`crate::color::unorm8_encode`].
 
 use glam::Vec4;
@@ -82,36 +82,54 @@ pub fn uniform(color: &[Vec4; 16]) -> Option<Vec4> {
     (diff == u32x4::ZERO).then_some(color[0])
 }
 
-/// The fixed-point over operator of one packed unorm8 source colour `s` onto 16 packed
-/// destination pixels, in 16-bit lanes: per byte `round((D·f + k) / 255)` with
-/// `f = 255 − S.α`, `k = S_c·S.α` for the colour bytes and `f = 0`, `k = 255·S.α` for alpha
-/// (every intermediate below 2^16: `255² + 128 + 254`).
-#[inline(always)]
-pub fn over_uniform(s: u32, d: &[u32; 16]) -> [u32; 16] {
-    // The byte lanes below are the packed words' memory bytes, R first on a little-endian
-    // machine only; elsewhere the scalar definition.
-    if cfg!(target_endian = "big") {
-        return d.map(|d| crate::blend::over_unorm8(s, d));
+/// The fixed-point over operator of one packed unorm8 source colour onto packed destination
+/// pixels, in 16-bit lanes: per byte `round((D·f + k) / 255)` with `f = 255 − S.α`,
+/// `k = S_c·S.α` for the colour bytes and `f = 0`, `k = 255·S.α` for alpha (every
+/// intermediate below 2^16: `255² + 128 + 254`). The source's factor and addend lanes are
+/// formed once per colour (the pipeline keeps them across a primitive's blocks) and applied
+/// four destination pixels at a time.
+#[derive(Debug, Clone, Copy)]
+pub struct OverSource {
+    s: u32,
+    f: u16x8,
+    k: u16x8,
+}
+
+impl OverSource {
+    /// The lanes of source `s`.
+    #[inline(always)]
+    pub fn new(s: u32) -> Self {
+        let a = (s >> 24) as u16;
+        let c = |ch: u32| ((s >> (8 * ch)) & 255) as u16 * a + 128;
+        let f = u16x8::new([255 - a, 255 - a, 255 - a, 0, 255 - a, 255 - a, 255 - a, 0]);
+        let k = [c(0), c(1), c(2), 255 * a + 128];
+        let k = u16x8::new([k[0], k[1], k[2], k[3], k[0], k[1], k[2], k[3]]);
+        OverSource { s, f, k }
     }
-    let a = (s >> 24) as u16;
-    let c = |ch: u32| ((s >> (8 * ch)) & 255) as u16 * a + 128;
-    let f = u16x8::new([255 - a, 255 - a, 255 - a, 0, 255 - a, 255 - a, 255 - a, 0]);
-    let k = [c(0), c(1), c(2), 255 * a + 128];
-    let k = u16x8::new([k[0], k[1], k[2], k[3], k[0], k[1], k[2], k[3]]);
-    let div = |d: u16x8| {
-        let y = d * f + k;
-        (y + (y >> 8u32)) >> 8u32
-    };
-    let mut out = [0u32; 16];
-    for r in 0..4 {
-        let bytes: u8x16 = bytemuck::cast(load4(&d[4 * r..]));
+
+    /// The source it was made from.
+    #[inline(always)]
+    pub fn source(&self) -> u32 {
+        self.s
+    }
+
+    /// Over onto four packed destination pixels.
+    #[inline(always)]
+    pub fn apply(&self, d: [u32; 4]) -> [u32; 4] {
+        // The byte lanes below are the packed words' memory bytes, R first on a
+        // little-endian machine only; elsewhere the scalar definition.
+        if cfg!(target_endian = "big") {
+            return d.map(|d| crate::blend::over_unorm8(self.s, d));
+        }
+        let div = |d: u16x8| {
+            let y = d * self.f + self.k;
+            (y + (y >> 8u32)) >> 8u32
+        };
+        let bytes: u8x16 = bytemuck::cast(d);
         let lo = div(u16x8::from_u8x16_low(bytes));
         let hi = div(u16x8::from_u8x16_high(bytes));
-        let packed = u8x16::narrow_i16x8(bytemuck::cast(lo), bytemuck::cast(hi));
-        let words: [u32; 4] = bytemuck::cast(packed);
-        out[4 * r..4 * r + 4].copy_from_slice(&words);
+        bytemuck::cast(u8x16::narrow_i16x8(bytemuck::cast(lo), bytemuck::cast(hi)))
     }
-    out
 }
 
 /// The packed unorm8 codes of a block's colours, R in the low byte: [`unorm8_encode`] of
@@ -240,7 +258,7 @@ mod tests {
     }
 
     #[test]
-    fn over_uniform_equals_scalar_over() {
+    fn over_source_equals_scalar_over() {
         let mut r = SplitMix64::new(8);
         for _ in 0..5000 {
             let s = r.next_u64() as u32;
@@ -251,9 +269,12 @@ mod tests {
                 _ => s,
             };
             let d: [u32; 16] = std::array::from_fn(|_| r.next_u64() as u32);
-            let got = over_uniform(s, &d);
-            for t in 0..16 {
-                assert_eq!(got[t], over_unorm8(s, d[t]), "{s:08x} {:08x}", d[t]);
+            let src = OverSource::new(s);
+            for row in d.chunks_exact(4) {
+                let got = src.apply([row[0], row[1], row[2], row[3]]);
+                for t in 0..4 {
+                    assert_eq!(got[t], over_unorm8(s, row[t]), "{s:08x} {:08x}", row[t]);
+                }
             }
         }
     }

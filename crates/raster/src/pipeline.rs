@@ -1282,13 +1282,40 @@ fn store_block(
         }
     });
     let res = match (&ctx.state.blend, uniform) {
+        (None, Some(c)) if m == u16::MAX => {
+            // Straight from the register into the rows (not through a 16-word array).
+            let span = &mut tile.color8[base..base + 3 * TILE as usize + 4];
+            for j in 0..4 {
+                span[j * TILE as usize..j * TILE as usize + 4].fill(c);
+            }
+            return;
+        }
         (None, Some(c)) => [c; 16],
         (None, None) => crate::lanes::encode_unorm8(out.colors()),
         (Some(b), _) => {
             let dst = load_rows(&tile.color8, base);
             match uniform {
                 Some(c) if ctx.over && !(ctx.opaque_skip && c >> 24 == 255) => {
-                    crate::lanes::over_uniform(c, &dst)
+                    let src = match out.over8 {
+                        Some(o) if o.source() == c => o,
+                        _ => *out.over8.insert(crate::lanes::OverSource::new(c)),
+                    };
+                    if m == u16::MAX {
+                        // In place, row by row: no copy of the block through the stack.
+                        let span = &mut tile.color8[base..base + 3 * TILE as usize + 4];
+                        for j in 0..4 {
+                            let row = &mut span[j * TILE as usize..j * TILE as usize + 4];
+                            let d = [row[0], row[1], row[2], row[3]];
+                            row.copy_from_slice(&src.apply(d));
+                        }
+                        return;
+                    }
+                    let mut res = [0u32; 16];
+                    for j in 0..4 {
+                        let d = [dst[4 * j], dst[4 * j + 1], dst[4 * j + 2], dst[4 * j + 3]];
+                        res[4 * j..4 * j + 4].copy_from_slice(&src.apply(d));
+                    }
+                    res
                 }
                 Some(c) => std::array::from_fn(|t| blend_packed_unorm8(ctx, b, c, dst[t])),
                 None => {

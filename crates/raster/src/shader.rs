@@ -336,6 +336,8 @@ pub struct BlockOutput {
     /// The last uniform colour's unorm8 encoding, kept across the blocks of a primitive
     /// (quantising exactly costs ~45 instructions; comparing, 3).
     pub(crate) memo8: Option<([u32; 4], u32)>,
+    /// The last uniform source of the unorm8 over operator, prepared (likewise kept).
+    pub(crate) over8: Option<crate::lanes::OverSource>,
 }
 
 impl Default for BlockOutput {
@@ -345,6 +347,7 @@ impl Default for BlockOutput {
             mask: 0,
             uniform: None,
             memo8: None,
+            over8: None,
         }
     }
 }
