@@ -29,6 +29,32 @@
 //! branch-free ranks (`rank8`); occlusion tests leaves as soon as their box is
 //! hit. Tried and not kept (`reference/README.md`): ranking the inner children of occlusion
 //! rays, contiguous sibling layout, transparent huge pages for the large tree.
+//!
+//! **Interleaved slices** (2026-12-15): on trees above 2 MiB the slice API
+//! ([`TriangleBvh8::closest_many`], [`TriangleBvh8::occluded_many`]) advances
+//! [`INTERLEAVE`] = 8 rays in turn, one node (or leaf) per step, each step prefetching the
+//! walk's next node. An incoherent ray on the 940k-triangle mesh waits on one dependent load
+//! per level (its next node is known only once this one is tested), and a node's four cache
+//! lines arrive in parallel, so what bounds it is the length of that chain, not the lines;
+//! the other rays' steps fill the wait. Each walk is exactly the per-ray one, so the bits
+//! are the same (tested). Measured (`rayprofile`, alternating runs, medians): 940k random
+//! rays, closest 2.31 → 4.10 Mrays/s, occlusion 2.57 → 3.28; 4 rays gave 3.13 / 2.89, 16
+//! gave 3.86 / 2.85 against 8's 3.74 / 3.12 in the same runs. Not on the bunny's 300 KB tree
+//! (interleaving all trees cost its random rays 8% and 20%), and not for slices whose rays
+//! share one origin (camera rays: coherent, their nodes are in the cache, and interleaving
+//! cost the 940k camera rays 7% of closest-hit speed).
+//!
+//! **Quantised child boxes** ([`NodeFormat::Quantised`], opt-in): Ylitie et al.'s and
+//! Embree's compressed nodes, each child box as six bytes on a per-node power-of-two grid
+//! ([`QNode8`]), rounded outwards with the traversal's own decode so the decoded box contains
+//! the exact one; the slab test is then the same conservative test on a larger box, and the
+//! hits the same bits (tested against the exact format). They halve the node lines (128
+//! instead of 224 bytes) and cut the 940k random rays' simulated misses of a 2 MiB cache by a
+//! third (9.06 → 6.13 per ray), but the decode adds ~110 instructions per ray (+14% bunny,
+//! +12% 940k), and since the lines of a node arrive together the misses saved were not on
+//! the critical chain: 940k random rays +2–3% (within the noise), camera rays 10–13% slower
+//! before interleaving; with it, random closest −2% and occlusion −9%. So exact boxes stay
+//! the default ([`NodeFormat`]).
 
 use std::cell::RefCell;
 
@@ -1128,6 +1154,7 @@ impl TriangleBvh8 {
         out: &mut [Option<Option<Closest>>],
     ) {
         let mut stack = [(0u32, 0.0f32); STACK];
+        let interleave = self.interleave_for(rays);
         match isa {
             #[cfg(target_arch = "x86_64")]
             Isa::Avx2Fma(_) => {
@@ -1135,13 +1162,24 @@ impl TriangleBvh8 {
                 // SAFETY: `closest_many_avx2` only needs AVX2 and FMA; holding an
                 // `Isa::Avx2Fma` proves `Isa::detect` checked both (see `closest_isa`).
                 unsafe {
-                    if self.qnodes.is_empty() {
-                        self.closest_many_avx2::<false>(rays, t_max, out, &mut stack)
-                    } else {
-                        self.closest_many_avx2::<true>(rays, t_max, out, &mut stack)
+                    match (self.qnodes.is_empty(), interleave) {
+                        (true, false) => {
+                            self.closest_many_avx2::<false, false>(rays, t_max, out, &mut stack)
+                        }
+                        (true, true) => {
+                            self.closest_many_avx2::<false, true>(rays, t_max, out, &mut stack)
+                        }
+                        (false, false) => {
+                            self.closest_many_avx2::<true, false>(rays, t_max, out, &mut stack)
+                        }
+                        (false, true) => {
+                            self.closest_many_avx2::<true, true>(rays, t_max, out, &mut stack)
+                        }
                     }
                 }
             }
+            _ if interleave => with_portable!(!self.qnodes.is_empty(), self, |k| self
+                .closest_many_interleaved(rays, t_max, out, k)),
             _ => with_portable!(!self.qnodes.is_empty(), self, |k| self
                 .closest_many_impl(rays, t_max, out, &mut stack, k)),
         }
@@ -1156,6 +1194,7 @@ impl TriangleBvh8 {
         out: &mut [Option<bool>],
     ) {
         let mut stack = [0u32; STACK];
+        let interleave = self.interleave_for(rays);
         match isa {
             #[cfg(target_arch = "x86_64")]
             Isa::Avx2Fma(_) => {
@@ -1163,13 +1202,24 @@ impl TriangleBvh8 {
                 // SAFETY: `occluded_many_avx2` only needs AVX2 and FMA; holding an
                 // `Isa::Avx2Fma` proves `Isa::detect` checked both (see `closest_isa`).
                 unsafe {
-                    if self.qnodes.is_empty() {
-                        self.occluded_many_avx2::<false>(rays, t_max, out, &mut stack)
-                    } else {
-                        self.occluded_many_avx2::<true>(rays, t_max, out, &mut stack)
+                    match (self.qnodes.is_empty(), interleave) {
+                        (true, false) => {
+                            self.occluded_many_avx2::<false, false>(rays, t_max, out, &mut stack)
+                        }
+                        (true, true) => {
+                            self.occluded_many_avx2::<false, true>(rays, t_max, out, &mut stack)
+                        }
+                        (false, false) => {
+                            self.occluded_many_avx2::<true, false>(rays, t_max, out, &mut stack)
+                        }
+                        (false, true) => {
+                            self.occluded_many_avx2::<true, true>(rays, t_max, out, &mut stack)
+                        }
                     }
                 }
             }
+            _ if interleave => with_portable!(!self.qnodes.is_empty(), self, |k| self
+                .occluded_many_interleaved(rays, t_max, out, k)),
             _ => with_portable!(!self.qnodes.is_empty(), self, |k| self
                 .occluded_many_impl(rays, t_max, out, &mut stack, k)),
         }
@@ -1177,28 +1227,34 @@ impl TriangleBvh8 {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn closest_many_avx2<const Q: bool>(
+    fn closest_many_avx2<const Q: bool, const I: bool>(
         &self,
         rays: &[Ray],
         t_max: f32,
         out: &mut [Option<Option<Closest>>],
         stack: &mut [(u32, f32); STACK],
     ) {
-        with_avx2!(Q, self, |k| self
-            .closest_many_impl(rays, t_max, out, stack, k))
+        with_avx2!(Q, self, |k| if I {
+            self.closest_many_interleaved(rays, t_max, out, k)
+        } else {
+            self.closest_many_impl(rays, t_max, out, stack, k)
+        })
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn occluded_many_avx2<const Q: bool>(
+    fn occluded_many_avx2<const Q: bool, const I: bool>(
         &self,
         rays: &[Ray],
         t_max: f32,
         out: &mut [Option<bool>],
         stack: &mut [u32; STACK],
     ) {
-        with_avx2!(Q, self, |k| self
-            .occluded_many_impl(rays, t_max, out, stack, k))
+        with_avx2!(Q, self, |k| if I {
+            self.occluded_many_interleaved(rays, t_max, out, k)
+        } else {
+            self.occluded_many_impl(rays, t_max, out, stack, k)
+        })
     }
 
     /// Whether the slice API interleaves `rays`: on large trees, unless all the rays share
@@ -1210,6 +1266,7 @@ impl TriangleBvh8 {
     fn interleave_for(&self, rays: &[Ray]) -> bool {
         self.interleave
             && self.root_leaf.is_none()
+            && !(self.nodes.is_empty() && self.qnodes.is_empty())
             && rays
                 .first()
                 .is_some_and(|r0| rays.iter().any(|r| r.origin != r0.origin))
@@ -1456,9 +1513,6 @@ impl TriangleBvh8 {
         stack: &mut [(u32, f32); STACK],
         k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) {
-        if self.interleave_for(rays) && !k.nodes.is_empty() {
-            return self.closest_many_interleaved(rays, t_max, out, k);
-        }
         for (ray, o) in rays.iter().zip(out.iter_mut()) {
             *o = if !ray.is_valid() {
                 Some(None)
@@ -1477,9 +1531,6 @@ impl TriangleBvh8 {
         stack: &mut [u32; STACK],
         k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) {
-        if self.interleave_for(rays) && !k.nodes.is_empty() {
-            return self.occluded_many_interleaved(rays, t_max, out, k);
-        }
         for (ray, o) in rays.iter().zip(out.iter_mut()) {
             *o = if !ray.is_valid() {
                 Some(false)
