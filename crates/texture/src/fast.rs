@@ -60,7 +60,9 @@
 
 use crate::lod::{self, LodParams};
 use crate::mipmap::LevelInfo;
-use crate::sampler::{Anisotropy, Filter, Levels, MipFilter, Sampler, nan_to_zero};
+use crate::sampler::{
+    Anisotropy, Filter, FilterPrecision, Levels, MipFilter, Sampler, nan_to_zero,
+};
 use crate::texel::{SRGB8_TO_LINEAR, Srgb8, StoredTexel, Unorm8};
 use crate::texture::Image;
 use crate::wrap::WrapMode;
@@ -78,6 +80,14 @@ pub(crate) trait FastTexel: StoredTexel<Value = Vec4> {
     /// 8-bit texels, whose decoding can produce either layout, not for f32 ones, which
     /// would be transposed texel by texel.
     const SOA: bool;
+    /// Whether [`FilterPrecision::Fixed8`] applies (RGBA8 linear unorm only).
+    const FIXED8: bool = false;
+    /// The texel's four bytes as a little-endian word, R lowest (8-bit storage; 0 for f32,
+    /// which never takes the fixed-point kernels).
+    #[inline(always)]
+    fn word(self) -> u32 {
+        0
+    }
 }
 
 impl FastTexel for Vec4 {
@@ -138,6 +148,11 @@ fn words(t: [[u8; 4]; 4]) -> glam::UVec4 {
 
 impl FastTexel for Unorm8 {
     const SOA: bool = true;
+    const FIXED8: bool = true;
+    #[inline(always)]
+    fn word(self) -> u32 {
+        u32::from_le_bytes(self.0)
+    }
     #[inline(always)]
     fn texel(self) -> Vec4 {
         unorm8x4(self.0)
@@ -1035,6 +1050,348 @@ fn quad_lanes(rows: &[Vec4; 4], q: usize) -> Vec4 {
     Vec4::new(a[c], a[c + 1], b[c], b[c + 1])
 }
 
+// The `FilterPrecision::Fixed8` kernels (RGBA8 storage): llvmpipe's 8-bit fixed point, see
+// the type's documentation for the definition. `fixed_level` is the definition per point;
+// the block kernel computes it in 16-bit lanes, the same integers, so every entry point
+// gives the same bits (tested).
+
+/// The clamp of `256·u` in [`fixed_coord`] (far from i32 overflow).
+const FIXED_LIM: f32 = 1_073_741_824.0;
+
+/// `U = round(256·u) − 128` for a texel-space coordinate `u = s·w` (not shifted by ½), the
+/// rounding to nearest even (as `cvtps2dq` does), `256·u` clamped to ±2^30.
+#[inline(always)]
+fn fixed_coord(u: f32) -> i32 {
+    ((u * 256.0).clamp(-FIXED_LIM, FIXED_LIM).round_ties_even() as i32) - 128
+}
+
+/// llvmpipe's lerp of 8-bit codes with an 8-bit weight `w ∈ [0, 256]`:
+/// `(x·(256 − w) + y·w + 128) >> 8`, in `[0, 255]` (at most 65408 before the shift, so the
+/// 16-bit lanes of the block kernel hold it).
+#[inline(always)]
+fn lerp8(x: i32, y: i32, w: i32) -> i32 {
+    (x * (256 - w) + y * w + 128) >> 8
+}
+
+/// The level weight `round(256·f)` (`f ∈ [0, 1)`, ties to even).
+#[inline(always)]
+fn fixed_mip_weight(f: f32) -> i32 {
+    (f * 256.0).round_ties_even() as i32
+}
+
+/// One level's fixed-point bilinear lookup at `st` (NaNs already zeroed): the four channel
+/// codes.
+#[inline(always)]
+fn fixed_level<S: Wrap, T: Wrap, D: FastTexel>(data: &[D], l: LevelInfo, st: Vec2) -> [i32; 4] {
+    let (u, v) = (fixed_coord(st.x * l.wf), fixed_coord(st.y * l.hf));
+    let (i, a, j, b) = (u >> 8, u & 255, v >> 8, v & 255);
+    let w = l.w as usize;
+    let (x0, x1) = (S::wrap(i, l.w) as usize, S::wrap(i + 1, l.w) as usize);
+    let r0 = l.offset + T::wrap(j, l.h) as usize * w;
+    let r1 = l.offset + T::wrap(j + 1, l.h) as usize * w;
+    let t = [
+        data[r0 + x0].word(),
+        data[r0 + x1].word(),
+        data[r1 + x0].word(),
+        data[r1 + x1].word(),
+    ];
+    let c = |t: u32, k: usize| ((t >> (8 * k)) & 255) as i32;
+    let ch = |k: usize| {
+        let top = lerp8(c(t[0], k), c(t[1], k), a);
+        lerp8(top, lerp8(c(t[2], k), c(t[3], k), a), b)
+    };
+    [ch(0), ch(1), ch(2), ch(3)]
+}
+
+/// The value of four codes: the exact `c/255` of the RGBA8 decoding.
+#[inline(always)]
+fn fixed_value(c: [i32; 4]) -> Vec4 {
+    unorm8x4([c[0] as u8, c[1] as u8, c[2] as u8, c[3] as u8])
+}
+
+/// The fixed-point lookup on levels `l1`, `l2` with weight `f` of `l2` (0: `l1` only).
+#[inline(always)]
+fn fixed_levels<S: Wrap, T: Wrap, D: FastTexel>(
+    data: &[D],
+    (l1, l2, f): (LevelInfo, LevelInfo, f32),
+    st: Vec2,
+) -> Vec4 {
+    let a = fixed_level::<S, T, D>(data, l1, st);
+    if f == 0.0 {
+        return fixed_value(a);
+    }
+    let b = fixed_level::<S, T, D>(data, l2, st);
+    let w = fixed_mip_weight(f);
+    fixed_value([
+        lerp8(a[0], b[0], w),
+        lerp8(a[1], b[1], w),
+        lerp8(a[2], b[2], w),
+        lerp8(a[3], b[3], w),
+    ])
+}
+
+/// [`sample_k`] in fixed point (`K` 1 bilinear, 2 trilinear): the same λ and levels.
+#[inline(always)]
+fn fixed_sample_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
+    img: &Image<D>,
+    lod: &LodParams,
+    st: Vec2,
+    dx: Vec2,
+    dy: Vec2,
+) -> Vec4 {
+    let st = nan_to_zero(st);
+    let (data, l) = img.base();
+    if K == 1 {
+        return fixed_levels::<S, T, D>(data, (l, l, 0.0), st);
+    }
+    let lambda = lod::lambda_sized(dx, dy, l.wf, l.hf, lod);
+    let (data, l1, l2, f) = trilinear_levels(img, lambda);
+    fixed_levels::<S, T, D>(data, (l1, l2, f), st)
+}
+
+/// [`quad_k`] in fixed point: λ and the levels once.
+#[inline(always)]
+fn fixed_quad_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
+    img: &Image<D>,
+    lod: &LodParams,
+    st: [Vec2; 4],
+    dx: Vec2,
+    dy: Vec2,
+) -> [Vec4; 4] {
+    let (data, l) = img.base();
+    let (data, levels) = if K == 1 {
+        (data, (l, l, 0.0))
+    } else {
+        let lambda = lod::lambda_sized(dx, dy, l.wf, l.hf, lod);
+        let (data, l1, l2, f) = trilinear_levels(img, lambda);
+        (data, (l1, l2, f))
+    };
+    let one = |p: Vec2| fixed_levels::<S, T, D>(data, levels, nan_to_zero(p));
+    [one(st[0]), one(st[1]), one(st[2]), one(st[3])]
+}
+
+/// [`block_k`] in fixed point: the 16-bit lane kernel ([`block_rows_fixed`]) when the
+/// block qualifies, else [`fixed_quad_k`] per active quad.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn fixed_block_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
+    img: &Image<D>,
+    lod: &LodParams,
+    s: &[f32; 16],
+    t: &[f32; 16],
+    dx: &[Vec2; 4],
+    dy: &[Vec2; 4],
+    mask: u16,
+    out: &mut [[f32; 16]; 4],
+) {
+    let (_, l) = img.base();
+    let hl = (K == 2).then(|| lod::half_log2_rho4(dx, dy, l.wf, l.hf));
+    if block_rows_fixed::<S, T, D>(img, lod, hl, s, t, mask, out) {
+        return;
+    }
+    for (q, px) in BLOCK_QUADS.iter().enumerate() {
+        let c = if mask & (0x33 << QUAD_SHIFT[q]) == 0 {
+            [Vec4::ZERO; 4]
+        } else {
+            let st = [px[0], px[1], px[2], px[3]].map(|k| Vec2::new(s[k], t[k]));
+            fixed_quad_k::<K, S, T, D>(img, lod, st, dx[q], dy[q])
+        };
+        for (i, &k) in px.iter().enumerate() {
+            for (ch, o) in out.iter_mut().enumerate() {
+                o[k] = c[i][ch];
+            }
+        }
+    }
+}
+
+/// [`interior`] for the fixed-point kernel: the footprints' top-left texels (level-relative)
+/// and the 8-bit weights `α`, `β` of [`fixed_level`], in lanes; `None` unless every lane has
+/// `|u|, |v| < 2^22` (then `256·u` needs no clamp and `cvtps2dq` is the scalar rounding) and
+/// lies away from the level's edges, on a level of at most 2^24 texels.
+#[inline(always)]
+fn interior_fixed<S: Wrap, T: Wrap>(
+    l: LevelInfo,
+    sx: Vec4,
+    sy: Vec4,
+) -> Option<([u32; 4], wide::i32x4, wide::i32x4)> {
+    use wide::{f32x4, i32x4};
+    let u = sx * l.wf;
+    let v = sy * l.hf;
+    let small = u.abs().max(v.abs()).cmplt(Vec4::splat(4_194_304.0)).all();
+    if !small || l.wf * l.hf > 16_777_216.0 {
+        return None;
+    }
+    let fixed = |x: Vec4| f32x4::new((x * 256.0).to_array()).fast_round_int() - i32x4::splat(128);
+    let (u, v): (i32x4, i32x4) = (fixed(u), fixed(v));
+    let (iu, iv): (i32x4, i32x4) = (u >> 8, v >> 8);
+    let x0 = if S::REPEAT {
+        iu & i32x4::splat(l.w - 1)
+    } else {
+        iu
+    };
+    let y0 = if T::REPEAT {
+        iv & i32x4::splat(l.h - 1)
+    } else {
+        iv
+    };
+    let inside = x0.simd_gt(i32x4::splat(-1))
+        & i32x4::splat(l.w - 1).simd_gt(x0)
+        & y0.simd_gt(i32x4::splat(-1))
+        & i32x4::splat(l.h - 1).simd_gt(y0);
+    if !inside.all() {
+        return None;
+    }
+    let (xf, yf) = (f32x4::from_i32x4(x0), f32x4::from_i32x4(y0));
+    let i = (yf * f32x4::splat(l.wf) + xf).fast_trunc_int().to_array();
+    let byte = i32x4::splat(255);
+    Some((i.map(|i| i as u32), u & byte, v & byte))
+}
+
+/// Weights `[x₀, x₁, x₂, x₃]` (`0..=256`) as two 16-bit patterns `[x₀ ×4, x₁ ×4]`,
+/// `[x₂ ×4, x₃ ×4]`: one weight per pixel of a pair, over its four channels.
+#[inline(always)]
+fn pair_weights(x: wide::i32x4) -> (wide::u16x8, wide::u16x8) {
+    use wide::bytemuck::cast;
+    let x: wide::u32x4 = cast(x);
+    let d: wide::u32x4 = x | (x << 16);
+    (cast(d.unpack_lo(d)), cast(d.unpack_hi(d)))
+}
+
+/// [`fixed_level`] for a row of four points on [`interior_fixed`] footprints, in 16-bit
+/// lanes: the codes of points (0, 1) and (2, 3), four channels each. Per pair the left and
+/// the right texels of each footprint row share a register, so that each lerp is two
+/// multiplies, two adds and a shift for two pixels' four channels.
+#[inline(always)]
+fn fixed_row<D: FastTexel>(
+    level: &[D],
+    w: u32,
+    (i, a, b): ([u32; 4], wide::i32x4, wide::i32x4),
+) -> [wide::u16x8; 2] {
+    use wide::bytemuck::cast;
+    use wide::{u8x16, u16x8, u32x4};
+    let (a01, a23) = pair_weights(a);
+    let (b01, b23) = pair_weights(b);
+    let words = |k: usize| {
+        let (t00, t10, t01, t11) = footprint(level, w, i[k]);
+        [t00.word(), t10.word(), t01.word(), t11.word()]
+    };
+    let (k256, k128) = (u16x8::splat(256), u16x8::splat(128));
+    let pair = |p: [u32; 4], q: [u32; 4], wa: u16x8, wb: u16x8| {
+        let top: u8x16 = cast(u32x4::new([p[0], q[0], p[1], q[1]]));
+        let bottom: u8x16 = cast(u32x4::new([p[2], q[2], p[3], q[3]]));
+        let swa = k256 - wa;
+        let lerp = |x: u8x16| {
+            let (left, right) = (u16x8::from_u8x16_low(x), u16x8::from_u8x16_high(x));
+            (left * swa + right * wa + k128) >> 8
+        };
+        let (ht, hb) = (lerp(top), lerp(bottom));
+        (ht * (k256 - wb) + hb * wb + k128) >> 8
+    };
+    [
+        pair(words(0), words(1), a01, b01),
+        pair(words(2), words(3), a23, b23),
+    ]
+}
+
+/// [`block_rows`] in fixed point: the same level choice (`half_log2_rho` `None` for the
+/// bilinear kind: the base level only), [`fixed_row`] per row and level, the level blend of
+/// [`fixed_levels`] per pixel pair (a pair lies in one quad), the codes decoded exactly.
+/// Returns `false`, having written nothing, when the block does not qualify.
+#[inline(always)]
+fn block_rows_fixed<S: Wrap, T: Wrap, D: FastTexel>(
+    img: &Image<D>,
+    lod: &LodParams,
+    half_log2_rho: Option<[f32; 4]>,
+    s: &[f32; 16],
+    t: &[f32; 16],
+    mask: u16,
+    out: &mut [[f32; 16]; 4],
+) -> bool {
+    use wide::bytemuck::cast;
+    use wide::{i16x8, u8x16, u16x8, u32x4};
+    let (base, l0) = img.base();
+    let (data, la, lb, f): (&[D], LevelInfo, Option<LevelInfo>, Vec4);
+    let lambda = half_log2_rho.map(|h| apply_lod4(Vec4::from_array(h), lod));
+    match lambda {
+        Some(lambda) if !lambda.cmple(Vec4::ZERO).all() => {
+            let (block, info) = img.chain().parts();
+            let (d, fl) = linear_levels4(lambda, (info.len() - 1) as u32);
+            if d.iter().any(|&x| x != d[0]) {
+                return false;
+            }
+            (data, la, f) = (block, info[d[0] as usize], fl);
+            lb = if fl.cmpne(Vec4::ZERO).any() {
+                Some(info[d[0] as usize + 1])
+            } else {
+                None
+            };
+        }
+        _ => (data, la, lb, f) = (base, l0, None, Vec4::ZERO),
+    }
+    let zero_nan = |v: Vec4| Vec4::select(v.is_nan_mask(), Vec4::ZERO, v);
+    let (rs, rt) = (rows(s), rows(t));
+    let (rs, rt) = (four(|r| zero_nan(rs[r])), four(|r| zero_nan(rt[r])));
+    let [Some(a0), Some(a1), Some(a2), Some(a3)] = [
+        interior_fixed::<S, T>(la, rs[0], rt[0]),
+        interior_fixed::<S, T>(la, rs[1], rt[1]),
+        interior_fixed::<S, T>(la, rs[2], rt[2]),
+        interior_fixed::<S, T>(la, rs[3], rt[3]),
+    ] else {
+        return false;
+    };
+    let fb = match lb {
+        None => None,
+        Some(lb) => {
+            let [Some(b0), Some(b1), Some(b2), Some(b3)] = [
+                interior_fixed::<S, T>(lb, rs[0], rt[0]),
+                interior_fixed::<S, T>(lb, rs[1], rt[1]),
+                interior_fixed::<S, T>(lb, rs[2], rt[2]),
+                interior_fixed::<S, T>(lb, rs[3], rt[3]),
+            ] else {
+                return false;
+            };
+            Some((&data[lb.offset..], lb.w as u32, [b0, b1, b2, b3]))
+        }
+    };
+    let fa = [a0, a1, a2, a3];
+    let (da, wa) = (&data[la.offset..], la.w as u32);
+    // The level weights per quad, `round(256·f)` by `cvtps2dq` (= `fixed_mip_weight`).
+    let wf = wide::f32x4::new((f * 256.0).to_array())
+        .fast_round_int()
+        .to_array();
+    let (k256, k128) = (u16x8::splat(256), u16x8::splat(128));
+    let live = |q: usize| mask & (0x33 << QUAD_SHIFT[q]) != 0;
+    let keep = [
+        glam::BVec4A::new(live(0), live(0), live(1), live(1)),
+        glam::BVec4A::new(live(2), live(2), live(3), live(3)),
+    ];
+    for r in 0..4 {
+        let mut codes = fixed_row(da, wa, fa[r]);
+        if let Some((db, wb, fb)) = fb {
+            let second = fixed_row(db, wb, fb[r]);
+            for (pair, c) in codes.iter_mut().enumerate() {
+                let w = u16x8::splat(wf[r / 2 * 2 + pair] as u16);
+                *c = (*c * (k256 - w) + second[pair] * w + k128) >> 8;
+            }
+        }
+        // Codes ≤ 255: the saturating pack to bytes is exact; the four words are the row's
+        // four pixels, decoded as RGBA8 texels are.
+        let bytes = u8x16::narrow_i16x8(cast::<u16x8, i16x8>(codes[0]), cast(codes[1]));
+        let words = glam::UVec4::from_array(cast::<u8x16, u32x4>(bytes).to_array());
+        let k = keep[r / 2];
+        for (ch, o) in out.iter_mut().enumerate() {
+            let v = unorm_lanes(byte_lanes(words, ch as u32));
+            let v = if mask == u16::MAX {
+                v
+            } else {
+                Vec4::select(k, v, Vec4::ZERO)
+            };
+            v.write_to_slice(&mut o[4 * r..4 * r + 4]);
+        }
+    }
+    true
+}
+
 /// A resolved fast path: lookup kind and wrap pair, decided once per sampler and image
 /// (by [`plan`]) so that a lookup only dispatches on one small integer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -1054,7 +1411,27 @@ pub(crate) fn plan<D: FastTexel>(img: &Image<D>, s: &Sampler) -> Option<Plan> {
         Kind::Bilinear => 1,
         Kind::Trilinear => 2,
     };
-    Some(Plan(k * 4 + 2 * (rs as u8) + rt as u8))
+    // The fixed-point kernels: RGBA8 storage, linear filters (nearest has no weights).
+    let fixed = D::FIXED8 && s.precision == FilterPrecision::Fixed8 && k != 0;
+    Some(Plan(
+        k * 4 + 2 * (rs as u8) + rt as u8 + if fixed { FIXED } else { 0 },
+    ))
+}
+
+/// The [`Plan`] bit of the [`FilterPrecision::Fixed8`] kernels.
+const FIXED: u8 = 16;
+
+impl Plan {
+    /// The kind and wrap pair without the precision bit.
+    #[inline(always)]
+    fn exact(self) -> Self {
+        Plan(self.0 & (FIXED - 1))
+    }
+    /// Whether the lookups take the fixed-point kernels.
+    #[inline(always)]
+    fn fixed(self) -> bool {
+        self.0 & FIXED != 0
+    }
 }
 
 /// The lookup kind `K` (0 nearest, 1 bilinear, 2 trilinear), monomorphised on the wraps.
@@ -1115,7 +1492,7 @@ fn quad_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
 /// Expands to the twelve monomorphised calls of a [`Plan`] (kind × wrap pair).
 macro_rules! dispatch {
     ($plan:expr, $f:ident, $($arg:expr),*) => {
-        match $plan.0 {
+        match $plan.exact().0 {
             0 => $f::<0, ClampEdge, ClampEdge, _>($($arg),*),
             1 => $f::<0, ClampEdge, RepeatPow2, _>($($arg),*),
             2 => $f::<0, RepeatPow2, ClampEdge, _>($($arg),*),
@@ -1133,6 +1510,23 @@ macro_rules! dispatch {
     };
 }
 
+/// Expands to the eight monomorphised fixed-point calls of a [`Plan`] (bilinear or
+/// trilinear × wrap pair; `plan` sets the fixed bit for those kinds only).
+macro_rules! dispatch_fixed {
+    ($plan:expr, $f:ident, $($arg:expr),*) => {
+        match $plan.exact().0 {
+            4 => $f::<1, ClampEdge, ClampEdge, _>($($arg),*),
+            5 => $f::<1, ClampEdge, RepeatPow2, _>($($arg),*),
+            6 => $f::<1, RepeatPow2, ClampEdge, _>($($arg),*),
+            7 => $f::<1, RepeatPow2, RepeatPow2, _>($($arg),*),
+            8 => $f::<2, ClampEdge, ClampEdge, _>($($arg),*),
+            9 => $f::<2, ClampEdge, RepeatPow2, _>($($arg),*),
+            10 => $f::<2, RepeatPow2, ClampEdge, _>($($arg),*),
+            _ => $f::<2, RepeatPow2, RepeatPow2, _>($($arg),*),
+        }
+    };
+}
+
 /// One lookup along a plan made by [`plan`] for this image and sampler.
 #[inline]
 pub(crate) fn run<D: FastTexel>(
@@ -1143,6 +1537,9 @@ pub(crate) fn run<D: FastTexel>(
     dx: Vec2,
     dy: Vec2,
 ) -> Vec4 {
+    if p.fixed() {
+        return dispatch_fixed!(p, fixed_sample_k, img, &s.lod, st, dx, dy);
+    }
     dispatch!(p, sample_k, img, &s.lod, st, dx, dy)
 }
 
@@ -1156,6 +1553,9 @@ pub(crate) fn run_quad<D: FastTexel>(
     dx: Vec2,
     dy: Vec2,
 ) -> [Vec4; 4] {
+    if p.fixed() {
+        return dispatch_fixed!(p, fixed_quad_k, img, &s.lod, st, dx, dy);
+    }
     dispatch!(p, quad_k, img, &s.lod, st, dx, dy)
 }
 
@@ -1229,6 +1629,9 @@ pub(crate) fn run_block<D: FastTexel>(
     mask: u16,
     out: &mut [[f32; 16]; 4],
 ) {
+    if p.fixed() {
+        return dispatch_fixed!(p, fixed_block_k, img, &s.lod, st.0, st.1, dx, dy, mask, out);
+    }
     dispatch!(p, block_k, img, &s.lod, st.0, st.1, dx, dy, mask, out)
 }
 
@@ -1607,6 +2010,183 @@ mod tests {
         }
         // Most of these blocks qualify (the others straddle an edge or a level change).
         assert!(rows_taken * 4 > blocks * 3, "{rows_taken} of {blocks}");
+    }
+
+    /// The fixed-point samplers: bilinear and trilinear, every fast wrap pair and LOD clamp.
+    fn fixed_samplers() -> Vec<Sampler> {
+        samplers()
+            .into_iter()
+            .filter(|s| s.min == Filter::Linear)
+            .map(|s| s.with_precision(FilterPrecision::Fixed8))
+            .collect()
+    }
+
+    /// A screen-like block: origin `o`, steps `step`, each quad's own differences as its
+    /// derivatives.
+    fn screen_block(o: Vec2, step: Vec2) -> ([Vec2; 16], [Vec2; 4], [Vec2; 4]) {
+        let st: [Vec2; 16] = std::array::from_fn(|k| {
+            o + Vec2::new((k % 4) as f32 * step.x, (k / 4) as f32 * step.y)
+        });
+        let dx = std::array::from_fn(|q| st[BLOCK_QUADS[q][1]] - st[BLOCK_QUADS[q][0]]);
+        let dy = std::array::from_fn(|q| st[BLOCK_QUADS[q][2]] - st[BLOCK_QUADS[q][0]]);
+        (st, dx, dy)
+    }
+
+    #[test]
+    fn fast_fixed8_entry_points_agree() {
+        // Fixed8 on RGBA8: `sample`, `sample_quad`, `sample_block` (through the 16-bit lane
+        // kernel where the block qualifies, counted by calling it directly) give the same
+        // bits, on power-of-two, odd, one-texel and one-row sizes, with random and
+        // screen-like blocks; on SRGB8 and f32 storage Fixed8 changes nothing.
+        let mut rng = SplitMix64::new(61);
+        let mut lane_kernel = 0;
+        for (w, h) in [(256, 128), (64, 16), (37, 20), (1, 1), (128, 1)] {
+            let tex = random_texture8(w, h, rng.next_u64(), ColorSpace::Linear);
+            for s in &fixed_samplers() {
+                let b = tex.bind(s);
+                for n in 0..40 {
+                    let (st, dx, dy) = if n % 2 == 0 {
+                        let mut origin = |w: WrapMode| match w {
+                            WrapMode::Repeat => rng.uniform_f32(-3.0, 3.0),
+                            _ => rng.uniform_f32(0.02, 0.9),
+                        };
+                        let o = Vec2::new(origin(s.wrap_s), origin(s.wrap_t));
+                        let step = Vec2::new(
+                            2f32.powf(rng.uniform_f32(-11.0, -4.0)),
+                            2f32.powf(rng.uniform_f32(-11.0, -4.0)),
+                        );
+                        screen_block(o, step)
+                    } else {
+                        (
+                            std::array::from_fn(|_| Vec2::new(coord(&mut rng), coord(&mut rng))),
+                            std::array::from_fn(|_| derivative(&mut rng)),
+                            std::array::from_fn(|_| derivative(&mut rng)),
+                        )
+                    };
+                    let mask = if n % 5 == 0 {
+                        rng.next_u64() as u16
+                    } else {
+                        u16::MAX
+                    };
+                    let (ss, ts) = (st.map(|p| p.x), st.map(|p| p.y));
+                    let out = b.sample_block(&ss, &ts, &dx, &dy, mask);
+                    let img = tex.unorm8_image().unwrap();
+                    let (_, l) = img.base();
+                    let hl = (s.mip == MipFilter::Linear)
+                        .then(|| lod::half_log2_rho4(&dx, &dy, l.wf, l.hf));
+                    let mut o = [[0.0f32; 16]; 4];
+                    // (Repeat on a non-power-of-two side is the general path, exact.)
+                    let direct = b.is_fast()
+                        && match (s.wrap_s, s.wrap_t) {
+                            (WrapMode::Repeat, WrapMode::Repeat) => {
+                                block_rows_fixed::<RepeatPow2, RepeatPow2, _>(
+                                    img, &s.lod, hl, &ss, &ts, mask, &mut o,
+                                )
+                            }
+                            (WrapMode::Repeat, _) => block_rows_fixed::<RepeatPow2, ClampEdge, _>(
+                                img, &s.lod, hl, &ss, &ts, mask, &mut o,
+                            ),
+                            (_, WrapMode::Repeat) => block_rows_fixed::<ClampEdge, RepeatPow2, _>(
+                                img, &s.lod, hl, &ss, &ts, mask, &mut o,
+                            ),
+                            _ => block_rows_fixed::<ClampEdge, ClampEdge, _>(
+                                img, &s.lod, hl, &ss, &ts, mask, &mut o,
+                            ),
+                        };
+                    lane_kernel += usize::from(direct);
+                    for (q, px) in BLOCK_QUADS.iter().enumerate() {
+                        let active = px.iter().any(|&k| mask & (1 << k) != 0);
+                        let quad = b.sample_quad(px.map(|k| st[k]), dx[q], dy[q]);
+                        for (i, &k) in px.iter().enumerate() {
+                            let what =
+                                format!("{w}×{h} {s:?} quad {q} pixel {k} {st:?} {dx:?} {dy:?}");
+                            let one = b.sample(st[k], dx[q], dy[q]);
+                            assert_eq!(bits(quad[i]), bits(one), "{what}");
+                            assert_eq!(bits(tex.sample(s, st[k], dx[q], dy[q])), bits(one));
+                            let want = if active { one } else { Vec4::ZERO };
+                            let got = Vec4::new(out[0][k], out[1][k], out[2][k], out[3][k]);
+                            assert_eq!(bits(got), bits(want), "block {what}");
+                            if direct {
+                                let d = Vec4::new(o[0][k], o[1][k], o[2][k], o[3][k]);
+                                assert_eq!(bits(d), bits(want), "lanes {what}");
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // 977 of the 4800 blocks (most screen-like ones on the fast sizes) take it.
+        assert!(lane_kernel > 500, "{lane_kernel}");
+        // Other storages ignore the knob.
+        let f = random_texture(64, 16, 3);
+        let srgb = random_texture8(64, 16, 4, ColorSpace::Srgb);
+        for tex in [&f, &srgb] {
+            for s in &fixed_samplers() {
+                let exact = Sampler {
+                    precision: FilterPrecision::Exact,
+                    ..*s
+                };
+                for _ in 0..50 {
+                    let st = Vec2::new(coord(&mut rng), coord(&mut rng));
+                    let (dx, dy) = (derivative(&mut rng), derivative(&mut rng));
+                    assert_eq!(
+                        bits(tex.bind(s).sample(st, dx, dy)),
+                        bits(tex.bind(&exact).sample(st, dx, dy))
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn fast_fixed8_error_within_derived_bound() {
+        // Fixed8 against Exact on random RGBA8 texels (every gradient up to 255 codes between
+        // neighbours), random coordinates and derivatives (λ from magnification to past the
+        // last level), bilinear and trilinear, every wrap pair; error in codes, |Δ|·255.
+        //
+        // Bound, per channel. One level: each of the three lerps rounds to a code (±½),
+        // the first two errors pass through the third lerp's convex weights, so ±1 against
+        // the exact bilinear value at the quantised position `U/256 = round(256·(u − ½))/256`
+        // (u − ½ itself exact in f32 below 2^22); that position is within 1/512 texel of the
+        // exact one along each axis, and the bilinear value moves at most 255 codes per texel
+        // along an axis (it is continuous across the wraps), so ±255/512 per axis: 1 +
+        // 2·255/512 = 1.996 codes. Two levels: those errors through the level lerp's convex
+        // weights, its weight `round(256·f)/256` within 1/512 of f (±255/512 codes), its own
+        // rounding (±½): 1.996 + 0.498 + 0.5 = 2.994 codes. The exact path's own f32
+        // rounding is below 1e-3 codes, so 3 codes bound the difference.
+        //
+        // Measured (this test, 16200 lookups × 4 channels): max 1.36 codes, mean 0.18 codes.
+        let mut rng = SplitMix64::new(71);
+        let (mut max, mut sum, mut n) = (0.0f32, 0.0f64, 0usize);
+        for (w, h) in [(256, 128), (64, 64), (37, 20)] {
+            let tex = random_texture8(w, h, rng.next_u64(), ColorSpace::Linear);
+            for s in &fixed_samplers() {
+                let exact = Sampler {
+                    precision: FilterPrecision::Exact,
+                    ..*s
+                };
+                let (bf, be) = (tex.bind(s), tex.bind(&exact));
+                for _ in 0..300 {
+                    let st = Vec2::new(rng.uniform_f32(-3.0, 3.0), rng.uniform_f32(-3.0, 3.0));
+                    let d = |rng: &mut SplitMix64| {
+                        let m = 2f32.powf(rng.uniform_f32(-12.0, 2.0));
+                        Vec2::new(rng.uniform_f32(-m, m), rng.uniform_f32(-m, m))
+                    };
+                    let (dx, dy) = (d(&mut rng), d(&mut rng));
+                    let e = (bf.sample(st, dx, dy) - be.sample(st, dx, dy)).abs() * 255.0;
+                    max = max.max(e.max_element());
+                    sum += e.to_array().iter().map(|&x| f64::from(x)).sum::<f64>();
+                    n += 4;
+                }
+            }
+        }
+        let mean = sum / n as f64;
+        assert!(max <= 3.0, "max {max} codes");
+        // The measurement quoted above (so that a change of the kernel shows here).
+        assert!(
+            (1.2..=1.5).contains(&max) && (0.15..0.21).contains(&mean),
+            "max {max}, mean {mean}"
+        );
     }
 
     #[test]

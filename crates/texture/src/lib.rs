@@ -46,6 +46,6 @@ pub use cube::{CubeFace, CubeMap};
 pub use error::{Origin, TextureError};
 pub use io::ColorSpace;
 pub use mesh::{MeshError, TriangleMesh};
-pub use sampler::{Anisotropy, Filter, MipFilter, Sampler};
+pub use sampler::{Anisotropy, Filter, FilterPrecision, MipFilter, Sampler};
 pub use texture::{BoundTexture, TexelFormat, Texture2D};
 pub use wrap::WrapMode;

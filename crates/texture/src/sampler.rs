@@ -72,6 +72,45 @@ pub enum Anisotropy {
     },
 }
 
+/// The arithmetic of the linear filters: exact f32 (the reference, bit-identical across
+/// entry points and storages), or llvmpipe's 8-bit fixed point, an explicit approximation.
+///
+/// [`FilterPrecision::Fixed8`] is what Mesa llvmpipe does for unorm8 textures on its AoS
+/// path (`gallivm/lp_bld_sample_aos.c`: the texel-space coordinate is scaled by 256 and
+/// rounded, "subtract 0.5 (add -128)", the weight is the low 8 bits and the texel index the
+/// rest, "linear interpolation with 8.8 fixed point"; `lp_build_sample_mipmap`: the level
+/// weight is `lod_fpart · 256` converted to an integer; `lp_bld_arit.c` `lp_build_lerp`:
+/// `v0 + round((v1 − v0)·w / 256)` in 16-bit lanes, each lerp rounding to an 8-bit code).
+/// 8 bits of sub-texel and of mipmap weight are twice Vulkan's minimum
+/// (`subTexelPrecisionBits` and `mipmapPrecisionBits` must be at least 4, Vulkan 1.3
+/// "Required Limits"), so it is a conformant filter.
+///
+/// Here it applies to RGBA8 (linear unorm) textures with the fast path's filters and wraps
+/// (`GL_LINEAR` and `GL_LINEAR_MIPMAP_LINEAR`, repeat on power-of-two sides or
+/// clamp-to-edge, no anisotropy), on every entry point alike ([`crate::Texture2D::sample`],
+/// the quad and the block lookups give the same bits); every other texture and sampler is
+/// filtered exactly whatever this field says. SRGB8_ALPHA8 is excluded on purpose: its
+/// colour channels must be decoded to linear before filtering (GL §8.24), and linear values
+/// of sRGB codes need about 12 bits near black, so 8-bit lanes would filter the wrong
+/// quantity or lose it. The f32 storage has nothing to gain.
+///
+/// Per level (`u = s·w`, `v = t·h` in texels, codes `c ∈ [0, 255]`):
+/// `U = round(256·u) − 128`, `i = U >> 8`, `α = U & 255` (the same along t with `j`, `β`),
+/// `lerp(x, y, w) = (x·(256 − w) + y·w + 128) >> 8`, the level value
+/// `lerp(lerp(c₀₀, c₁₀, α), lerp(c₀₁, c₁₁, α), β)`; trilinear blends the two levels' codes
+/// with `lerp(·, ·, round(256·frac λ))`; the result is the code's exact `c/255`. The error
+/// against [`FilterPrecision::Exact`] is at most 3 codes per channel (derived and measured in
+/// the tests of `crate::fast`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum FilterPrecision {
+    /// f32 arithmetic, the same operations as the general path (the default).
+    #[default]
+    Exact,
+    /// 8-bit fixed-point weights in 16-bit integer lanes (llvmpipe's unorm8 filtering), for
+    /// RGBA8 textures; see the type's documentation.
+    Fixed8,
+}
+
 /// Sampler state: wrap modes, border, filters, anisotropy and LOD parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sampler {
@@ -91,6 +130,8 @@ pub struct Sampler {
     pub anisotropy: Anisotropy,
     /// λ bias and clamps.
     pub lod: LodParams,
+    /// Arithmetic of the linear filters on RGBA8 textures (default exact).
+    pub precision: FilterPrecision,
 }
 
 impl Default for Sampler {
@@ -111,6 +152,7 @@ impl Sampler {
             mip: MipFilter::None,
             anisotropy: Anisotropy::Off,
             lod: LodParams::default(),
+            precision: FilterPrecision::Exact,
         }
     }
     /// `GL_LINEAR` both ways, no mipmaps.
@@ -146,6 +188,11 @@ impl Sampler {
             },
             ..Self::trilinear()
         }
+    }
+
+    /// The same sampler with the linear filters' arithmetic set (see [`FilterPrecision`]).
+    pub fn with_precision(self, precision: FilterPrecision) -> Self {
+        Self { precision, ..self }
     }
 
     /// The same sampler with both wrap modes set.

@@ -385,6 +385,15 @@ impl Texture2D {
         each_image!(&self.storage, img => get(img, d, i, j))
     }
 
+    /// The RGBA8 image, if the texture stores linear RGBA8 (for the fast path's tests).
+    #[cfg(test)]
+    pub(crate) fn unorm8_image(&self) -> Option<&Image<Unorm8>> {
+        match &self.storage {
+            Storage::Unorm8(img) => Some(img),
+            _ => None,
+        }
+    }
+
     /// The RGBA image, if the texture stores RGBA (for the fast path's tests).
     #[cfg(test)]
     pub(crate) fn rgba_image(&self) -> Option<&Image<Vec4>> {
