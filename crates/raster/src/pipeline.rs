@@ -1253,6 +1253,28 @@ fn store_block(
     if ctx.color == ColorFormat::Rgba32F {
         // Over one bounds-checked span of the tile.
         let span = &mut tile.color[base..base + 3 * TILE as usize + 4];
+        if let Some(c) = uniform.filter(|_| m == u16::MAX) {
+            // A full uniform block: row by row without a per-pixel mask test, the same
+            // values as `color_f32` (stored as is, or over the destination).
+            let rows = span.chunks_mut(TILE as usize).take(4);
+            match &ctx.state.blend {
+                Some(_) if ctx.over && !(ctx.opaque_skip && c.w == 1.0) => {
+                    for row in rows {
+                        for d in &mut row[..4] {
+                            *d = crate::blend::blend_over(c, Vec4::from_array(*d)).to_array();
+                        }
+                    }
+                    return;
+                }
+                None => {
+                    for row in rows {
+                        row[..4].fill(c.to_array());
+                    }
+                    return;
+                }
+                Some(_) => {}
+            }
+        }
         for t in 0..16 {
             if m & (1 << t) != 0 {
                 let dst = &mut span[(t >> 2) * TILE as usize + (t & 3)];

@@ -1496,8 +1496,9 @@ fn block_shader_equals_per_fragment_shading() {
 #[test]
 fn constant_color_equals_per_fragment_closure() {
     // The uniform block path (`ConstantColor`: one quantisation and one blend operand per
-    // block, memoised across blocks) against the same colour from a closure (per-pixel
-    // colours, uniformity detected by the pipeline): identical bytes in every colour format,
+    // block, memoised across blocks) and the same colour from a closure (per-pixel colours,
+    // uniformity detected by the pipeline), both against the general per-sample path:
+    // identical bytes in every colour format,
     // for no blending, over and a non-over equation, opaque and translucent, on a draw with
     // full and partial blocks and overlapping triangles of different colours (so the memo
     // must change colour between primitives).
@@ -1527,15 +1528,10 @@ fn constant_color_equals_per_fragment_closure() {
                     Vec4::new(0.2, 0.5, 0.8, alpha),
                     Vec4::new(0.9, 0.1, 0.3, alpha),
                 ];
-                let render = |closure: bool| {
-                    let mut t = RenderTarget::with_format(
-                        53,
-                        41,
-                        DepthFormat::Unorm24,
-                        SamplePattern::Single,
-                        format,
-                    )
-                    .unwrap();
+                let render = |closure: bool, pattern: SamplePattern| {
+                    let mut t =
+                        RenderTarget::with_format(53, 41, DepthFormat::Unorm24, pattern, format)
+                            .unwrap();
                     t.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
                     let st = PipelineState {
                         blend,
@@ -1555,9 +1551,17 @@ fn constant_color_equals_per_fragment_closure() {
                     bits.extend(t.resolve_rgba8().iter().map(|b| u32::from_le_bytes(*b)));
                     bits
                 };
+                // `Grid(1)`: the same single sample through the general per-sample path,
+                // which stores pixel by pixel.
+                let general = render(true, SamplePattern::Grid(1));
+                let what = format!("{format:?} {blend:?} α {alpha}");
                 assert!(
-                    render(true) == render(false),
-                    "{format:?} {blend:?} α {alpha}"
+                    render(true, SamplePattern::Single) == general,
+                    "closure {what}"
+                );
+                assert!(
+                    render(false, SamplePattern::Single) == general,
+                    "constant {what}"
                 );
             }
         }
