@@ -10,11 +10,12 @@
 //! scheduler run time, `/proc/thread-self/schedstat`, so waiting for the other core's
 //! load does not count); it also checks that the block and quad results are the same bits.
 //! `screen_pass <variant> <passes>` runs one variant only (for `valgrind --tool=callgrind`):
-//! `f32_quad`, `u8_quad`, `srgb8_quad`, `f32_block`, `u8_block`, `srgb8_block`, `none`.
+//! `f32_quad`, `u8_quad`, `srgb8_quad`, `u8fixed_quad`, `f32_block`, `u8_block`, `srgb8_block`,
+//! `u8fixed_block`, `none` (`u8fixed`: RGBA8 with [`FilterPrecision::Fixed8`]).
 #![allow(clippy::print_stdout)]
 
 use glam::{Vec2, Vec4};
-use infographe_texture::{BoundTexture, ColorSpace, Sampler, Texture2D};
+use infographe_texture::{BoundTexture, ColorSpace, FilterPrecision, Sampler, Texture2D};
 use std::hint::black_box;
 
 const W: u32 = 1920;
@@ -131,8 +132,13 @@ fn main() {
     )
     .expect("checkerboard");
     let s = Sampler::trilinear();
-    let textures: [(&str, &Texture2D); 3] =
-        [("f32", &f32_tex), ("u8", &u8_tex), ("srgb8", &srgb_tex)];
+    let fixed = s.with_precision(FilterPrecision::Fixed8);
+    let textures: [(&str, &Texture2D); 4] = [
+        ("f32", &f32_tex),
+        ("u8", &u8_tex),
+        ("srgb8", &srgb_tex),
+        ("u8fixed", &u8_tex),
+    ];
     for (_, t) in textures {
         t.build_mipmaps();
     }
@@ -146,7 +152,9 @@ fn main() {
             .find(|(n, _)| *n == storage)
             .map(|(_, t)| *t)
             .unwrap_or(&f32_tex);
-        let b = tex.bind(&s);
+        // `u8fixed`: the RGBA8 texture with `FilterPrecision::Fixed8`.
+        let sampler = if storage == "u8fixed" { fixed } else { s };
+        let b = tex.bind(&sampler);
         if api == "block" {
             pass_block(&b)
         } else {
@@ -168,13 +176,15 @@ fn main() {
         "u8_block",
         "srgb8_quad",
         "srgb8_block",
+        "u8fixed_quad",
+        "u8fixed_block",
     ];
     for (storage, _) in textures {
         let q = run(&format!("{storage}_quad"));
         let b = run(&format!("{storage}_block"));
         assert_eq!(q.to_array(), b.to_array(), "{storage}: block ≠ quad");
     }
-    let mut best = [(u64::MAX, u64::MAX); 7];
+    let mut best = [(u64::MAX, u64::MAX); 9];
     for _ in 0..7 {
         for (k, v) in variants.iter().enumerate() {
             let (c0, t0) = (cpu_ns(), std::time::Instant::now());

@@ -1062,7 +1062,21 @@ const FIXED_LIM: f32 = 1_073_741_824.0;
 /// rounding to nearest even (as `cvtps2dq` does), `256·u` clamped to ±2^30.
 #[inline(always)]
 fn fixed_coord(u: f32) -> i32 {
-    ((u * 256.0).clamp(-FIXED_LIM, FIXED_LIM).round_ties_even() as i32) - 128
+    round_even(u * 256.0) - 128
+}
+
+/// `x` (clamped to ±2^30) rounded to the nearest integer, ties to even: below 2^22 by the
+/// exact "magic number" addition (`x + 1.5·2^23` lies where the ulp is 1, the sum rounds
+/// `x` to even, the subtraction is exact), otherwise by `round_ties_even` (a libm call on
+/// baseline x86-64, so kept off the common path).
+#[inline(always)]
+fn round_even(x: f32) -> i32 {
+    const MAGIC: f32 = 12_582_912.0;
+    if x.abs() < 4_194_304.0 {
+        ((x + MAGIC) - MAGIC) as i32
+    } else {
+        x.clamp(-FIXED_LIM, FIXED_LIM).round_ties_even() as i32
+    }
 }
 
 /// llvmpipe's lerp of 8-bit codes with an 8-bit weight `w ∈ [0, 256]`:
@@ -1076,7 +1090,7 @@ fn lerp8(x: i32, y: i32, w: i32) -> i32 {
 /// The level weight `round(256·f)` (`f ∈ [0, 1)`, ties to even).
 #[inline(always)]
 fn fixed_mip_weight(f: f32) -> i32 {
-    (f * 256.0).round_ties_even() as i32
+    round_even(f * 256.0)
 }
 
 /// One level's fixed-point bilinear lookup at `st` (NaNs already zeroed): the four channel
@@ -1268,17 +1282,23 @@ fn fixed_row<D: FastTexel>(
     (i, a, b): ([u32; 4], wide::i32x4, wide::i32x4),
 ) -> [wide::u16x8; 2] {
     use wide::bytemuck::cast;
-    use wide::{u8x16, u16x8, u32x4};
+    use wide::{u8x16, u16x8, u32x4, u64x2};
     let (a01, a23) = pair_weights(a);
     let (b01, b23) = pair_weights(b);
+    // Each footprint row's two texels as one 64-bit word (one load), left texel low.
     let words = |k: usize| {
         let (t00, t10, t01, t11) = footprint(level, w, i[k]);
-        [t00.word(), t10.word(), t01.word(), t11.word()]
+        let pair = |l: D, r: D| u64::from(l.word()) | u64::from(r.word()) << 32;
+        [pair(t00, t10), pair(t01, t11)]
     };
     let (k256, k128) = (u16x8::splat(256), u16x8::splat(128));
-    let pair = |p: [u32; 4], q: [u32; 4], wa: u16x8, wb: u16x8| {
-        let top: u8x16 = cast(u32x4::new([p[0], q[0], p[1], q[1]]));
-        let bottom: u8x16 = cast(u32x4::new([p[2], q[2], p[3], q[3]]));
+    let pair = |p: [u64; 2], q: [u64; 2], wa: u16x8, wb: u16x8| {
+        // [left of p, left of q, right of p, right of q] per footprint row: `punpckldq`.
+        let row = |p: u64, q: u64| -> u8x16 {
+            let (p, q): (u32x4, u32x4) = (cast(u64x2::new([p, 0])), cast(u64x2::new([q, 0])));
+            cast(p.unpack_lo(q))
+        };
+        let (top, bottom) = (row(p[0], q[0]), row(p[1], q[1]));
         let swa = k256 - wa;
         let lerp = |x: u8x16| {
             let (left, right) = (u16x8::from_u8x16_low(x), u16x8::from_u8x16_high(x));
@@ -1367,8 +1387,8 @@ fn block_rows_fixed<S: Wrap, T: Wrap, D: FastTexel>(
     ];
     for r in 0..4 {
         let mut codes = fixed_row(da, wa, fa[r]);
-        if let Some((db, wb, fb)) = fb {
-            let second = fixed_row(db, wb, fb[r]);
+        if let Some((db, wb, fb)) = &fb {
+            let second = fixed_row(db, *wb, fb[r]);
             for (pair, c) in codes.iter_mut().enumerate() {
                 let w = u16x8::splat(wf[r / 2 * 2 + pair] as u16);
                 *c = (*c * (k256 - w) + second[pair] * w + k128) >> 8;
