@@ -1009,20 +1009,10 @@ impl TriangleBvh8 {
                 // `Isa::detect` constructs, right after `is_x86_feature_detected!` confirmed
                 // that this CPU has both.
                 unsafe {
-                    if self.qnodes.is_empty() {
-                        self.closest_avx2::<false>(ray, t_max, stack)
-                    } else {
-                        self.closest_avx2::<true>(ray, t_max, stack)
-                    }
+                    self.closest_avx2(ray, t_max, stack)
                 }
             }
-            _ => {
-                if self.qnodes.is_empty() {
-                    self.closest_portable::<false>(ray, t_max, stack)
-                } else {
-                    self.closest_portable::<true>(ray, t_max, stack)
-                }
-            }
+            _ => self.closest_portable(ray, t_max, stack),
         }
     }
 
@@ -1050,20 +1040,10 @@ impl TriangleBvh8 {
                 // SAFETY: `occluded_avx2` only needs AVX2 and FMA; holding an `Isa::Avx2Fma`
                 // proves `Isa::detect` checked both (see `closest_isa`).
                 unsafe {
-                    if self.qnodes.is_empty() {
-                        self.occluded_avx2::<false>(ray, t_max, stack)
-                    } else {
-                        self.occluded_avx2::<true>(ray, t_max, stack)
-                    }
+                    self.occluded_avx2(ray, t_max, stack)
                 }
             }
-            _ => {
-                if self.qnodes.is_empty() {
-                    self.occluded_portable::<false>(ray, t_max, stack)
-                } else {
-                    self.occluded_portable::<true>(ray, t_max, stack)
-                }
-            }
+            _ => self.occluded_portable(ray, t_max, stack),
         }
     }
 
@@ -1072,8 +1052,36 @@ impl TriangleBvh8 {
     // through a function pointer on every ray (callgrind, bunny occlusion rays: 465 → 422
     // instructions per camera ray, 641 → 598 per random ray; closest hit, whose `with` stays
     // out of line, 549 → 544).
+    //
+    // The format is chosen inside these out-of-line functions, each format's traversal out
+    // of line again: choosing it at the call site doubled the calls inlined into
+    // `LocalKey::with`, which then was not inlined (callgrind: +38 instructions per
+    // occlusion ray).
     #[inline(never)]
-    fn closest_portable<const Q: bool>(
+    fn closest_portable(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        stack: &mut [(u32, f32); STACK],
+    ) -> Option<Option<Closest>> {
+        if self.qnodes.is_empty() {
+            self.closest_portable_fmt::<false>(ray, t_max, stack)
+        } else {
+            self.closest_portable_fmt::<true>(ray, t_max, stack)
+        }
+    }
+
+    #[inline(never)]
+    fn occluded_portable(&self, ray: &Ray, t_max: f32, stack: &mut [u32; STACK]) -> Option<bool> {
+        if self.qnodes.is_empty() {
+            self.occluded_portable_fmt::<false>(ray, t_max, stack)
+        } else {
+            self.occluded_portable_fmt::<true>(ray, t_max, stack)
+        }
+    }
+
+    #[inline(never)]
+    fn closest_portable_fmt<const Q: bool>(
         &self,
         ray: &Ray,
         t_max: f32,
@@ -1083,7 +1091,7 @@ impl TriangleBvh8 {
     }
 
     #[inline(never)]
-    fn occluded_portable<const Q: bool>(
+    fn occluded_portable_fmt<const Q: bool>(
         &self,
         ray: &Ray,
         t_max: f32,
@@ -1094,7 +1102,33 @@ impl TriangleBvh8 {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn closest_avx2<const Q: bool>(
+    fn closest_avx2(
+        &self,
+        ray: &Ray,
+        t_max: f32,
+        stack: &mut [(u32, f32); STACK],
+    ) -> Option<Option<Closest>> {
+        if self.qnodes.is_empty() {
+            self.closest_avx2_fmt::<false>(ray, t_max, stack)
+        } else {
+            self.closest_avx2_fmt::<true>(ray, t_max, stack)
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn occluded_avx2(&self, ray: &Ray, t_max: f32, stack: &mut [u32; STACK]) -> Option<bool> {
+        if self.qnodes.is_empty() {
+            self.occluded_avx2_fmt::<false>(ray, t_max, stack)
+        } else {
+            self.occluded_avx2_fmt::<true>(ray, t_max, stack)
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    #[inline(never)]
+    fn closest_avx2_fmt<const Q: bool>(
         &self,
         ray: &Ray,
         t_max: f32,
@@ -1106,7 +1140,8 @@ impl TriangleBvh8 {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn occluded_avx2<const Q: bool>(
+    #[inline(never)]
+    fn occluded_avx2_fmt<const Q: bool>(
         &self,
         ray: &Ray,
         t_max: f32,
@@ -1257,8 +1292,9 @@ impl TriangleBvh8 {
         })
     }
 
-    /// Whether the slice API interleaves `rays`: on large trees, unless all the rays share
-    /// one origin (camera rays, rays from a point light). Such a bundle is coherent, so
+    /// Whether the slice API interleaves `rays`: on large trees, unless the rays share one
+    /// origin (camera rays, rays from a point light; judged from the first, middle and last
+    /// ray, a heuristic only: both paths give the same bits). Such a bundle is coherent, so
     /// consecutive rays find their nodes in the cache and interleaving only adds its
     /// bookkeeping: on the 940k-triangle mesh's camera rays it cost 7% (closest hit; ±0 for
     /// occlusion), where it gains 80% (closest) and 35% (occlusion) on random rays.
@@ -1267,9 +1303,11 @@ impl TriangleBvh8 {
         self.interleave
             && self.root_leaf.is_none()
             && !(self.nodes.is_empty() && self.qnodes.is_empty())
-            && rays
-                .first()
-                .is_some_and(|r0| rays.iter().any(|r| r.origin != r0.origin))
+            && match (rays.first(), rays.get(rays.len() / 2), rays.last()) {
+                // Sampled, not scanned: the scan cost the camera rays ~5 instructions each.
+                (Some(a), Some(b), Some(c)) => a.origin != b.origin || a.origin != c.origin,
+                _ => false,
+            }
     }
 
     /// [`Self::closest_many_impl`] advancing [`INTERLEAVE`] rays in turn, one node or leaf
