@@ -25,12 +25,22 @@
 //!   lookups; λ itself ([`crate::lod::lambda`], shared with the general path) has no square
 //!   root, division or libm call;
 //! - the block lookup ([`crate::BoundTexture::sample_block`], a rasterizer's 4×4 block, SoA in
-//!   and out) computes the four quads' λ together in SSE lanes (`lod::lambda_sized4`) and
-//!   their levels before any texel work, so that four independent latency chains overlap
-//!   instead of one per quad, then filters each quad with its four pixels in the lanes: f32
-//!   texels blend per pixel (channels in the lanes, the texel as loaded) and the colours are
-//!   transposed once; 8-bit texels are decoded straight into pixel lanes (four texels read
-//!   as four 32-bit words, a byte per lane) and blend per channel.
+//!   and out) computes the four quads' λ together in SSE lanes (`lod::half_log2_rho4`, then
+//!   the clamps and the level choice in lanes) before any texel work. When every quad reads
+//!   the same levels (λ varies slowly across a block) and no pixel's footprint straddles a
+//!   level's edge (1–2 blocks in a hundred on the bench pass), `block_rows` filters the block
+//!   row by row, the lanes being the four pixels of a block row as the SoA input and output
+//!   are laid out: one `LevelInfo` per level for all 16 pixels, the footprint's top-left
+//!   texel index computed in lanes (`interior`: floor and wrap in integer lanes, the index in
+//!   f32, exact below 2^24 texels) and its four texels read through one bounds-checked
+//!   window, f32 texels blended per pixel (channels in the lanes) and transposed once per
+//!   row, 8-bit texels decoded straight into pixel lanes and blended per channel. Otherwise
+//!   each quad is filtered with its own levels and per-lane wraps (`block_k`), the same bits.
+//!
+//! [`FilterPrecision::Fixed8`] (RGBA8 only) replaces the f32 filter by llvmpipe's 8-bit fixed
+//! point: `fixed_level` defines it per point; the block kernel (`block_rows_fixed`) computes
+//! the same integers in 16-bit lanes, two pixels' four channels per register, each lerp two
+//! `pmullw`, two adds and a shift; the codes are decoded exactly at the end.
 //!
 //! 8-bit texels are read as bytes and decoded in registers, never level by level: unorm by
 //! the division-free exact `b/255` of `unorm8x4` (`y = b·65793·2^-24` exactly, then one ulp
@@ -40,23 +50,28 @@
 //! Measured (the bench's 1080p pass: 1024² checkerboard, `s ∈ [0, 2]`, `t ∈ [0, 1]`, trilinear,
 //! λ ≈ 0.09 so both levels 0 and 1 are read, derivatives from each quad's own differences, in
 //! the rasterizer's 4×4-block order; `examples/screen_pass.rs`, all variants interleaved in
-//! one run, best of 7 runs of 5 passes, thread CPU time, one core of the 2-core machine):
+//! one run, best of 7 runs of 5 passes, thread CPU time, one core of the 2-core machine,
+//! load ≈ 4; instructions by `valgrind --tool=callgrind`, inclusive in the lookup entry point
+//! over one pass):
 //!
 //! | storage | `sample_quad` ×4 per block | `sample_block` | instructions / pixel (quad, block) |
 //! |---|---|---|---|
-//! | RGBA f32 | 19.9 ns/pixel (50 Mpx/s) | 16.9 ns/pixel (59 Mpx/s) | 219, 219 |
-//! | RGBA8 unorm | 25.3 ns/pixel (40 Mpx/s) | 21.5 ns/pixel (47 Mpx/s) | 284, 265 |
-//! | SRGB8_ALPHA8 | 28.8 ns/pixel (35 Mpx/s) | 22.2 ns/pixel (45 Mpx/s) | 364, 308 |
+//! | RGBA f32 | 19.7 ns/pixel (51 Mpx/s) | 11.4 ns/pixel (88 Mpx/s) | 206, 139 |
+//! | RGBA8 unorm | 25.0 ns/pixel (40 Mpx/s) | 16.4 ns/pixel (61 Mpx/s) | 270, 190 |
+//! | SRGB8_ALPHA8 | 28.2 ns/pixel (35 Mpx/s) | 16.6 ns/pixel (60 Mpx/s) | 351, 229 |
+//! | RGBA8, `Fixed8` | 43.1 ns/pixel (23 Mpx/s) | 11.5 ns/pixel (87 Mpx/s) | 478, 125 |
 //!
-//! (Two runs at load ≈ 4.8 agreed to 0.1 ns; the pass's loop and coordinates alone take
-//! 0.3 ns/pixel and 3 instructions; instruction counts by `valgrind --tool=callgrind`, two
-//! passes minus one.) The block beats four quads at the same instruction count for f32: the
-//! four λ chains overlap. The lookups are bound by instruction throughput, not memory: the
-//! f32 pyramid (21 MiB) streams once per frame, about 10 bytes per pixel, so the 4× smaller
-//! 8-bit texels buy nothing here and their decoding (per texel and channel a conversion and
-//! three exact operations, or a table load) costs about a quarter more per pixel. They can
-//! only pay where memory bandwidth or cache capacity is the limit (many or large textures,
-//! both cores streaming), which this pass does not measure.
+//! (Before the row-by-row block, in the same runs: `sample_block` 16.6 ns/pixel for f32,
+//! 21.1 for RGBA8, 21.9 for SRGB8; 204, 252 and 294 instructions per pixel. Two runs of each
+//! build agreed within 0.4 ns. The quad lookups are unchanged; `Fixed8` per quad is the
+//! per-point definition, scalar.) The lookups are bound by instruction throughput, not
+//! memory: the f32 pyramid (21 MiB) streams once per frame, about 10 bytes per pixel, so the
+//! 4× smaller 8-bit texels buy nothing here and their exact decoding (per texel and channel
+//! a conversion and three exact operations, or a table load) costs more than f32's loads;
+//! `Fixed8` filters the bytes without decoding them and lands at the f32 path's speed with
+//! 10% fewer instructions. 8-bit storage can pay more where memory bandwidth or cache
+//! capacity is the limit (many or large textures, both cores streaming), which this pass
+//! does not measure.
 
 use crate::lod::{self, LodParams};
 use crate::mipmap::LevelInfo;
