@@ -31,30 +31,31 @@
 //! rays, contiguous sibling layout, transparent huge pages for the large tree.
 //!
 //! **Interleaved slices** (2026-12-15): on trees above 2 MiB the slice API
-//! ([`TriangleBvh8::closest_many`], [`TriangleBvh8::occluded_many`]) advances
-//! [`INTERLEAVE`] = 8 rays in turn, one node (or leaf) per step, each step prefetching the
-//! walk's next node. An incoherent ray on the 940k-triangle mesh waits on one dependent load
-//! per level (its next node is known only once this one is tested), and a node's four cache
-//! lines arrive in parallel, so what bounds it is the length of that chain, not the lines;
-//! the other rays' steps fill the wait. Each walk is exactly the per-ray one, so the bits
-//! are the same (tested). Measured (`rayprofile`, alternating runs, medians): 940k random
-//! rays, closest 2.31 → 4.10 Mrays/s, occlusion 2.57 → 3.28; 4 rays gave 3.13 / 2.89, 16
-//! gave 3.86 / 2.85 against 8's 3.74 / 3.12 in the same runs. Not on the bunny's 300 KB tree
-//! (interleaving all trees cost its random rays 8% and 20%), and not for slices whose rays
-//! share one origin (camera rays: coherent, their nodes are in the cache, and interleaving
-//! cost the 940k camera rays 7% of closest-hit speed).
+//! (`TriangleBvh8::closest_many`, `occluded_many`) advances `INTERLEAVE` = 8 rays in turn, one node
+//! (or leaf) per step, each step prefetching the walk's next node. An incoherent ray on the
+//! 940k-triangle mesh waits on one dependent load per level (its next node is known only once this
+//! one is tested), and a node's four cache lines arrive in parallel, so what bounds it is the
+//! length of that chain, not the lines; the other rays' steps fill the wait. Each walk is exactly
+//! the per-ray one, so the bits are the same (tested). Measured (`rayprofile`, alternating runs,
+//! medians): 940k random rays, closest 2.31 → 4.10 Mrays/s, occlusion 2.57 → 3.28; 4 rays gave 3.13
+//! / 2.89, 16 gave 3.86 / 2.85 against 8's 3.74 / 3.12 in the same runs. Not on the bunny's 300 KB
+//! tree (interleaving all trees cost its random rays 5–12% closest, 8–20% occluded, with 2–8 rays),
+//! and not for slices whose rays share one origin (camera rays: coherent, their nodes are in the
+//! cache, and interleaving cost the 940k camera rays 7% of closest-hit speed). Against Embree
+//! (raybench, 2026-12-15, commit `d88ad60`, medians of three runs, slice API): 940k random rays
+//! 1.42 closest, 1.07 occluded, where the previous code measured 0.83 / 0.85 in the same runs.
 //!
-//! **Quantised child boxes** ([`NodeFormat::Quantised`], opt-in): Ylitie et al.'s and
-//! Embree's compressed nodes, each child box as six bytes on a per-node power-of-two grid
-//! ([`QNode8`]), rounded outwards with the traversal's own decode so the decoded box contains
-//! the exact one; the slab test is then the same conservative test on a larger box, and the
-//! hits the same bits (tested against the exact format). They halve the node lines (128
-//! instead of 224 bytes) and cut the 940k random rays' simulated misses of a 2 MiB cache by a
-//! third (9.06 → 6.13 per ray), but the decode adds ~110 instructions per ray (+14% bunny,
-//! +12% 940k), and since the lines of a node arrive together the misses saved were not on
-//! the critical chain: 940k random rays +2–3% (within the noise), camera rays 10–13% slower
-//! before interleaving; with it, random closest −2% and occlusion −9%. So exact boxes stay
-//! the default ([`NodeFormat`]).
+//! **Quantised child boxes** ([`NodeFormat::Quantised`], opt-in): Ylitie et al.'s and Embree's
+//! compressed nodes, each child box as six bytes on a per-node power-of-two grid (`QNode8`),
+//! rounded outwards with the traversal's own decode so the decoded box contains the exact one (the
+//! AVX2 decode is one `fma`, the portable one `mul` then `add`: `q·s` is exact, so both round the
+//! same sum once); the slab test is then the same conservative test on a larger box, and the hits
+//! the same bits (tested against the exact format). They halve the node lines (128 instead of 224
+//! bytes) and cut the 940k random rays' simulated misses of a 2 MiB cache by a third (9.06 → 6.13
+//! per ray), but the decode adds ~110 instructions per ray (+14% bunny, +12% 940k), and since the
+//! lines of a node arrive together the misses saved were not on the critical chain: 940k random
+//! rays +2–3% (within the noise), camera rays 10–13% slower before interleaving; with it, random
+//! closest −2% and occlusion −9%. So exact boxes stay the default ([`NodeFormat`]).
 
 use std::cell::RefCell;
 
