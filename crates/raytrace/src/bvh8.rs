@@ -434,6 +434,13 @@ pub struct Ray8 {
 }
 
 impl Ray8 {
+    /// A placeholder for walks that hold no ray yet (never traced).
+    const IDLE: Self = Self {
+        o: [Vec4::ZERO; 3],
+        inv: [Vec4::ONE; 3],
+        neg: [false; 3],
+    };
+
     /// `None` when some `1/d` is infinite (use the binary traversal then).
     #[inline]
     pub fn new(origin: Vec3, direction: Vec3) -> Option<Self> {
@@ -1324,14 +1331,9 @@ impl TriangleBvh8 {
         out: &mut [Option<Option<Closest>>],
         k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) {
-        let any = Ray::new(Vec3::ZERO, Vec3::X);
         let idle = ClosestWalk {
-            tr: TriangleRay::new(&any),
-            r: Ray8::new(any.origin, any.direction).unwrap_or(Ray8 {
-                o: [Vec4::ZERO; 3],
-                inv: [Vec4::ONE; 3],
-                neg: [false; 3],
-            }),
+            tr: TriangleRay::new(&Ray::new(Vec3::ZERO, Vec3::X)),
+            r: Ray8::IDLE,
             t_max,
             reach: t_max,
             best: NO_HIT,
@@ -1456,14 +1458,9 @@ impl TriangleBvh8 {
         out: &mut [Option<bool>],
         k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
     ) {
-        let any = Ray::new(Vec3::ZERO, Vec3::X);
         let idle = AnyWalk {
-            tr: TriangleRay::new(&any),
-            r: Ray8::new(any.origin, any.direction).unwrap_or(Ray8 {
-                o: [Vec4::ZERO; 3],
-                inv: [Vec4::ONE; 3],
-                neg: [false; 3],
-            }),
+            tr: TriangleRay::new(&Ray::new(Vec3::ZERO, Vec3::X)),
+            r: Ray8::IDLE,
             t_max,
             reach: t_max,
             cur: 0,
