@@ -87,9 +87,11 @@ pub enum Anisotropy {
 ///
 /// Here it applies to RGBA8 (linear unorm) textures with the fast path's filters and wraps
 /// (`GL_LINEAR` and `GL_LINEAR_MIPMAP_LINEAR`, repeat on power-of-two sides or
-/// clamp-to-edge, no anisotropy), on every entry point alike ([`crate::Texture2D::sample`],
-/// the quad and the block lookups give the same bits); every other texture and sampler is
-/// filtered exactly whatever this field says. SRGB8_ALPHA8 is excluded on purpose: its
+/// clamp-to-edge, no anisotropy), on the derivative lookups alike
+/// ([`crate::Texture2D::sample`], [`crate::Texture2D::sample_quad`] and the
+/// [`crate::BoundTexture`] single, quad and block lookups give the same bits); every other
+/// texture and sampler, and the explicit-LOD and per-level lookups (`sample_lod`,
+/// `sample_level`) and `sample_general`, filter exactly whatever this field says. SRGB8_ALPHA8 is excluded on purpose: its
 /// colour channels must be decoded to linear before filtering (GL §8.24), and linear values
 /// of sRGB codes need about 12 bits near black, so 8-bit lanes would filter the wrong
 /// quantity or lose it. The f32 storage has nothing to gain.
