@@ -676,7 +676,9 @@ impl DepthPlane {
 }
 
 /// Interpolates the varyings at barycentrics `l` (screen space), relative to vertex 0.
-#[inline]
+/// Always inlined: without varyings it is empty, and the barycentrics formed for it vanish
+/// with it (as an out-of-line call it cost the 10-px triangles ~100 instructions each).
+#[inline(always)]
 fn interpolate(kinds: &[Interpolation], p: &Prim, arena: &[f32], l: [f32; 3], out: &mut [f32]) {
     let n = kinds.len();
     if n == 0 {
@@ -806,57 +808,55 @@ fn raster_prim<FS: FragmentShader>(
                 let o = &mut out;
                 // The loops over a run's blocks are inside each branch so that the
                 // compiler hoists the per-draw loads out of them; the depth rows are shared.
-                let dr = &p.depth.rows4(by);
                 let at = |k: i32| (bx + 4 * k, by);
                 count += match full {
-                    Some(f) if ctx.n == 0 => (0..run as i32)
-                        .map(|k| {
-                            shade_full_block::<FS, 0>(
-                                ctx,
-                                fs,
-                                tile,
-                                p,
-                                arena,
-                                format,
-                                f,
-                                o,
-                                at(k),
-                                dr,
-                            )
-                        })
-                        .sum::<u64>(),
-                    Some(f) if ctx.n <= 4 => (0..run as i32)
-                        .map(|k| {
-                            shade_full_block::<FS, 4>(
-                                ctx,
-                                fs,
-                                tile,
-                                p,
-                                arena,
-                                format,
-                                f,
-                                o,
-                                at(k),
-                                dr,
-                            )
-                        })
-                        .sum::<u64>(),
-                    Some(f) => (0..run as i32)
-                        .map(|k| {
-                            shade_full_block::<FS, MAX_VARYINGS>(
-                                ctx,
-                                fs,
-                                tile,
-                                p,
-                                arena,
-                                format,
-                                f,
-                                o,
-                                at(k),
-                                dr,
-                            )
-                        })
-                        .sum::<u64>(),
+                    Some(f) => {
+                        let dr = &p.depth.rows4(by);
+                        let mut c = 0;
+                        for k in 0..run as i32 {
+                            c += if ctx.n == 0 {
+                                shade_full_block::<FS, 0>(
+                                    ctx,
+                                    fs,
+                                    tile,
+                                    p,
+                                    arena,
+                                    format,
+                                    f,
+                                    o,
+                                    at(k),
+                                    dr,
+                                )
+                            } else if ctx.n <= 4 {
+                                shade_full_block::<FS, 4>(
+                                    ctx,
+                                    fs,
+                                    tile,
+                                    p,
+                                    arena,
+                                    format,
+                                    f,
+                                    o,
+                                    at(k),
+                                    dr,
+                                )
+                            } else {
+                                shade_full_block::<FS, MAX_VARYINGS>(
+                                    ctx,
+                                    fs,
+                                    tile,
+                                    p,
+                                    arena,
+                                    format,
+                                    f,
+                                    o,
+                                    at(k),
+                                    dr,
+                                )
+                            };
+                        }
+                        c
+                    }
                     // Runs are of full blocks only; a full block may still land here when
                     // its edge values are too large for the f64 stepping.
                     None => (0..run as i32)
@@ -919,6 +919,9 @@ fn shade_block_single<FS: FragmentShader>(
     let stepx = s.edges.map(|e| i64::from(e.a) * SUBPIXEL_ONE);
     let stepy = s.edges.map(|e| i64::from(e.b) * SUBPIXEL_ONE);
     let depth = ctx.state.depth;
+    // The depth plane's column and row terms of the block, [`DepthPlane::at`] term for term
+    // (8 evaluations instead of one per covered pixel).
+    let (zcols, zrows) = (p.depth.cols4(bx), p.depth.rows4(by));
     let derivs = fs.uses_derivatives();
     let zero = [0.0f32; MAX_VARYINGS];
     let mut quad = [[0.0f32; MAX_VARYINGS]; 4];
@@ -936,10 +939,7 @@ fn shade_block_single<FS: FragmentShader>(
             bits &= bits - 1;
             let (i, j) = (t & 3, t >> 2);
             let (x, y) = (bx + i as i32, by + j as i32);
-            let z = p.depth.at(
-                i64::from(x) * SUBPIXEL_ONE + SUBPIXEL_HALF,
-                i64::from(y) * SUBPIXEL_ONE + SUBPIXEL_HALF,
-            );
+            let z = (zcols[i] + zrows[j]) as f32;
             let code = format.encode(z);
             let idx = (ly0 + j) * TILE as usize + lx0 + i;
             if let Some(ds) = depth {
@@ -992,10 +992,7 @@ fn shade_block_single<FS: FragmentShader>(
                     (e(1) * inv_area) as f32,
                     (e(2) * inv_area) as f32,
                 ];
-                zq[d] = p.depth.at(
-                    i64::from(bx) * SUBPIXEL_ONE + SUBPIXEL_HALF + i * SUBPIXEL_ONE,
-                    i64::from(by) * SUBPIXEL_ONE + SUBPIXEL_HALF + j * SUBPIXEL_ONE,
-                );
+                zq[d] = (zcols[i as usize] + zrows[j as usize]) as f32;
             }
             if derivs {
                 for d in 0..4 {

@@ -339,7 +339,6 @@ pub fn for_each_block_run(
         emit,
         bx: 0,
         by: 0,
-        m: 0,
         n: 0,
     };
     if tri.small && width == EdgeWidth::Auto && offset_in_pixel(offset) {
@@ -350,35 +349,38 @@ pub fn for_each_block_run(
     runs.flush();
 }
 
-/// The pending run of [`for_each_block_run`].
+/// The pending run of full blocks of [`for_each_block_run`] (`n = 0`: none).
 struct Runs<'a> {
     emit: &'a mut dyn FnMut(i32, i32, u16, u32),
     bx: i32,
     by: i32,
-    m: u16,
     n: u32,
 }
 
 impl Runs<'_> {
-    /// Adds block `(bx, by)` with mask `m`: extends the run when both are full and adjacent,
-    /// emits the run and starts a new one otherwise.
+    /// Adds block `(bx, by)` with mask `m`: a full block extends the pending run when
+    /// adjacent to it, or starts one; a partial block is emitted at once, after the run.
     #[inline]
     fn push(&mut self, bx: i32, by: i32, m: u16) {
-        if m == u16::MAX && self.m == u16::MAX && by == self.by && bx == self.bx + 4 * self.n as i32
-        {
-            self.n += 1;
+        if m == u16::MAX {
+            if self.n > 0 && by == self.by && bx == self.bx + 4 * self.n as i32 {
+                self.n += 1;
+                return;
+            }
+            self.flush();
+            (self.bx, self.by, self.n) = (bx, by, 1);
             return;
         }
         self.flush();
-        (self.bx, self.by, self.m, self.n) = (bx, by, m, 1);
+        (self.emit)(bx, by, m, 1);
     }
 
     /// Emits the pending run, if any.
     #[inline]
     fn flush(&mut self) {
         if self.n > 0 {
-            (self.emit)(self.bx, self.by, self.m, self.n);
-            (self.m, self.n) = (0, 0);
+            (self.emit)(self.bx, self.by, u16::MAX, self.n);
+            self.n = 0;
         }
     }
 }
