@@ -42,7 +42,7 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::Vec4;
 use infographe_raster::*;
-use infographe_texture::Sampler;
+use infographe_texture::{FilterPrecision, Sampler};
 
 const W: u32 = 1920;
 const H: u32 = 1080;
@@ -145,21 +145,26 @@ fn bench_format(c: &mut Criterion, format: ColorFormat, suffix: &str) {
     // Textured full-screen quad, trilinear, the texture minified ~1.9× horizontally:
     // llvmpipe's RGBA8 texels held as f32 (the faster storage here: the lookup is bound by
     // instructions, not memory, and decoding bytes adds some) through the block lookup, then
-    // the same texels in RGBA8 storage, and the per-quad and per-pixel lookups. All give the
-    // same bits.
+    // the same texels in RGBA8 storage, and the per-quad and per-pixel lookups: all of these
+    // give the same bits. `_fixed8` is the one approximation, see below.
     let (quad, quad_idx) = textured_quad();
     let tvs = textured_vs();
-    let sampler = Sampler::trilinear();
+    // `_fixed8`: RGBA8 texels filtered with 8-bit fixed-point weights in 16-bit lanes
+    // (`FilterPrecision::Fixed8`, llvmpipe's own arithmetic for unorm8 textures; within 3
+    // codes of the exact filter, derived and tested in infographe-texture).
+    let exact = Sampler::trilinear();
+    let fixed8 = exact.with_precision(FilterPrecision::Fixed8);
     let (tex8, tex32) = (checker_texture(true), checker_texture(false));
     let cases = [
-        ("", &tex32, Lookup::Block),
-        ("_rgba8_texels", &tex8, Lookup::Block),
-        ("_per_quad", &tex32, Lookup::Quad),
-        ("_per_pixel", &tex32, Lookup::Pixel),
+        ("", &tex32, Lookup::Block, &exact),
+        ("_fixed8", &tex8, Lookup::Block, &fixed8),
+        ("_rgba8_texels", &tex8, Lookup::Block, &exact),
+        ("_per_quad", &tex32, Lookup::Quad, &exact),
+        ("_per_pixel", &tex32, Lookup::Pixel, &exact),
     ];
-    for (name, tex, lookup) in cases {
+    for (name, tex, lookup, sampler) in cases {
         let tfs = Textured {
-            tex: tex.bind(&sampler),
+            tex: tex.bind(sampler),
             lookup,
         };
         let mut g = c.benchmark_group(format!("textured_trilinear{name}{suffix}"));

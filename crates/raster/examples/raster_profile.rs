@@ -102,7 +102,15 @@ fn main() {
     if which == "all" || which == "tex" {
         let (quad, idx) = textured_quad();
         let tvs = textured_vs();
-        let sampler = infographe_texture::Sampler::trilinear();
+        // `RASTER_PROFILE_PRECISION=fixed8`: llvmpipe's 8-bit fixed-point filtering (RGBA8
+        // texels only; f32 texels ignore it).
+        let sampler = infographe_texture::Sampler::trilinear().with_precision(
+            if env("RASTER_PROFILE_PRECISION").is_some_and(|p| p == "fixed8") {
+                infographe_texture::FilterPrecision::Fixed8
+            } else {
+                infographe_texture::FilterPrecision::Exact
+            },
+        );
         let mut target = RenderTarget::with_format(
             w,
             h,
