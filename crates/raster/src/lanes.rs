@@ -60,9 +60,25 @@ pub fn block_verdict(func: CompareFunc, (lo, hi): (u32, u32), stored: &[u32; 16]
         CompareFunc::Greater | CompareFunc::GreaterEqual => (lo, hi),
         CompareFunc::Equal | CompareFunc::NotEqual => return None,
     };
-    if depth_mask(func, &[worst; 16], stored) == u16::MAX {
+    let row = |r: usize| -> i32x4 { bytemuck::cast(load4(&stored[4 * r..])) };
+    let rows = [row(0), row(1), row(2), row(3)];
+    let (w, b) = (i32x4::splat(worst as i32), i32x4::splat(best as i32));
+    // Each ordering test of a uniform new code `n` against the rows, reduced over the 16
+    // lanes by AND (all pass) and OR (any passes): one mask extraction each.
+    let reduce = |pass: &dyn Fn(i32x4, i32x4) -> i32x4| {
+        let all = pass(w, rows[0]) & pass(w, rows[1]) & pass(w, rows[2]) & pass(w, rows[3]);
+        let any = pass(b, rows[0]) | pass(b, rows[1]) | pass(b, rows[2]) | pass(b, rows[3]);
+        (all.to_bitmask() == 0xF, any.to_bitmask() != 0)
+    };
+    let (all, any) = match func {
+        CompareFunc::Less => reduce(&|n, s| n.simd_lt(s)),
+        CompareFunc::LessEqual => reduce(&|n, s| !n.simd_gt(s)),
+        CompareFunc::Greater => reduce(&|n, s| n.simd_gt(s)),
+        _ => reduce(&|n, s| !n.simd_lt(s)),
+    };
+    if all {
         Some(true)
-    } else if depth_mask(func, &[best; 16], stored) == 0 {
+    } else if !any {
         Some(false)
     } else {
         None

@@ -1312,7 +1312,8 @@ fn store_block(
         (None, Some(c)) => [c; 16],
         (None, None) => crate::lanes::encode_unorm8(out.colors()),
         (Some(b), _) => {
-            let dst = load_rows(&tile.color8, base);
+            // Loaded where used: the in-place over below reads the rows itself.
+            let dst = |tile: &Tile| load_rows(&tile.color8, base);
             match uniform {
                 Some(c) if ctx.over && !(ctx.opaque_skip && c >> 24 == 255) => {
                     let src = match out.over8 {
@@ -1329,15 +1330,19 @@ fn store_block(
                         }
                         return;
                     }
-                    let mut res = [0u32; 16];
+                    let (dst, mut res) = (dst(tile), [0u32; 16]);
                     for j in 0..4 {
                         let d = [dst[4 * j], dst[4 * j + 1], dst[4 * j + 2], dst[4 * j + 3]];
                         res[4 * j..4 * j + 4].copy_from_slice(&src.apply(d));
                     }
                     res
                 }
-                Some(c) => std::array::from_fn(|t| blend_packed_unorm8(ctx, b, c, dst[t])),
+                Some(c) => {
+                    let dst = dst(tile);
+                    std::array::from_fn(|t| blend_packed_unorm8(ctx, b, c, dst[t]))
+                }
                 None => {
+                    let dst = dst(tile);
                     let src = crate::lanes::encode_unorm8(out.colors());
                     if ctx.over {
                         // The opaque skip would give the same bytes (S.α = 255 ⇒ S).
