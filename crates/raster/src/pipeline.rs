@@ -812,6 +812,16 @@ fn raster_prim<FS: FragmentShader>(
                 count += match full {
                     Some(f) => {
                         let dr = &p.depth.rows4(by);
+                        // The run's depth-code range for the per-block verdict (only used,
+                        // so only formed, when depth is tested but not written).
+                        let range = match ctx.state.depth {
+                            Some(ds) if !ds.write => {
+                                let last = bx + 4 * (run as i32 - 1);
+                                let cols = (p.depth.cols4(bx)[0], p.depth.cols4(last)[3]);
+                                block_depth_range(format, cols, dr)
+                            }
+                            _ => (0, 0),
+                        };
                         let mut c = 0;
                         for k in 0..run as i32 {
                             c += if ctx.n == 0 {
@@ -826,6 +836,7 @@ fn raster_prim<FS: FragmentShader>(
                                     o,
                                     at(k),
                                     dr,
+                                    range,
                                 )
                             } else if ctx.n <= 4 {
                                 shade_full_block::<FS, 4>(
@@ -839,6 +850,7 @@ fn raster_prim<FS: FragmentShader>(
                                     o,
                                     at(k),
                                     dr,
+                                    range,
                                 )
                             } else {
                                 shade_full_block::<FS, MAX_VARYINGS>(
@@ -852,6 +864,7 @@ fn raster_prim<FS: FragmentShader>(
                                     o,
                                     at(k),
                                     dr,
+                                    range,
                                 )
                             };
                         }
@@ -1109,16 +1122,21 @@ impl FullSetup {
 /// and `rows` are each monotone along the block (the plane's terms `z₀ + dx·X` and `dy·Y`
 /// are rounded products and sums of monotone steps), so the smallest pixel value is
 /// `min(cols) + min(rows)` of the two end values, the largest likewise.
+///
+/// The same holds over a run of blocks along a row (`cols` then holds the first block's
+/// first column term and the last block's last one): a superset of each block's range, which
+/// keeps the verdict exact (a verdict for every code of the wider range holds for the
+/// narrower one) and is formed once per run.
 #[inline(always)]
 fn block_depth_range(
     format: crate::target::DepthFormat,
-    cols: &[f64; 4],
+    cols: (f64, f64),
     rows: &[f64; 4],
 ) -> (u32, u32) {
     // Plain comparisons: the terms are never NaN (finite vertex depths, finite gradients),
     // and `f64::min` pays for NaN handling.
     let ends = |a: f64, b: f64| if a <= b { (a, b) } else { (b, a) };
-    let ((c0, c1), (r0, r1)) = (ends(cols[0], cols[3]), ends(rows[0], rows[3]));
+    let ((c0, c1), (r0, r1)) = (ends(cols.0, cols.1), ends(rows[0], rows[3]));
     (
         format.encode((c0 + r0) as f32),
         format.encode((c1 + r1) as f32),
@@ -1142,6 +1160,7 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     out: &mut BlockOutput,
     (bx, by): (i32, i32),
     drows: &[f64; 4],
+    range: (u32, u32),
 ) -> u64 {
     let n = ctx.n;
     let inv_area = fset.inv_area;
@@ -1164,11 +1183,8 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         // `block_depth_range`).
         Some(ds)
             if !ds.write
-                && let Some(all) = crate::lanes::block_verdict(
-                    ds.func,
-                    block_depth_range(format, &cols, drows),
-                    &load_rows(&tile.depth, base),
-                ) =>
+                && let Some(all) =
+                    crate::lanes::block_verdict(ds.func, range, &load_rows(&tile.depth, base)) =>
         {
             if all {
                 u16::MAX
@@ -1656,7 +1672,7 @@ mod tests {
             let (bx, by) = ((rnd() * 4096.0) as i32 * 4, (rnd() * 4096.0) as i32 * 4);
             let (cols, rows) = (d.cols4(bx), d.rows4(by));
             for format in [DepthFormat::Unorm24, DepthFormat::Unorm16, DepthFormat::F32] {
-                let (lo, hi) = block_depth_range(format, &cols, &rows);
+                let (lo, hi) = block_depth_range(format, (cols[0], cols[3]), &rows);
                 let codes: Vec<u32> = (0..16)
                     .map(|t| format.encode((cols[t & 3] + rows[t >> 2]) as f32))
                     .collect();
