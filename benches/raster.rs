@@ -17,27 +17,32 @@
 //! `textured_trilinear` shades fully covered 4×4 blocks through `FragmentShader::shade_block`
 //! with `BoundTexture::sample_block`, on f32 texels holding llvmpipe's RGBA8 values;
 //! `_rgba8_texels` stores the same texels as bytes, `_per_quad` and `_per_pixel` use
-//! `sample_quad` and `sample`: all four give the same bits.
+//! `sample_quad` and `sample`: all four give the same bits. `_fixed8` filters the RGBA8 texels
+//! with llvmpipe's own 8-bit fixed-point weights (`FilterPrecision::Fixed8`, within 3 codes of
+//! the exact filter).
 //!
 //! Side by side (`crates/raster/reference/side_by_side.sh`: llvmpipe 22.3.6 through OSMesa,
-//! RGBA8 + 24-bit depth, then this bench; 2-core VM, quiet, 2026-12-15 00:02 UTC; criterion
-//! medians), 1 thread / 2 threads:
+//! RGBA8 + 24-bit depth, then this bench; 2-core VM, quiet, 2026-12-15 02:51 UTC at `64b2cf3`;
+//! criterion medians), 1 thread / 2 threads:
 //!
 //! | workload | llvmpipe | ours, RGBA8 | ratio | ours, f32 | ratio |
 //! | --- | --- | --- | --- | --- | --- |
-//! | small_tris (M tri/s) | 1.77 / 2.61 | 1.93 / 3.02 | 1.09 / 1.16 | 1.63 / 2.79 | 0.92 / 1.07 |
-//! | fill_depth (Gpx/s) | 0.379 / 0.547 | 0.339 / 0.644 | 0.89 / 1.18 | 0.227 / 0.369 | 0.60 / 0.67 |
-//! | fill_over (Gpx/s) | 0.973 / 1.82 | 0.242 / 0.508 | 0.25 / 0.28 | 0.190 / 0.267 | 0.20 / 0.15 |
-//! | textured_trilinear (Mpx/s) | 84.6 / 157 | 39.1 / 82.9 | 0.46 / 0.53 | 26.3 / 49.8 | 0.31 / 0.32 |
-//! | textured, RGBA8 texels (Mpx/s) | | 24.5 / 41.4 | 0.29 / 0.26 | 18.9 / 34.9 | 0.22 / 0.22 |
-//! | textured, per quad (Mpx/s) | | 27.9 / 51.5 | 0.33 / 0.33 | 24.6 / 43.7 | 0.29 / 0.28 |
-//! | textured, per pixel (Mpx/s) | | 14.1 / 26.9 | 0.17 / 0.17 | 15.8 / 29.0 | 0.19 / 0.18 |
+//! | small_tris (M tri/s) | 1.98 / 2.94 | 2.06 / 3.22 | 1.04 / 1.10 | 1.89 / 2.84 | 0.95 / 0.97 |
+//! | fill_depth (Gpx/s) | 0.389 / 0.670 | 0.759 / 1.49 | 1.95 / 2.23 | 0.620 / 1.34 | 1.59 / 2.01 |
+//! | fill_over (Gpx/s) | 0.992 / 1.93 | 1.03 / 2.02 | 1.04 / 1.05 | 0.902 / 1.43 | 0.91 / 0.74 |
+//! | textured_trilinear (Mpx/s) | 86.3 / 184 | 59.8 / 117 | 0.69 / 0.63 | 53.1 / 93.9 | 0.62 / 0.51 |
+//! | textured, fixed8 (Mpx/s) | | 63.3 / 132 | 0.73 / 0.72 | 54.6 / 88.3 | 0.63 / 0.48 |
+//! | textured, RGBA8 texels (Mpx/s) | | 45.3 / 90.6 | 0.52 / 0.49 | 43.7 / 70.2 | 0.51 / 0.38 |
+//! | textured, per quad (Mpx/s) | | 30.2 / 54.3 | 0.35 / 0.29 | 26.2 / 43.8 | 0.30 / 0.24 |
+//! | textured, per pixel (Mpx/s) | | 16.5 / 32.4 | 0.19 / 0.18 | 15.5 / 28.9 | 0.18 / 0.16 |
 //!
-//! A run twenty minutes earlier gave RGBA8 ratios 0.84 / 1.14, 0.82 / 1.09, 0.30 / 0.28,
-//! 0.57 / 0.47 for the first four rows: the machine's run-to-run spread. Where the time goes
-//! (callgrind through `crates/raster/reference/callgrind_draw.sh`, instructions per pixel inside
-//! `draw`): RGBA8 fill + depth 35.5, over 41.8, f32 fill 52, over 72, textured 293 of which
-//! ~206 in the texture lookup. The fills' remaining cost is the exact per-pixel depth path.
+//! Two runs earlier that day (02:24 and 02:36, before the last over change) gave RGBA8 ratios
+//! 1.03 / 1.13 and 1.09 / 1.09, 1.92 / 2.14 and 1.96 / 2.10, 0.81 / 0.80 and 0.76 / 0.67,
+//! 0.70 / 0.58 and 0.60 / 0.54, 0.72 / 0.53 and 0.73 / 0.65 for the first five rows: the
+//! machine's run-to-run spread is ±10–20%. Where the time goes (callgrind through
+//! `crates/raster/reference/callgrind_draw.sh`, instructions per pixel inside `draw`): RGBA8
+//! fill + depth 19.9, over 18.7, f32 fill 20.0, over 20.4, textured 224 of which ~140 in the
+//! texture lookup; 10-px triangles 4579 instructions each.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::Vec4;
