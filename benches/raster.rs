@@ -41,7 +41,7 @@
 //! 0.70 / 0.58 and 0.60 / 0.54, 0.72 / 0.53 and 0.73 / 0.65 for the first five rows: the
 //! machine's run-to-run spread is ±10–20%. Where the time goes (callgrind through
 //! `crates/raster/reference/callgrind_draw.sh`, instructions per pixel inside `draw`): RGBA8
-//! fill + depth 19.9, over 18.7, f32 fill 20.0, over 20.4, textured 224 of which ~140 in the
+//! fill + depth 20.1, over 18.7, f32 fill 20.0, over 21.4, textured 224 of which ~140 in the
 //! texture lookup; 10-px triangles 4579 instructions each.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};

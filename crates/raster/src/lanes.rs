@@ -202,16 +202,6 @@ mod tests {
         // the range; the ordering tests must also be exact (`None` only when some pixel's
         // outcome depends on the code or differs between pixels).
         let mut r = SplitMix64::new(3);
-        let funcs = [
-            CompareFunc::Never,
-            CompareFunc::Less,
-            CompareFunc::Equal,
-            CompareFunc::LessEqual,
-            CompareFunc::Greater,
-            CompareFunc::NotEqual,
-            CompareFunc::GreaterEqual,
-            CompareFunc::Always,
-        ];
         for _ in 0..3000 {
             let base = (r.next_u64() % 6) as u32;
             let spread = (r.next_u64() % 4) as u32;
@@ -219,7 +209,7 @@ mod tests {
                 std::array::from_fn(|_| base + (r.next_u64() % u64::from(spread + 1)) as u32);
             let lo = (r.next_u64() % 8) as u32;
             let hi = lo + (r.next_u64() % 3) as u32;
-            for f in funcs {
+            for f in CompareFunc::ALL {
                 let all = |want: bool| {
                     stored
                         .iter()
@@ -244,16 +234,6 @@ mod tests {
     #[test]
     fn depth_mask_equals_compare_func() {
         let mut r = SplitMix64::new(7);
-        let funcs = [
-            CompareFunc::Never,
-            CompareFunc::Less,
-            CompareFunc::Equal,
-            CompareFunc::LessEqual,
-            CompareFunc::Greater,
-            CompareFunc::NotEqual,
-            CompareFunc::GreaterEqual,
-            CompareFunc::Always,
-        ];
         for round in 0..2000 {
             // Codes of every format's range (24-bit, 16-bit, f32 bits of [0, 1]), with many
             // equal pairs.
@@ -266,7 +246,7 @@ mod tests {
                     (r.next_u64() % limit) as u32
                 }
             });
-            for f in funcs {
+            for f in CompareFunc::ALL {
                 let want = (0..16).fold(0u16, |m, t| m | (u16::from(f.passes(a[t], b[t])) << t));
                 assert_eq!(depth_mask(f, &a, &b), want, "{f:?}");
             }

@@ -531,10 +531,21 @@ fn write_color(ctx: &Ctx<'_>, tile: &mut Tile, idx: usize, src: Vec4) {
 /// draw does not blend or an opaque source may skip it).
 #[inline(always)]
 fn color_f32(ctx: &Ctx<'_>, src: Vec4, dst: [f32; 4]) -> [f32; 4] {
-    match &ctx.state.blend {
-        Some(b) if !(ctx.opaque_skip && src.w == 1.0) => blend_one(ctx, b, src, dst),
-        _ => src.to_array(),
+    match blend_f32(ctx, src) {
+        Some(b) => blend_one(ctx, b, src, dst),
+        None => src.to_array(),
     }
+}
+
+/// The blend an f32 sample receives from `src`: the draw's, unless it does not blend or an
+/// opaque source may skip it (then the source is stored as is). It depends on the source
+/// only, so a uniform block decides it once.
+#[inline(always)]
+fn blend_f32<'a>(ctx: &'a Ctx<'_>, src: Vec4) -> Option<&'a crate::blend::BlendState> {
+    ctx.state
+        .blend
+        .as_ref()
+        .filter(|_| !(ctx.opaque_skip && src.w == 1.0))
 }
 
 /// [`write_color`] into an 8-bit target. Unorm: the source quantised, then blended in fixed
@@ -647,25 +658,13 @@ impl DepthPlane {
     /// [`DepthPlane::col`] at the pixel centres of the four columns from `bx`.
     #[inline(always)]
     fn cols4(&self, bx: i32) -> [f64; 4] {
-        let sx = i64::from(bx) * SUBPIXEL_ONE + SUBPIXEL_HALF;
-        [
-            self.col(sx),
-            self.col(sx + SUBPIXEL_ONE),
-            self.col(sx + 2 * SUBPIXEL_ONE),
-            self.col(sx + 3 * SUBPIXEL_ONE),
-        ]
+        centres4(bx, |sx| self.col(sx))
     }
 
     /// [`DepthPlane::row`] at the pixel centres of the four rows from `by`.
     #[inline(always)]
     fn rows4(&self, by: i32) -> [f64; 4] {
-        let sy = i64::from(by) * SUBPIXEL_ONE + SUBPIXEL_HALF;
-        [
-            self.row(sy),
-            self.row(sy + SUBPIXEL_ONE),
-            self.row(sy + 2 * SUBPIXEL_ONE),
-            self.row(sy + 3 * SUBPIXEL_ONE),
-        ]
+        centres4(by, |sy| self.row(sy))
     }
 
     /// The window depth at the sample `(sx, sy)` (sub-pixels).
@@ -673,6 +672,19 @@ impl DepthPlane {
     fn at(&self, sx: i64, sy: i64) -> f32 {
         (self.col(sx) + self.row(sy)) as f32
     }
+}
+
+/// `f` at the pixel centres (sub-pixels) of the four columns or rows of a block from pixel
+/// `p`. Written out rather than `[0, 1, 2, 3].map(..)`, which was left as a call per element.
+#[inline(always)]
+fn centres4(p: i32, f: impl Fn(i64) -> f64) -> [f64; 4] {
+    let s = i64::from(p) * SUBPIXEL_ONE + SUBPIXEL_HALF;
+    [
+        f(s),
+        f(s + SUBPIXEL_ONE),
+        f(s + 2 * SUBPIXEL_ONE),
+        f(s + 3 * SUBPIXEL_ONE),
+    ]
 }
 
 /// Interpolates the varyings at barycentrics `l` (screen space), relative to vertex 0.
@@ -1267,26 +1279,24 @@ fn store_block(
         // Over one bounds-checked span of the tile.
         let span = &mut tile.color[base..base + 3 * TILE as usize + 4];
         if let Some(c) = uniform.filter(|_| m == u16::MAX) {
-            // A full uniform block: row by row without a per-pixel mask test, the same
-            // values as `color_f32` (stored as is, or over the destination).
+            // A full uniform block: row by row, without a per-pixel mask test, and with
+            // `color_f32`'s choice made once for the block.
             let rows = span.chunks_mut(TILE as usize).take(4);
-            match &ctx.state.blend {
-                Some(_) if ctx.over && !(ctx.opaque_skip && c.w == 1.0) => {
+            match blend_f32(ctx, c) {
+                Some(b) => {
                     for row in rows {
                         for d in &mut row[..4] {
-                            *d = crate::blend::blend_over(c, Vec4::from_array(*d)).to_array();
+                            *d = blend_one(ctx, b, c, *d);
                         }
                     }
-                    return;
                 }
                 None => {
                     for row in rows {
                         row[..4].fill(c.to_array());
                     }
-                    return;
                 }
-                Some(_) => {}
             }
+            return;
         }
         for t in 0..16 {
             if m & (1 << t) != 0 {

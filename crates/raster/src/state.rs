@@ -95,6 +95,18 @@ pub enum CompareFunc {
 }
 
 impl CompareFunc {
+    /// Every compare function, in declaration order.
+    pub const ALL: [CompareFunc; 8] = [
+        CompareFunc::Never,
+        CompareFunc::Less,
+        CompareFunc::Equal,
+        CompareFunc::LessEqual,
+        CompareFunc::Greater,
+        CompareFunc::NotEqual,
+        CompareFunc::GreaterEqual,
+        CompareFunc::Always,
+    ];
+
     /// Whether `new` passes against `stored` (depth codes, see
     /// [`DepthFormat::encode`](crate::DepthFormat::encode)).
     #[inline]

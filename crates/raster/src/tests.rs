@@ -1611,18 +1611,8 @@ fn block_depth_verdict_equals_per_pixel_test() {
             .collect()
     };
     let (under, over) = (tris(40, 1.3), tris(12, 3.0));
-    let funcs = [
-        CompareFunc::Never,
-        CompareFunc::Less,
-        CompareFunc::Equal,
-        CompareFunc::LessEqual,
-        CompareFunc::Greater,
-        CompareFunc::NotEqual,
-        CompareFunc::GreaterEqual,
-        CompareFunc::Always,
-    ];
     for format in [DepthFormat::Unorm24, DepthFormat::Unorm16, DepthFormat::F32] {
-        for func in funcs {
+        for func in CompareFunc::ALL {
             let render = |pattern| {
                 let mut t =
                     RenderTarget::with_format(96, 80, format, pattern, ColorFormat::Rgba8Unorm)
