@@ -180,9 +180,14 @@ impl FragmentShader for Textured<'_> {
         }
         let dx: [Vec2; 4] = std::array::from_fn(|q| Vec2::new(b.ddx(0, q), b.ddx(1, q)));
         let dy: [Vec2; 4] = std::array::from_fn(|q| Vec2::new(b.ddy(0, q), b.ddy(1, q)));
-        let c = self
-            .tex
-            .sample_block(&b.varyings[0], &b.varyings[1], &dx, &dy, b.mask);
+        let (s, t) = (&b.varyings[0], &b.varyings[1]);
+        // The 8-bit filter's results are RGBA8 codes: handed over as such, an RGBA8 target
+        // stores them without decoding and encoding (the same bytes).
+        if let Some(codes) = self.tex.sample_block_rgba8(s, t, &dx, &dy, b.mask) {
+            out.set_rgba8(&codes, b.mask);
+            return;
+        }
+        let c = self.tex.sample_block(s, t, &dx, &dy, b.mask);
         out.set_planes(&c, b.mask);
     }
 }

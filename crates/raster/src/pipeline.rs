@@ -1272,6 +1272,26 @@ fn store_block(
     if ctx.state.depth.is_some_and(|d| d.write) {
         store_rows(&mut tile.depth, base, m, code);
     }
+    if ctx.color == ColorFormat::Rgba8Unorm
+        && let Some(src) = out.rgba8()
+    {
+        // The shader's codes are what encoding their colours would give (`set_rgba8`): stored
+        // or blended as they are, as the per-pixel branch below does with encoded colours.
+        let res = match &ctx.state.blend {
+            None => *src,
+            Some(b) => {
+                let dst = load_rows(&tile.color8, base);
+                if ctx.over {
+                    crate::blend::over_unorm8_16(src, &dst)
+                } else {
+                    std::array::from_fn(|t| blend_packed_unorm8(ctx, b, src[t], dst[t]))
+                }
+            }
+        };
+        store_rows(&mut tile.color8, base, m, &res);
+        return;
+    }
+    out.flatten_codes();
     let uniform = out
         .uniform()
         .or_else(|| crate::lanes::uniform(out.colors()));

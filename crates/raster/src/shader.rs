@@ -4,6 +4,7 @@
 //! Only the declared varyings are stored, clipped and interpolated ("skip what is not
 //! needed"): a shader declaring none costs nothing per fragment beyond depth.
 
+use crate::ColorFormat;
 use glam::{Vec2, Vec3, Vec4};
 
 /// Most varyings (f32 components) a vertex shader may declare.
@@ -326,13 +327,18 @@ impl Default for FragmentScratch {
 /// subset of the input mask; the others are discarded). Written through [`BlockOutput::set`],
 /// [`BlockOutput::set_planes`] or, for one colour over the whole block,
 /// [`BlockOutput::set_uniform`], which lets the pipeline quantise and blend that colour once
-/// instead of finding out lane by lane that all sixteen are equal.
+/// instead of finding out lane by lane that all sixteen are equal; a shader whose colours
+/// are RGBA8 codes already (an 8-bit texture filter's) hands them over with
+/// [`BlockOutput::set_rgba8`], which an RGBA8 target stores without decoding and encoding.
 #[derive(Debug, Clone, Copy)]
 pub struct BlockOutput {
     color: [Vec4; 16],
     mask: u16,
     /// `Some(c)` when every written pixel has colour `c` (then `color` is not read).
     uniform: Option<Vec4>,
+    /// When `rgba8`, the colours are the unorm8 codes `codes` (then `color` is not read).
+    codes: [u32; 16],
+    rgba8: bool,
     /// The last uniform colour's unorm8 encoding, kept across the blocks of a primitive
     /// (quantising exactly costs ~45 instructions; comparing, 3).
     pub(crate) memo8: Option<([u32; 4], u32)>,
@@ -346,6 +352,8 @@ impl Default for BlockOutput {
             color: [Vec4::ZERO; 16],
             mask: 0,
             uniform: None,
+            codes: [0; 16],
+            rgba8: false,
             memo8: None,
             over8: None,
         }
@@ -390,6 +398,27 @@ impl BlockOutput {
         self.mask |= mask;
     }
 
+    /// Sets the pixels `mask` to the colours whose RGBA8 encodings are `codes` (one
+    /// little-endian word per pixel, R in the low byte): pixel `t` gets exactly the colour
+    /// `ColorFormat::Rgba8Unorm.decode_packed(codes[t])`, each channel `c/255`. The same
+    /// image as [`set`](Self::set) with those colours, in every target format and blend
+    /// state; an RGBA8 target stores or blends the codes as they are.
+    #[inline(always)]
+    pub fn set_rgba8(&mut self, codes: &[u32; 16], mask: u16) {
+        if self.mask == 0 {
+            self.codes = *codes;
+            self.rgba8 = true;
+        } else {
+            self.flatten();
+            for t in 0..16 {
+                if mask & (1 << t) != 0 {
+                    self.color[t] = ColorFormat::Rgba8Unorm.decode_packed(codes[t]);
+                }
+            }
+        }
+        self.mask |= mask;
+    }
+
     /// The pixels written.
     #[inline(always)]
     pub fn mask(&self) -> u16 {
@@ -399,6 +428,9 @@ impl BlockOutput {
     /// Pixel `t`'s colour (meaningful when `t` is in [`mask`](Self::mask)).
     #[inline(always)]
     pub fn color(&self, t: usize) -> Vec4 {
+        if self.rgba8 {
+            return ColorFormat::Rgba8Unorm.decode_packed(self.codes[t]);
+        }
         self.uniform.unwrap_or(self.color[t])
     }
 
@@ -408,10 +440,25 @@ impl BlockOutput {
         self.uniform
     }
 
-    /// The colours as 16 lanes (only meaningful when not [`uniform`](Self::uniform)).
+    /// The colours as 16 lanes (only meaningful when neither [`uniform`](Self::uniform) nor
+    /// [`rgba8`](Self::rgba8): [`flatten_codes`](Self::flatten_codes) first).
     #[inline(always)]
     pub(crate) fn colors(&self) -> &[Vec4; 16] {
         &self.color
+    }
+
+    /// The codes of a block written by [`set_rgba8`](Self::set_rgba8) alone.
+    #[inline(always)]
+    pub(crate) fn rgba8(&self) -> Option<&[u32; 16]> {
+        self.rgba8.then_some(&self.codes)
+    }
+
+    /// Decodes a block's codes into its colours (for a target that is not RGBA8).
+    #[inline(always)]
+    pub(crate) fn flatten_codes(&mut self) {
+        if self.rgba8 {
+            self.flatten();
+        }
     }
 
     /// Starts a block: nothing written.
@@ -419,13 +466,20 @@ impl BlockOutput {
     pub(crate) fn clear(&mut self) {
         self.mask = 0;
         self.uniform = None;
+        self.rgba8 = false;
     }
 
-    /// Turns a uniform block into per-pixel colours before a per-pixel write.
+    /// Turns a uniform or coded block into per-pixel colours before a per-pixel write.
     #[inline(always)]
     fn flatten(&mut self) {
         if let Some(c) = self.uniform.take() {
             self.color = [c; 16];
+        }
+        if self.rgba8 {
+            self.rgba8 = false;
+            for t in 0..16 {
+                self.color[t] = ColorFormat::Rgba8Unorm.decode_packed(self.codes[t]);
+            }
         }
     }
 }

@@ -1568,6 +1568,108 @@ fn constant_color_equals_per_fragment_closure() {
     }
 }
 
+/// A shader whose colours are RGBA8 codes, a hash of the pixel (every byte value, alpha 0
+/// and 255 among them), discarding one pixel in seven: through `set_rgba8` per block
+/// (`mixed`: then one pixel rewritten through `set` with its own colour, which must decode
+/// the block first), and per fragment the decoded colour.
+struct Coded {
+    mixed: bool,
+}
+
+impl Coded {
+    fn code(x: u32, y: u32) -> Option<u32> {
+        let h = splitmix64(u64::from(x) << 32 | u64::from(y));
+        (h % 7 != 0).then_some((h >> 8) as u32)
+    }
+}
+
+impl FragmentShader for Coded {
+    fn shade(&self, f: &FragmentInput<'_>) -> Option<FragmentOutput> {
+        Coded::code(f.x, f.y).map(|c| FragmentOutput {
+            color: ColorFormat::Rgba8Unorm.decode_packed(c),
+            depth: None,
+        })
+    }
+    fn shade_block(&self, b: &BlockInput<'_>, out: &mut BlockOutput) {
+        let mut codes = [0u32; 16];
+        let mut mask = 0u16;
+        for (t, c) in codes.iter_mut().enumerate() {
+            if let Some(v) = Coded::code(b.x + t as u32 % 4, b.y + t as u32 / 4) {
+                *c = v;
+                mask |= 1 << t;
+            }
+        }
+        out.set_rgba8(&codes, mask & b.mask);
+        let first = (mask & b.mask).trailing_zeros() as usize;
+        if self.mixed && first < 16 {
+            out.set(first, ColorFormat::Rgba8Unorm.decode_packed(codes[first]));
+        }
+    }
+}
+
+#[test]
+fn rgba8_codes_equal_decoded_colours() {
+    // `set_rgba8` against the decoded colours through the general per-sample path
+    // (`Grid(1)`): identical bytes in every colour format, for no blending, over and a
+    // non-over equation, on full and partial blocks, alone and followed by a `set`.
+    let tris = [
+        Vec4::new(-1.0, -1.0, 0.5, 1.0),
+        Vec4::new(3.0, -1.0, 0.5, 1.0),
+        Vec4::new(-1.0, 3.0, 0.5, 1.0),
+        Vec4::new(-0.7, -0.9, 0.1, 1.0),
+        Vec4::new(0.9, -0.2, 0.3, 1.0),
+        Vec4::new(-0.1, 0.8, 0.2, 1.0),
+    ];
+    let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
+    let sub = BlendState {
+        color_equation: BlendEquation::ReverseSubtract,
+        src_color: BlendFactor::SrcAlpha,
+        dst_color: BlendFactor::One,
+        ..BlendState::over()
+    };
+    for format in [
+        ColorFormat::Rgba32F,
+        ColorFormat::Rgba8Unorm,
+        ColorFormat::Rgba8Srgb,
+    ] {
+        for blend in [None, Some(BlendState::over()), Some(sub)] {
+            let render = |fs: &dyn Fn(&mut RenderTarget, &PipelineState), pattern| {
+                let mut t =
+                    RenderTarget::with_format(53, 41, DepthFormat::Unorm24, pattern, format)
+                        .unwrap();
+                t.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
+                let st = PipelineState {
+                    blend,
+                    ..PipelineState::default()
+                };
+                fs(&mut t, &st);
+                let mut bits = target_bits(&t);
+                bits.extend(t.resolve_rgba8().iter().map(|b| u32::from_le_bytes(*b)));
+                bits
+            };
+            let vs = &vs;
+            let with = |mixed: bool| {
+                move |t: &mut RenderTarget, st: &PipelineState| {
+                    for k in 0..2 {
+                        let tri = &tris[3 * k..3 * k + 3];
+                        draw(t, st, vs, &Coded { mixed }, tri, &[0, 1, 2]).unwrap();
+                    }
+                }
+            };
+            let general = render(&with(false), SamplePattern::Grid(1));
+            let what = format!("{format:?} {blend:?}");
+            assert!(
+                render(&with(false), SamplePattern::Single) == general,
+                "{what}"
+            );
+            assert!(
+                render(&with(true), SamplePattern::Single) == general,
+                "mixed {what}"
+            );
+        }
+    }
+}
+
 #[test]
 fn block_output_uniform_then_per_pixel_writes() {
     // `set_uniform` alone shades the block uniformly; a later `set` keeps the uniform colour

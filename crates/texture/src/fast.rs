@@ -1132,31 +1132,38 @@ fn fixed_level<S: Wrap, T: Wrap, D: FastTexel>(data: &[D], l: LevelInfo, st: Vec
     [ch(0), ch(1), ch(2), ch(3)]
 }
 
-/// The value of four codes: the exact `c/255` of the RGBA8 decoding.
+/// The fixed-point lookup on levels `l1`, `l2` with weight `f` of `l2` (0: `l1` only), as
+/// its four channel codes in one little-endian word (R in the low byte).
 #[inline(always)]
-fn fixed_value(c: [i32; 4]) -> Vec4 {
-    unorm8x4([c[0] as u8, c[1] as u8, c[2] as u8, c[3] as u8])
-}
-
-/// The fixed-point lookup on levels `l1`, `l2` with weight `f` of `l2` (0: `l1` only).
-#[inline(always)]
-fn fixed_levels<S: Wrap, T: Wrap, D: FastTexel>(
+fn fixed_codes<S: Wrap, T: Wrap, D: FastTexel>(
     data: &[D],
     (l1, l2, f): (LevelInfo, LevelInfo, f32),
     st: Vec2,
-) -> Vec4 {
+) -> u32 {
     let a = fixed_level::<S, T, D>(data, l1, st);
-    if f == 0.0 {
-        return fixed_value(a);
-    }
-    let b = fixed_level::<S, T, D>(data, l2, st);
-    let w = fixed_mip_weight(f);
-    fixed_value([
-        lerp8(a[0], b[0], w),
-        lerp8(a[1], b[1], w),
-        lerp8(a[2], b[2], w),
-        lerp8(a[3], b[3], w),
-    ])
+    let c = if f == 0.0 {
+        a
+    } else {
+        let b = fixed_level::<S, T, D>(data, l2, st);
+        let w = fixed_mip_weight(f);
+        [
+            lerp8(a[0], b[0], w),
+            lerp8(a[1], b[1], w),
+            lerp8(a[2], b[2], w),
+            lerp8(a[3], b[3], w),
+        ]
+    };
+    u32::from_le_bytes(c.map(|c| c as u8))
+}
+
+/// [`fixed_codes`] decoded: the exact `c/255` of each code.
+#[inline(always)]
+fn fixed_levels<S: Wrap, T: Wrap, D: FastTexel>(
+    data: &[D],
+    levels: (LevelInfo, LevelInfo, f32),
+    st: Vec2,
+) -> Vec4 {
+    unorm8x4(fixed_codes::<S, T, D>(data, levels, st).to_le_bytes())
 }
 
 /// [`sample_k`] in fixed point (`K` 1 bilinear, 2 trilinear): the same λ and levels.
@@ -1178,15 +1185,16 @@ fn fixed_sample_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
     fixed_levels::<S, T, D>(data, (l1, l2, f), st)
 }
 
-/// [`quad_k`] in fixed point: λ and the levels once.
+/// [`quad_k`] in fixed point: λ and the levels once; the four points' codes
+/// ([`fixed_codes`]).
 #[inline(always)]
-fn fixed_quad_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
+fn fixed_quad_codes_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
     img: &Image<D>,
     lod: &LodParams,
     st: [Vec2; 4],
     dx: Vec2,
     dy: Vec2,
-) -> [Vec4; 4] {
+) -> [u32; 4] {
     let (data, l) = img.base();
     let (data, levels) = if K == 1 {
         (data, (l, l, 0.0))
@@ -1195,12 +1203,57 @@ fn fixed_quad_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
         let (data, l1, l2, f) = trilinear_levels(img, lambda);
         (data, (l1, l2, f))
     };
-    let one = |p: Vec2| fixed_levels::<S, T, D>(data, levels, nan_to_zero(p));
+    let one = |p: Vec2| fixed_codes::<S, T, D>(data, levels, nan_to_zero(p));
     [one(st[0]), one(st[1]), one(st[2]), one(st[3])]
 }
 
-/// [`block_k`] in fixed point: the 16-bit lane kernel ([`block_rows_fixed`]) when the
-/// block qualifies, else [`fixed_quad_k`] per active quad.
+/// [`fixed_quad_codes_k`] decoded.
+#[inline(always)]
+fn fixed_quad_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
+    img: &Image<D>,
+    lod: &LodParams,
+    st: [Vec2; 4],
+    dx: Vec2,
+    dy: Vec2,
+) -> [Vec4; 4] {
+    fixed_quad_codes_k::<K, S, T, D>(img, lod, st, dx, dy).map(|w| unorm8x4(w.to_le_bytes()))
+}
+
+/// [`block_k`] in fixed point, as codes (one little-endian word per pixel, row-major; 0 for
+/// the pixels of quads with no active pixel): the 16-bit lane kernel ([`block_rows_fixed`])
+/// when the block qualifies, else [`fixed_quad_codes_k`] per active quad.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn fixed_block_codes_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
+    img: &Image<D>,
+    lod: &LodParams,
+    s: &[f32; 16],
+    t: &[f32; 16],
+    dx: &[Vec2; 4],
+    dy: &[Vec2; 4],
+    mask: u16,
+    out: &mut [u32; 16],
+) {
+    let (_, l) = img.base();
+    let hl = (K == 2).then(|| lod::half_log2_rho4(dx, dy, l.wf, l.hf));
+    if block_rows_fixed::<S, T, D>(img, lod, hl, s, t, mask, out) {
+        return;
+    }
+    for (q, px) in BLOCK_QUADS.iter().enumerate() {
+        let c = if mask & (0x33 << QUAD_SHIFT[q]) == 0 {
+            [0; 4]
+        } else {
+            let st = [px[0], px[1], px[2], px[3]].map(|k| Vec2::new(s[k], t[k]));
+            fixed_quad_codes_k::<K, S, T, D>(img, lod, st, dx[q], dy[q])
+        };
+        for (i, &k) in px.iter().enumerate() {
+            out[k] = c[i];
+        }
+    }
+}
+
+/// [`fixed_block_codes_k`] decoded into four channel planes (the exact `c/255`; the zero
+/// code of a skipped quad decodes to 0).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn fixed_block_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
@@ -1213,22 +1266,12 @@ fn fixed_block_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
     mask: u16,
     out: &mut [[f32; 16]; 4],
 ) {
-    let (_, l) = img.base();
-    let hl = (K == 2).then(|| lod::half_log2_rho4(dx, dy, l.wf, l.hf));
-    if block_rows_fixed::<S, T, D>(img, lod, hl, s, t, mask, out) {
-        return;
-    }
-    for (q, px) in BLOCK_QUADS.iter().enumerate() {
-        let c = if mask & (0x33 << QUAD_SHIFT[q]) == 0 {
-            [Vec4::ZERO; 4]
-        } else {
-            let st = [px[0], px[1], px[2], px[3]].map(|k| Vec2::new(s[k], t[k]));
-            fixed_quad_k::<K, S, T, D>(img, lod, st, dx[q], dy[q])
-        };
-        for (i, &k) in px.iter().enumerate() {
-            for (ch, o) in out.iter_mut().enumerate() {
-                o[k] = c[i][ch];
-            }
+    let mut codes = [0u32; 16];
+    fixed_block_codes_k::<K, S, T, D>(img, lod, s, t, dx, dy, mask, &mut codes);
+    for r in 0..4 {
+        let words = glam::UVec4::from_slice(&codes[4 * r..4 * r + 4]);
+        for (ch, o) in out.iter_mut().enumerate() {
+            unorm_lanes(byte_lanes(words, ch as u32)).write_to_slice(&mut o[4 * r..4 * r + 4]);
         }
     }
 }
@@ -1330,8 +1373,9 @@ fn fixed_row<D: FastTexel>(
 
 /// [`block_rows`] in fixed point: the same level choice (`half_log2_rho` `None` for the
 /// bilinear kind: the base level only), [`fixed_row`] per row and level, the level blend of
-/// [`fixed_levels`] per pixel pair (a pair lies in one quad), the codes decoded exactly.
-/// Returns `false`, having written nothing, when the block does not qualify.
+/// [`fixed_codes`] per pixel pair (a pair lies in one quad); the codes as one word per pixel
+/// (0 for the pixels of quads with no active pixel). Returns `false`, having written
+/// nothing, when the block does not qualify.
 #[inline(always)]
 fn block_rows_fixed<S: Wrap, T: Wrap, D: FastTexel>(
     img: &Image<D>,
@@ -1340,7 +1384,7 @@ fn block_rows_fixed<S: Wrap, T: Wrap, D: FastTexel>(
     s: &[f32; 16],
     t: &[f32; 16],
     mask: u16,
-    out: &mut [[f32; 16]; 4],
+    out: &mut [u32; 16],
 ) -> bool {
     use wide::bytemuck::cast;
     use wide::{i16x8, u8x16, u16x8, u32x4};
@@ -1395,10 +1439,16 @@ fn block_rows_fixed<S: Wrap, T: Wrap, D: FastTexel>(
         .fast_round_int()
         .to_array();
     let (k256, k128) = (u16x8::splat(256), u16x8::splat(128));
-    let live = |q: usize| mask & (0x33 << QUAD_SHIFT[q]) != 0;
+    let live = |q: usize| {
+        if mask & (0x33 << QUAD_SHIFT[q]) != 0 {
+            u32::MAX
+        } else {
+            0
+        }
+    };
     let keep = [
-        glam::BVec4A::new(live(0), live(0), live(1), live(1)),
-        glam::BVec4A::new(live(2), live(2), live(3), live(3)),
+        u32x4::new([live(0), live(0), live(1), live(1)]),
+        u32x4::new([live(2), live(2), live(3), live(3)]),
     ];
     for r in 0..4 {
         let mut codes = fixed_row(da, wa, fa[r]);
@@ -1410,19 +1460,15 @@ fn block_rows_fixed<S: Wrap, T: Wrap, D: FastTexel>(
             }
         }
         // Codes ≤ 255: the saturating pack to bytes is exact; the four words are the row's
-        // four pixels, decoded as RGBA8 texels are.
+        // four pixels.
         let bytes = u8x16::narrow_i16x8(cast::<u16x8, i16x8>(codes[0]), cast(codes[1]));
-        let words = glam::UVec4::from_array(cast::<u8x16, u32x4>(bytes).to_array());
-        let k = keep[r / 2];
-        for (ch, o) in out.iter_mut().enumerate() {
-            let v = unorm_lanes(byte_lanes(words, ch as u32));
-            let v = if mask == u16::MAX {
-                v
-            } else {
-                Vec4::select(k, v, Vec4::ZERO)
-            };
-            v.write_to_slice(&mut o[4 * r..4 * r + 4]);
-        }
+        let words = cast::<u8x16, u32x4>(bytes);
+        let words = if mask == u16::MAX {
+            words
+        } else {
+            words & keep[r / 2]
+        };
+        out[4 * r..4 * r + 4].copy_from_slice(&words.to_array());
     }
     true
 }
@@ -1637,6 +1683,21 @@ impl FastImage<'_> {
         each_fast!(self, img => run_block(p, img, s, st, dx, dy, mask, out))
     }
 
+    /// [`run_block_codes`] on the typed image.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn run_block_codes(
+        self,
+        p: Plan,
+        s: &Sampler,
+        st: (&[f32; 16], &[f32; 16]),
+        dx: &[Vec2; 4],
+        dy: &[Vec2; 4],
+        mask: u16,
+    ) -> Option<[u32; 16]> {
+        each_fast!(self, img => run_block_codes(p, img, s, st, dx, dy, mask))
+    }
+
     /// [`run_quad`] on the typed image.
     #[inline]
     pub(crate) fn run_quad(
@@ -1668,6 +1729,38 @@ pub(crate) fn run_block<D: FastTexel>(
         return dispatch_fixed!(p, fixed_block_k, img, &s.lod, st.0, st.1, dx, dy, mask, out);
     }
     dispatch!(p, block_k, img, &s.lod, st.0, st.1, dx, dy, mask, out)
+}
+
+/// [`run_block`]'s codes on a fixed-point plan (the 8-bit filter of an RGBA8 image: every
+/// result is a code), else `None`.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_block_codes<D: FastTexel>(
+    p: Plan,
+    img: &Image<D>,
+    s: &Sampler,
+    st: (&[f32; 16], &[f32; 16]),
+    dx: &[Vec2; 4],
+    dy: &[Vec2; 4],
+    mask: u16,
+) -> Option<[u32; 16]> {
+    if !p.fixed() {
+        return None;
+    }
+    let mut out = [0u32; 16];
+    dispatch_fixed!(
+        p,
+        fixed_block_codes_k,
+        img,
+        &s.lod,
+        st.0,
+        st.1,
+        dx,
+        dy,
+        mask,
+        &mut out
+    );
+    Some(out)
 }
 
 /// The fast lookup when `s` and the image allow one, else `None`.
@@ -2105,11 +2198,15 @@ mod tests {
                     };
                     let (ss, ts) = (st.map(|p| p.x), st.map(|p| p.y));
                     let out = b.sample_block(&ss, &ts, &dx, &dy, mask);
+                    let codes = b.sample_block_rgba8(&ss, &ts, &dx, &dy, mask);
+                    // Every fast fixed-point lookup has codes (the general path, taken by
+                    // Repeat on a non-power-of-two side, has none).
+                    assert_eq!(codes.is_some(), b.is_fast(), "{w}×{h} {s:?}");
                     let img = tex.unorm8_image().unwrap();
                     let (_, l) = img.base();
                     let hl = (s.mip == MipFilter::Linear)
                         .then(|| lod::half_log2_rho4(&dx, &dy, l.wf, l.hf));
-                    let mut o = [[0.0f32; 16]; 4];
+                    let mut o = [0u32; 16];
                     // (Repeat on a non-power-of-two side is the general path, exact.)
                     let direct = b.is_fast()
                         && match (s.wrap_s, s.wrap_t) {
@@ -2141,9 +2238,12 @@ mod tests {
                             let want = if active { one } else { Vec4::ZERO };
                             let got = Vec4::new(out[0][k], out[1][k], out[2][k], out[3][k]);
                             assert_eq!(bits(got), bits(want), "block {what}");
+                            let decode = |w: u32| unorm8x4(w.to_le_bytes());
+                            if let Some(c) = codes {
+                                assert_eq!(bits(decode(c[k])), bits(want), "codes {what}");
+                            }
                             if direct {
-                                let d = Vec4::new(o[0][k], o[1][k], o[2][k], o[3][k]);
-                                assert_eq!(bits(d), bits(want), "lanes {what}");
+                                assert_eq!(bits(decode(o[k])), bits(want), "lanes {what}");
                             }
                         }
                     }
@@ -2152,6 +2252,15 @@ mod tests {
         }
         // 977 of the 4800 blocks (most screen-like ones on the fast sizes) take it.
         assert!(lane_kernel > 500, "{lane_kernel}");
+        // The exact filter has no codes.
+        let linear8 = random_texture8(64, 16, 5, ColorSpace::Linear);
+        let (zero, d) = ([0.0; 16], [Vec2::ZERO; 4]);
+        for s in &samplers() {
+            assert_eq!(
+                linear8.bind(s).sample_block_rgba8(&zero, &zero, &d, &d, 1),
+                None
+            );
+        }
         // Other storages ignore the knob.
         let f = random_texture(64, 16, 3);
         let srgb = random_texture8(64, 16, 4, ColorSpace::Srgb);
@@ -2161,6 +2270,10 @@ mod tests {
                     precision: FilterPrecision::Exact,
                     ..*s
                 };
+                assert_eq!(
+                    tex.bind(s).sample_block_rgba8(&zero, &zero, &d, &d, 1),
+                    None
+                );
                 for _ in 0..50 {
                     let st = Vec2::new(coord(&mut rng), coord(&mut rng));
                     let (dx, dy) = (derivative(&mut rng), derivative(&mut rng));

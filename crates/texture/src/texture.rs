@@ -624,6 +624,28 @@ impl BoundTexture<'_> {
         }
         out
     }
+
+    /// [`sample_block`](Self::sample_block) as RGBA8 codes, when every result of the bound
+    /// lookup is one: the 8-bit filter ([`FilterPrecision::Fixed8`](crate::FilterPrecision))
+    /// on an RGBA8 linear texture. One little-endian word per pixel (R in the low byte),
+    /// row-major, 0 for the pixels of quads with no active pixel; `None` for every other
+    /// texture and sampler.
+    ///
+    /// Code `c` stands for exactly the `c/255` (correctly rounded) that `sample_block`
+    /// returns, so a rasterizer storing to an RGBA8 target can take the codes as they are:
+    /// decoding them and encoding again gives them back.
+    #[inline]
+    pub fn sample_block_rgba8(
+        &self,
+        s: &[f32; 16],
+        t: &[f32; 16],
+        dst_dx: &[Vec2; 4],
+        dst_dy: &[Vec2; 4],
+        mask: u16,
+    ) -> Option<[u32; 16]> {
+        let (img, p) = self.fast?;
+        img.run_block_codes(p, &self.sampler, (s, t), dst_dx, dst_dy, mask)
+    }
 }
 
 /// Reserves `w·h` texels, reporting an allocation the system refuses as
