@@ -63,6 +63,8 @@ use glam::{Vec3, Vec4};
 
 use crate::bvh::{Bvh, TIE_SLACK, closer};
 use crate::ray::Ray;
+#[cfg(target_arch = "x86_64")]
+use crate::triangle::intersect_triangle4_avx;
 use crate::triangle::{Hit4, Triangle4, TriangleRay, intersect_triangle4};
 
 /// Exit widening `2γ₃` (see [`crate::bvh`]).
@@ -375,12 +377,14 @@ impl Node8 {
 /// the child ranking ([`TriangleBvh8::rank8`]) and the prefetch hint. They are parameters so
 /// that one traversal source serves both instruction sets: the AVX2 versions are closures
 /// built inside `#[target_feature]` functions, whose features they inherit.
-struct Kernels<'a, N, S, R, P> {
+struct Kernels<'a, N, S, R, P, T> {
     /// The tree's nodes, in the format `slab` reads.
     nodes: &'a [N],
     slab: S,
     rank: R,
     prefetch: P,
+    /// The batched triangle test ([`intersect_triangle4`] or its AVX2 transcription).
+    tri: T,
 }
 
 /// [`Kernels::slab`]: hit mask and entry distances of a node's children.
@@ -390,6 +394,43 @@ impl<N, F: Fn(&N, &Ray8, f32) -> (u32, [Vec4; 2])> Slab<N> for F {}
 /// [`Kernels::rank`]: per lane, the number of nearer lanes.
 trait Rank: Fn([f32; 8]) -> [u32; 8] {}
 impl<F: Fn([f32; 8]) -> [u32; 8]> Rank for F {}
+
+/// [`Kernels::tri`]: the watertight test of one leaf batch. A trait with an
+/// `#[inline(always)]` method rather than a closure like the other kernels: a closure holding
+/// the (large) AVX2 test was not inlined, and the call per leaf visit, with the caller's vector
+/// registers spilled around it, cost more than the test saved.
+trait Tri {
+    /// The test of `b` against `tr` on `(0, t_max]`.
+    fn test(&self, tr: &TriangleRay, b: &Triangle4, t_max: f32) -> Hit4;
+}
+
+/// [`intersect_triangle4`].
+struct TriPortable;
+
+impl Tri for TriPortable {
+    #[inline(always)]
+    fn test(&self, tr: &TriangleRay, b: &Triangle4, t_max: f32) -> Hit4 {
+        intersect_triangle4(tr, b, t_max)
+    }
+}
+
+/// [`intersect_triangle4_avx`]; only the AVX2 entry points (`with_avx2`, inside
+/// `#[target_feature(enable = "avx2,fma")]` functions) make one.
+#[cfg(target_arch = "x86_64")]
+struct TriAvx2(());
+
+#[cfg(target_arch = "x86_64")]
+impl Tri for TriAvx2 {
+    #[inline(always)]
+    fn test(&self, tr: &TriangleRay, b: &Triangle4, t_max: f32) -> Hit4 {
+        #[allow(unsafe_code)]
+        // SAFETY: a `TriAvx2` exists only inside the AVX2 entry points, which run only under
+        // an `Isa::Avx2Fma` (see `closest_isa`), and this method is inlined into them.
+        unsafe {
+            intersect_triangle4_avx(tr, b, t_max)
+        }
+    }
+}
 
 /// [`Kernels::prefetch`]: a cache hint for one line.
 trait Prefetch: Fn(*const u8) {}
@@ -562,6 +603,7 @@ macro_rules! with_portable {
                 slab: TriangleBvh8::slab8,
                 rank: TriangleBvh8::rank8,
                 prefetch: |_: *const u8| {},
+                tri: TriPortable,
             };
             $body
         } else {
@@ -570,6 +612,7 @@ macro_rules! with_portable {
                 slab: TriangleBvh8::slab8q,
                 rank: TriangleBvh8::rank8,
                 prefetch: |_: *const u8| {},
+                tri: TriPortable,
             };
             $body
         }
@@ -587,6 +630,7 @@ macro_rules! with_avx2 {
                 slab: |n: &Node8, r: &Ray8, t: f32| TriangleBvh8::slab8_avx(n, r, t),
                 rank: |t: [f32; 8]| TriangleBvh8::rank8_avx(t),
                 prefetch: |p: *const u8| prefetch_line(p),
+                tri: TriAvx2(()),
             };
             $body
         } else {
@@ -595,6 +639,7 @@ macro_rules! with_avx2 {
                 slab: |n: &QNode8, r: &Ray8, t: f32| TriangleBvh8::slab8q_avx(n, r, t),
                 rank: |t: [f32; 8]| TriangleBvh8::rank8_avx(t),
                 prefetch: |p: *const u8| prefetch_line(p),
+                tri: TriAvx2(()),
             };
             $body
         }
@@ -1164,7 +1209,7 @@ impl TriangleBvh8 {
         ray: &Ray,
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
-        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
     ) -> Option<Option<Closest>> {
         let r8 = Ray8::new(ray.origin, ray.direction)?;
         let tr = TriangleRay::new(ray);
@@ -1177,7 +1222,7 @@ impl TriangleBvh8 {
         ray: &Ray,
         t_max: f32,
         stack: &mut [u32; STACK],
-        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
     ) -> Option<bool> {
         let r8 = Ray8::new(ray.origin, ray.direction)?;
         let tr = TriangleRay::new(ray);
@@ -1329,7 +1374,7 @@ impl TriangleBvh8 {
         rays: &[Ray],
         t_max: f32,
         out: &mut [Option<Option<Closest>>],
-        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
     ) {
         let idle = ClosestWalk {
             tr: TriangleRay::new(&Ray::new(Vec3::ZERO, Vec3::X)),
@@ -1386,10 +1431,10 @@ impl TriangleBvh8 {
     fn closest_step<N: WideNode>(
         &self,
         w: &mut ClosestWalk,
-        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
     ) -> bool {
         if w.cur & LEAF_BIT != 0 {
-            self.leaf_closest(w.cur & !LEAF_BIT, &w.tr, &mut w.t_max, &mut w.best);
+            self.leaf_closest(w.cur & !LEAF_BIT, &w.tr, &mut w.t_max, &mut w.best, &k.tri);
             w.reach = w.t_max + w.t_max * TIE_SLACK;
         } else {
             let n = &k.nodes[w.cur as usize];
@@ -1456,7 +1501,7 @@ impl TriangleBvh8 {
         rays: &[Ray],
         t_max: f32,
         out: &mut [Option<bool>],
-        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
     ) {
         let idle = AnyWalk {
             tr: TriangleRay::new(&Ray::new(Vec3::ZERO, Vec3::X)),
@@ -1511,7 +1556,7 @@ impl TriangleBvh8 {
     fn occluded_step<N: WideNode>(
         &self,
         w: &mut AnyWalk,
-        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
     ) -> Option<bool> {
         let n = &k.nodes[w.cur as usize];
         let child = n.child();
@@ -1521,7 +1566,9 @@ impl TriangleBvh8 {
             m &= m - 1;
             let c = child[i];
             if c & LEAF_BIT != 0 {
-                if intersect_triangle4(&w.tr, &self.batches[(c & !LEAF_BIT) as usize], w.t_max).mask
+                if k.tri
+                    .test(&w.tr, &self.batches[(c & !LEAF_BIT) as usize], w.t_max)
+                    .mask
                     != 0
                 {
                     return Some(true);
@@ -1547,7 +1594,7 @@ impl TriangleBvh8 {
         t_max: f32,
         out: &mut [Option<Option<Closest>>],
         stack: &mut [(u32, f32); STACK],
-        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
     ) {
         for (ray, o) in rays.iter().zip(out.iter_mut()) {
             *o = if !ray.is_valid() {
@@ -1565,7 +1612,7 @@ impl TriangleBvh8 {
         t_max: f32,
         out: &mut [Option<bool>],
         stack: &mut [u32; STACK],
-        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
     ) {
         for (ray, o) in rays.iter().zip(out.iter_mut()) {
             *o = if !ray.is_valid() {
@@ -1623,9 +1670,16 @@ impl TriangleBvh8 {
 
     /// Tests one batch against the best hit so far.
     #[inline(always)]
-    fn leaf_closest(&self, batch: u32, tr: &TriangleRay, t_max: &mut f32, best: &mut Closest) {
+    fn leaf_closest(
+        &self,
+        batch: u32,
+        tr: &TriangleRay,
+        t_max: &mut f32,
+        best: &mut Closest,
+        tri: &impl Tri,
+    ) {
         let bt = &self.batches[batch as usize];
-        let h: Hit4 = intersect_triangle4(tr, bt, *t_max);
+        let h: Hit4 = tri.test(tr, bt, *t_max);
         if h.mask == 0 {
             return;
         }
@@ -1658,7 +1712,7 @@ impl TriangleBvh8 {
         r: &Ray8,
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
-        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
     ) -> Option<Closest> {
         let mut best = Closest {
             prim: u32::MAX,
@@ -1667,7 +1721,7 @@ impl TriangleBvh8 {
         };
         let mut t_max = t_max;
         if let Some(batch) = self.root_leaf {
-            self.leaf_closest(batch, tr, &mut t_max, &mut best);
+            self.leaf_closest(batch, tr, &mut t_max, &mut best, &k.tri);
         } else if !k.nodes.is_empty() {
             self.closest_loop(tr, r, t_max, &mut best, stack, k);
         }
@@ -1682,14 +1736,14 @@ impl TriangleBvh8 {
         mut t_max: f32,
         best: &mut Closest,
         stack: &mut [(u32, f32); STACK],
-        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
     ) {
         let mut sp = 0usize;
         let mut cur = 0u32;
         let mut reach = t_max + t_max * TIE_SLACK;
         loop {
             if cur & LEAF_BIT != 0 {
-                self.leaf_closest(cur & !LEAF_BIT, tr, &mut t_max, best);
+                self.leaf_closest(cur & !LEAF_BIT, tr, &mut t_max, best, &k.tri);
                 reach = t_max + t_max * TIE_SLACK;
             } else {
                 let n = &k.nodes[cur as usize];
@@ -1770,10 +1824,10 @@ impl TriangleBvh8 {
         r: &Ray8,
         t_max: f32,
         stack: &mut [u32; STACK],
-        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
     ) -> bool {
         if let Some(batch) = self.root_leaf {
-            return intersect_triangle4(tr, &self.batches[batch as usize], t_max).mask != 0;
+            return k.tri.test(tr, &self.batches[batch as usize], t_max).mask != 0;
         }
         !k.nodes.is_empty() && self.occluded_loop(tr, r, t_max, stack, k)
     }
@@ -1785,10 +1839,9 @@ impl TriangleBvh8 {
         r: &Ray8,
         t_max: f32,
         stack: &mut [u32; STACK],
-        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch>,
+        k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
     ) -> bool {
-        let hit =
-            |batch: u32| intersect_triangle4(tr, &self.batches[batch as usize], t_max).mask != 0;
+        let hit = |batch: u32| k.tri.test(tr, &self.batches[batch as usize], t_max).mask != 0;
         let reach = t_max + t_max * TIE_SLACK;
         let mut sp = 0usize;
         let mut cur = 0u32;

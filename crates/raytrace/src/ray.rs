@@ -14,7 +14,7 @@
 //! The surface is therefore strictly behind the new origin, whatever the scale of the scene:
 //! the offset grows with `|p|` exactly as the error does, which a fixed epsilon cannot.
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 use infographe_math::float::{next_down, next_up};
 
 /// The fraction of a shadow segment left out at the light's end, as pbrt's `ShadowEpsilon`:
@@ -45,8 +45,15 @@ impl Ray {
 
     /// `true` when origin and direction are finite and the direction is not zero: the only
     /// rays the intersection routines accept (others are reported as misses).
+    ///
+    /// Evaluated as two four-lane masks (the last lane repeats `z`): the scalar form took ~40
+    /// instructions per ray of the 8-wide traversal's slice API, this one about a quarter.
+    #[inline]
     pub fn is_valid(&self) -> bool {
-        self.origin.is_finite() && self.direction.is_finite() && self.direction != Vec3::ZERO
+        let (o, d) = (self.origin, self.direction);
+        let ov = Vec4::new(o.x, o.y, o.z, o.z);
+        let dv = Vec4::new(d.x, d.y, d.z, d.z);
+        (ov.is_finite_mask() & dv.is_finite_mask()).all() && dv.cmpne(Vec4::ZERO).any()
     }
 }
 
@@ -156,6 +163,35 @@ pub fn spawn_ray_between(from: PointErr, n_from: Vec3, to: PointErr, n_to: Vec3)
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ray_is_valid_equals_componentwise_definition() {
+        // Every placement of a non-finite or zero value in origin and direction, against the
+        // definition written out per component.
+        let pool = [
+            0.0,
+            -0.0,
+            1.0,
+            -3.5,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            1e-40,
+        ];
+        let n = pool.len();
+        for k in 0..n.pow(3) * 4 {
+            let d = Vec3::new(pool[k % n], pool[k / n % n], pool[k / (n * n) % n]);
+            let o = match k / n.pow(3) {
+                0 => Vec3::ZERO,
+                1 => Vec3::new(f32::NAN, 0.0, 0.0),
+                2 => Vec3::new(0.0, 0.0, f32::INFINITY),
+                _ => Vec3::new(1.0, -2.0, 1e30),
+            };
+            let want = [o.x, o.y, o.z, d.x, d.y, d.z].iter().all(|c| c.is_finite())
+                && (d.x != 0.0 || d.y != 0.0 || d.z != 0.0);
+            assert_eq!(Ray::new(o, d).is_valid(), want, "{o:?} {d:?}");
+        }
+    }
 
     #[test]
     fn offset_ray_origin_leaves_error_box_on_the_side_of_w() {

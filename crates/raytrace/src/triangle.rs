@@ -23,36 +23,41 @@ use crate::ray::{PointErr, Ray};
 /// The per-ray constants of the watertight test: axis permutation and shear.
 #[derive(Debug, Clone, Copy)]
 pub struct TriangleRay {
-    /// The ray origin (the vertices are translated by it before anything else).
-    o: [f32; 3],
-    kx: usize,
-    ky: usize,
-    kz: usize,
-    sx: f32,
-    sy: f32,
-    sz: f32,
+    /// The ray origin (the vertices are translated by it before anything else), in the
+    /// permuted order `[o[kx], o[ky], o[kz]]`.
+    pub(crate) op: [f32; 3],
+    pub(crate) kx: usize,
+    pub(crate) ky: usize,
+    pub(crate) kz: usize,
+    pub(crate) sx: f32,
+    pub(crate) sy: f32,
+    pub(crate) sz: f32,
 }
 
 impl TriangleRay {
     /// Precomputes the permutation and shear of `ray`. The direction must be non-zero and
-    /// finite (see [`Ray::is_valid`]).
-    #[inline]
+    /// finite (see [`Ray::is_valid`]). Always inlined: out of line, the traversals paid a call
+    /// and a round trip of the result through memory.
+    #[inline(always)]
     pub fn new(ray: &Ray) -> Self {
         let d = ray.direction;
         let ad = d.abs();
-        // z is the axis where |d| is largest, so that the shear divides by the largest value.
-        let kz = if ad.x > ad.y {
-            if ad.x > ad.z { 0 } else { 2 }
-        } else if ad.y > ad.z {
-            1
-        } else {
-            2
-        };
+        // z is the axis where |d| is largest, so that the shear divides by the largest value;
+        // ties go as in pbrt's nested comparisons (`x > y ? (x > z ? x : z) : (y > z ? y : z)`),
+        // here chosen by selects, not branches: on random rays the nested `if`s mispredicted
+        // ~0.9 times per ray (callgrind branch simulation).
+        // (`<=` is `!(>)` here: the direction is finite, no NaN.)
+        let y_wins = ad.x <= ad.y;
+        let m = if y_wins { ad.y } else { ad.x };
+        let kz = if m > ad.z { usize::from(y_wins) } else { 2 };
         let kx = if kz == 2 { 0 } else { kz + 1 };
         let ky = if kx == 2 { 0 } else { kx + 1 };
-        let (dx, dy, dz) = (d[kx], d[ky], d[kz]);
+        // Four-lane copies indexed by `k & 3`: no bounds check, no branch.
+        let (o, d) = (ray.origin, ray.direction);
+        let (oa, da) = ([o.x, o.y, o.z, o.z], [d.x, d.y, d.z, d.z]);
+        let (dx, dy, dz) = (da[kx & 3], da[ky & 3], da[kz & 3]);
         Self {
-            o: ray.origin.to_array(),
+            op: [oa[kx & 3], oa[ky & 3], oa[kz & 3]],
             kx,
             ky,
             kz,
@@ -102,7 +107,7 @@ pub fn intersect_triangle_arrays(
 ) -> Option<TriangleHit> {
     // Translate vertices to the ray origin, then permute and shear.
     let (kx, ky, kz) = (tr.kx, tr.ky, tr.kz);
-    let (ox, oy, oz) = (tr.o[kx], tr.o[ky], tr.o[kz]);
+    let [ox, oy, oz] = tr.op;
     let (mut p0x, mut p0y, mut p0z) = (p[0][kx] - ox, p[0][ky] - oy, p[0][kz] - oz);
     let (mut p1x, mut p1y, mut p1z) = (p[1][kx] - ox, p[1][ky] - oy, p[1][kz] - oz);
     let (mut p2x, mut p2y, mut p2z) = (p[2][kx] - ox, p[2][ky] - oy, p[2][kz] - oz);
@@ -253,11 +258,7 @@ fn edge4(ax: Vec4, ay: Vec4, bx: Vec4, by: Vec4) -> [f64; 4] {
 #[inline(always)]
 pub fn intersect_triangle4(tr: &TriangleRay, b: &Triangle4, t_max: f32) -> Hit4 {
     let (kx, ky, kz) = (tr.kx, tr.ky, tr.kz);
-    let (ox, oy, oz) = (
-        Vec4::splat(tr.o[kx]),
-        Vec4::splat(tr.o[ky]),
-        Vec4::splat(tr.o[kz]),
-    );
+    let [ox, oy, oz] = tr.op.map(Vec4::splat);
     let (sx, sy) = (Vec4::splat(tr.sx), Vec4::splat(tr.sy));
     let mut x = [Vec4::ZERO; 3];
     let mut y = [Vec4::ZERO; 3];
@@ -326,6 +327,161 @@ pub fn intersect_triangle4(tr: &TriangleRay, b: &Triangle4, t_max: f32) -> Hit4 
     out.b1 = e1 * inv_det;
     out.b2 = e2 * inv_det;
     out
+}
+
+/// [`intersect_triangle4`] written with AVX2 intrinsics: **the same IEEE operations in the
+/// same order and operand order on each lane** (`a + b` is `addps(a, b)` as in glam, the f64
+/// edge functions one `ymm` register per edge, no fused operation anywhere), so the mask, `t`
+/// and barycentrics are the same bits as the portable version's (tested lane by lane against
+/// the scalar test). What it saves is the code around the arithmetic: the edge-sign verdict is
+/// one `movmskpd` of the combined comparisons, where the portable `[bool; 4]` was rebuilt
+/// from the vector lane by lane (callgrind: ~17 instructions per batch).
+///
+/// Not a `#[target_feature]` function: those cannot be `#[inline(always)]`, and this one is
+/// too large for the inliner to take on a hint, while a call per leaf visit (the caller's
+/// vector registers spilled around it) cost ~26 instructions per bunny random ray. Inlined
+/// into an AVX2 function, its intrinsics are inlined there too.
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA (the caller holds an `Isa::Avx2Fma`); call it from
+/// `#[target_feature(enable = "avx2,fma")]` code (elsewhere each intrinsic is a call).
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+#[inline(always)]
+pub unsafe fn intersect_triangle4_avx(tr: &TriangleRay, b: &Triangle4, t_max: f32) -> Hit4 {
+    // SAFETY: the caller guarantees AVX2 and FMA (this function's contract).
+    unsafe {
+        use std::arch::x86_64::{
+            __m128, _CMP_GT_OQ, _CMP_LT_OQ, _mm_add_ps, _mm_and_ps, _mm_castsi128_ps, _mm_cmpeq_ps,
+            _mm_cmpge_ps, _mm_cmpgt_ps, _mm_cmple_ps, _mm_cmplt_ps, _mm_div_ps, _mm_max_ps,
+            _mm_movemask_ps, _mm_mul_ps, _mm_or_ps, _mm_set1_epi32, _mm_set1_ps, _mm_setzero_ps,
+            _mm_sub_ps, _mm_xor_ps, _mm256_and_pd, _mm256_cmp_pd, _mm256_cvtpd_ps, _mm256_cvtps_pd,
+            _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd, _mm256_setzero_pd, _mm256_sub_pd,
+        };
+        let v = |x: Vec4| -> __m128 { x.into() };
+        let (kx, ky, kz) = (tr.kx, tr.ky, tr.kz);
+        let [ox, oy, oz] = tr.op.map(|c| _mm_set1_ps(c));
+        let (sx, sy) = (_mm_set1_ps(tr.sx), _mm_set1_ps(tr.sy));
+        let vert = |i: usize| {
+            let zi = _mm_sub_ps(v(b.p[i][kz]), oz);
+            let x = _mm_add_ps(_mm_sub_ps(v(b.p[i][kx]), ox), _mm_mul_ps(sx, zi));
+            let y = _mm_add_ps(_mm_sub_ps(v(b.p[i][ky]), oy), _mm_mul_ps(sy, zi));
+            (x, y, zi)
+        };
+        let (x0, y0, z0) = vert(0);
+        let (x1, y1, z1) = vert(1);
+        let (x2, y2, z2) = vert(2);
+        let edge = |ax: __m128, ay: __m128, bx: __m128, by: __m128| {
+            _mm256_sub_pd(
+                _mm256_mul_pd(_mm256_cvtps_pd(ax), _mm256_cvtps_pd(by)),
+                _mm256_mul_pd(_mm256_cvtps_pd(ay), _mm256_cvtps_pd(bx)),
+            )
+        };
+        let e0d = edge(x1, y1, x2, y2);
+        let e1d = edge(x2, y2, x0, y0);
+        let e2d = edge(x0, y0, x1, y1);
+        let zd = _mm256_setzero_pd();
+        let neg = _mm256_or_pd(
+            _mm256_or_pd(
+                _mm256_cmp_pd::<_CMP_LT_OQ>(e0d, zd),
+                _mm256_cmp_pd::<_CMP_LT_OQ>(e1d, zd),
+            ),
+            _mm256_cmp_pd::<_CMP_LT_OQ>(e2d, zd),
+        );
+        let pos = _mm256_or_pd(
+            _mm256_or_pd(
+                _mm256_cmp_pd::<_CMP_GT_OQ>(e0d, zd),
+                _mm256_cmp_pd::<_CMP_GT_OQ>(e1d, zd),
+            ),
+            _mm256_cmp_pd::<_CMP_GT_OQ>(e2d, zd),
+        );
+        let mixed = _mm256_movemask_pd(_mm256_and_pd(neg, pos)) as u32;
+        let mut out = Hit4 {
+            mask: 0,
+            t: Vec4::ZERO,
+            b0: Vec4::ZERO,
+            b1: Vec4::ZERO,
+            b2: Vec4::ZERO,
+        };
+        if mixed == 0xF {
+            return out;
+        }
+        let (e0, e1, e2) = (
+            _mm256_cvtpd_ps(e0d),
+            _mm256_cvtpd_ps(e1d),
+            _mm256_cvtpd_ps(e2d),
+        );
+        let det = _mm_add_ps(_mm_add_ps(e0, e1), e2);
+        let sz = _mm_set1_ps(tr.sz);
+        let (p0z, p1z, p2z) = (_mm_mul_ps(z0, sz), _mm_mul_ps(z1, sz), _mm_mul_ps(z2, sz));
+        let t_scaled = _mm_add_ps(
+            _mm_add_ps(_mm_mul_ps(e0, p0z), _mm_mul_ps(e1, p1z)),
+            _mm_mul_ps(e2, p2z),
+        );
+        let zero = _mm_setzero_ps();
+        let tm = _mm_set1_ps(t_max);
+        let abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fff_ffff));
+        let abs = |x: __m128| _mm_and_ps(x, abs_mask);
+        let reach = _mm_mul_ps(_mm_mul_ps(tm, abs(det)), _mm_set1_ps(1.0 + gamma(3)));
+        let det_neg = _mm_cmplt_ps(det, zero);
+        let det_pos = _mm_cmpgt_ps(det, zero);
+        let minus_t = _mm_xor_ps(t_scaled, _mm_set1_ps(-0.0));
+        let reject_scaled = _mm_or_ps(
+            _mm_and_ps(
+                det_neg,
+                _mm_or_ps(_mm_cmpge_ps(t_scaled, zero), _mm_cmpgt_ps(minus_t, reach)),
+            ),
+            _mm_and_ps(
+                det_pos,
+                _mm_or_ps(_mm_cmple_ps(t_scaled, zero), _mm_cmpgt_ps(t_scaled, reach)),
+            ),
+        );
+        let inv_det = _mm_div_ps(_mm_set1_ps(1.0), det);
+        let t = _mm_mul_ps(t_scaled, inv_det);
+        let max3 = |a: __m128, b: __m128, c: __m128| _mm_max_ps(_mm_max_ps(abs(a), abs(b)), abs(c));
+        let max_zt = max3(p0z, p1z, p2z);
+        let delta_z = _mm_mul_ps(_mm_set1_ps(gamma(3)), max_zt);
+        let max_xt = max3(x0, x1, x2);
+        let max_yt = max3(y0, y1, y2);
+        let delta_x = _mm_mul_ps(_mm_set1_ps(gamma(5)), _mm_add_ps(max_xt, max_zt));
+        let delta_y = _mm_mul_ps(_mm_set1_ps(gamma(5)), _mm_add_ps(max_yt, max_zt));
+        let delta_e = _mm_mul_ps(
+            _mm_set1_ps(2.0),
+            _mm_add_ps(
+                _mm_add_ps(
+                    _mm_mul_ps(_mm_mul_ps(_mm_set1_ps(gamma(2)), max_xt), max_yt),
+                    _mm_mul_ps(delta_y, max_xt),
+                ),
+                _mm_mul_ps(delta_x, max_yt),
+            ),
+        );
+        let max_e = max3(e0, e1, e2);
+        let delta_t = _mm_mul_ps(
+            _mm_mul_ps(
+                _mm_set1_ps(3.0),
+                _mm_add_ps(
+                    _mm_add_ps(
+                        _mm_mul_ps(_mm_mul_ps(_mm_set1_ps(gamma(3)), max_e), max_zt),
+                        _mm_mul_ps(delta_e, max_zt),
+                    ),
+                    _mm_mul_ps(delta_z, max_e),
+                ),
+            ),
+            abs(inv_det),
+        );
+        // Lanes rejected: mixed edge signs, det = 0, the scaled-distance test, t > t_max,
+        // t ≤ Δt (the portable `!cmpgt`/`!cmple`: NaN comparisons are false there too).
+        let reject = _mm_or_ps(
+            _mm_or_ps(_mm_cmpeq_ps(det, zero), reject_scaled),
+            _mm_or_ps(_mm_cmpgt_ps(t, tm), _mm_cmple_ps(t, delta_t)),
+        );
+        out.mask = !(_mm_movemask_ps(reject) as u32 | mixed) & 0xF;
+        out.t = t.into();
+        out.b0 = _mm_mul_ps(e0, inv_det).into();
+        out.b1 = _mm_mul_ps(e1, inv_det).into();
+        out.b2 = _mm_mul_ps(e2, inv_det).into();
+        out
+    }
 }
 
 /// `max` as SSE's `maxps` computes it (`a > b ? a : b`), used by the scalar test so that the
@@ -441,6 +597,20 @@ mod tests {
             };
             let tr = TriangleRay::new(&ray);
             let h4 = intersect_triangle4(&tr, &batch, t_max);
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+            {
+                #[allow(unsafe_code)]
+                // SAFETY: AVX2 and FMA were just detected.
+                let a = unsafe { intersect_triangle4_avx(&tr, &batch, t_max) };
+                assert_eq!(a.mask, h4.mask, "k {k}");
+                for lane in (0..4).filter(|l| h4.mask >> l & 1 == 1) {
+                    let got = [a.t, a.b0, a.b1, a.b2].map(|v| v[lane].to_bits());
+                    let want = [h4.t, h4.b0, h4.b1, h4.b2].map(|v| v[lane].to_bits());
+                    assert_eq!(got, want, "k {k} lane {lane}");
+                }
+            }
             for lane in 0..4 {
                 let (_, p) = tris[lane.min(n - 1)];
                 let scalar = intersect_triangle_arrays(&tr, &p, t_max);
@@ -458,6 +628,44 @@ mod tests {
         }
         // The test is only as good as its hits: most rays aim into the fan.
         assert!(hits > 3000, "{hits}");
+    }
+
+    #[test]
+    fn triangle_ray_axes_equal_nested_choice() {
+        // The branch-free axis choice against pbrt's nested comparisons, on directions whose
+        // components come from a small set (ties between |x|, |y| and |z| are frequent) and
+        // at random, with the permuted origin and the shear.
+        let pool = [0.0, -0.0, 1.0, -1.0, 2.0, -2.0, 0.5, 1e-30];
+        let mut rng = crate::testing::SplitMix::new(5);
+        for k in 0..4000 {
+            let c = |rng: &mut crate::testing::SplitMix| {
+                pool[(rng.next_u64() % pool.len() as u64) as usize]
+            };
+            let d = if k % 2 == 0 {
+                Vec3::new(c(&mut rng), c(&mut rng), c(&mut rng))
+            } else {
+                rng.vector(1.0)
+            };
+            if d == Vec3::ZERO {
+                continue;
+            }
+            let o = rng.vector(10.0);
+            let tr = TriangleRay::new(&Ray::new(o, d));
+            let ad = d.abs();
+            let kz = if ad.x > ad.y {
+                if ad.x > ad.z { 0 } else { 2 }
+            } else if ad.y > ad.z {
+                1
+            } else {
+                2
+            };
+            let kx = if kz == 2 { 0 } else { kz + 1 };
+            let ky = if kx == 2 { 0 } else { kx + 1 };
+            assert_eq!((tr.kx, tr.ky, tr.kz), (kx, ky, kz), "{d:?}");
+            assert_eq!(tr.op, [o[kx], o[ky], o[kz]]);
+            let want = [-d[kx] / d[kz], -d[ky] / d[kz], 1.0 / d[kz]].map(f32::to_bits);
+            assert_eq!([tr.sx, tr.sy, tr.sz].map(f32::to_bits), want, "{d:?}");
+        }
     }
 
     #[test]
