@@ -333,6 +333,15 @@ mod tests {
     use super::*;
 
     #[test]
+    fn div255_identity_holds_for_every_u16() {
+        // The lanes' `pmulhuw` form of `div255_round`'s last step: with `y = 256h + l`, both
+        // sides are `h` plus 1 exactly when `l + h ≥ 256`.
+        for y in 0..=u32::from(u16::MAX) {
+            assert_eq!((y + (y >> 8)) >> 8, (257 * y) >> 16, "{y}");
+        }
+    }
+
+    #[test]
     fn div255_round_is_exact_for_every_product() {
         // Every value a blend of two codes can produce, against the f64 quotient (no ties:
         // x/255 = k + ½ would need 255 | 2x).

@@ -137,10 +137,10 @@ impl OverSource {
         if cfg!(target_endian = "big") {
             return d.map(|d| crate::blend::over_unorm8(self.s, d));
         }
-        let div = |d: u16x8| {
-            let y = d * self.f + self.k;
-            (y + (y >> 8u32)) >> 8u32
-        };
+        // `div255_round` as one high multiply: `(y + ⌊y/256⌋) / 256 = ⌊257·y / 2^16⌋` for
+        // every `y < 2^16` (see `div255_identity_holds_for_every_u16` in the tests).
+        let k257 = u16x8::splat(257);
+        let div = |d: u16x8| (d * self.f + self.k).mul_keep_high(k257);
         let bytes: u8x16 = bytemuck::cast(d);
         let lo = div(u16x8::from_u8x16_low(bytes));
         let hi = div(u16x8::from_u8x16_high(bytes));
