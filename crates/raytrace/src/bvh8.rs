@@ -436,6 +436,14 @@ impl Tri for TriAvx2 {
 trait Prefetch: Fn(*const u8) {}
 impl<F: Fn(*const u8)> Prefetch for F {}
 
+/// The eight entry distances of [`Kernels::slab`] as one array: a lane picked by index is
+/// then one load (indexing the two halves cost ~10 instructions per two-child visit).
+#[inline(always)]
+fn flat8(t: [Vec4; 2]) -> [f32; 8] {
+    let (a, b) = (t[0].to_array(), t[1].to_array());
+    [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]]
+}
+
 /// The instruction sets the traversal is compiled for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Isa {
@@ -828,16 +836,22 @@ impl TriangleBvh8 {
         let mut entries = [Vec4::ZERO; 2];
         let far_init = Vec4::splat(reach);
         for (g, entry) in entries.iter_mut().enumerate() {
-            let mut tn = Vec4::ZERO;
-            let mut tf = far_init;
-            for a in 0..3 {
-                let neg = r.neg[a];
-                let (near, far) = (n.b[a][usize::from(neg)][g], n.b[a][usize::from(!neg)][g]);
-                tn = tn.max((near - r.o[a]) * r.inv[a]);
-                tf = tf.min((far - r.o[a]) * r.inv[a]);
-            }
-            // Widening the smallest exit widens each (x ↦ max(x, x·(1+w)) is monotone).
-            let exit = tf.max(tf * (1.0 + EXIT_WIDEN));
+            let plane = |a: usize, near: bool| {
+                let side = usize::from(r.neg[a] == near);
+                (n.b[a][side][g] - r.o[a]) * r.inv[a]
+            };
+            // Pairwise reductions (depth 2, not a chain of 3): a node visit is one link of
+            // the ray's chain of dependent loads, so its latency is the ray's.
+            let tn = plane(0, true)
+                .max(plane(1, true))
+                .max(plane(2, true).max(Vec4::ZERO));
+            let tf = plane(0, false)
+                .min(plane(1, false))
+                .min(plane(2, false).min(far_init));
+            // The exit widened: `tf·(1+w)` is `max(tf, tf·(1+w))` wherever it decides
+            // (tf ≥ 0; for tf < 0 both reject, since tn ≥ 0), and widening the smallest exit
+            // widens each (multiplication by 1+w > 0 is monotone under rounding).
+            let exit = tf * (1.0 + EXIT_WIDEN);
             let hit = tn.cmple(exit);
             mask |= hit.bitmask() << (4 * g);
             *entry = Vec4::select(hit, tn, Vec4::NAN);
@@ -860,19 +874,22 @@ impl TriangleBvh8 {
         };
         let wide = |v: [Vec4; 2]| _mm256_set_m128(v[1].into(), v[0].into());
         let splat = |v: Vec4| _mm256_set_m128(v.into(), v.into());
-        let mut tn = _mm256_set1_ps(0.0);
-        let mut tf = _mm256_set1_ps(reach);
-        for a in 0..3 {
-            let neg = r.neg[a];
-            let (near, far) = (
-                wide(n.b[a][usize::from(neg)]),
-                wide(n.b[a][usize::from(!neg)]),
-            );
-            let (o, inv) = (splat(r.o[a]), splat(r.inv[a]));
-            tn = _mm256_max_ps(tn, _mm256_mul_ps(_mm256_sub_ps(near, o), inv));
-            tf = _mm256_min_ps(tf, _mm256_mul_ps(_mm256_sub_ps(far, o), inv));
-        }
-        let exit = _mm256_max_ps(tf, _mm256_mul_ps(tf, _mm256_set1_ps(1.0 + EXIT_WIDEN)));
+        let plane = |a: usize, near: bool| {
+            let side = usize::from(r.neg[a] == near);
+            _mm256_mul_ps(
+                _mm256_sub_ps(wide(n.b[a][side]), splat(r.o[a])),
+                splat(r.inv[a]),
+            )
+        };
+        let tn = _mm256_max_ps(
+            _mm256_max_ps(plane(0, true), plane(1, true)),
+            _mm256_max_ps(plane(2, true), _mm256_set1_ps(0.0)),
+        );
+        let tf = _mm256_min_ps(
+            _mm256_min_ps(plane(0, false), plane(1, false)),
+            _mm256_min_ps(plane(2, false), _mm256_set1_ps(reach)),
+        );
+        let exit = _mm256_mul_ps(tf, _mm256_set1_ps(1.0 + EXIT_WIDEN));
         let hit = _mm256_cmp_ps::<_CMP_LE_OQ>(tn, exit);
         let mask = _mm256_movemask_ps(hit) as u32;
         let tn = _mm256_blendv_ps(_mm256_set1_ps(f32::NAN), tn, hit);
@@ -1440,7 +1457,7 @@ impl TriangleBvh8 {
             let n = &k.nodes[w.cur as usize];
             let child = n.child();
             let (mask, tn) = (k.slab)(n, &w.r, w.reach);
-            let tn = [tn[0].to_array(), tn[1].to_array()];
+            let t8 = flat8(tn);
             if mask != 0 {
                 let first = mask.trailing_zeros() as usize;
                 if mask & (mask - 1) == 0 {
@@ -1451,7 +1468,7 @@ impl TriangleBvh8 {
                 let rest = mask & (mask - 1);
                 if rest & (rest - 1) == 0 {
                     let second = rest.trailing_zeros() as usize;
-                    let (ta, tb) = (tn[first >> 2][first & 3], tn[second >> 2][second & 3]);
+                    let (ta, tb) = (t8[first & 7], t8[second & 7]);
                     let (near, far, t_far) = if tb < ta {
                         (second, first, ta)
                     } else {
@@ -1465,9 +1482,6 @@ impl TriangleBvh8 {
                     return true;
                 }
                 // As in `closest_loop`.
-                let t8 = [
-                    tn[0][0], tn[0][1], tn[0][2], tn[0][3], tn[1][0], tn[1][1], tn[1][2], tn[1][3],
-                ];
                 let nearer = (k.rank)(t8);
                 let top = w.sp + mask.count_ones() as usize - 1;
                 let mut m = mask;
@@ -1749,7 +1763,7 @@ impl TriangleBvh8 {
                 let n = &k.nodes[cur as usize];
                 let child = n.child();
                 let (mask, tn) = (k.slab)(n, r, reach);
-                let tn = [tn[0].to_array(), tn[1].to_array()];
+                let t8 = flat8(tn);
                 if mask != 0 {
                     let first = mask.trailing_zeros() as usize;
                     if mask & (mask - 1) == 0 {
@@ -1762,7 +1776,7 @@ impl TriangleBvh8 {
                         // Two children (the common case): push the farther, visit the
                         // nearer at once.
                         let second = rest.trailing_zeros() as usize;
-                        let (ta, tb) = (tn[first >> 2][first & 3], tn[second >> 2][second & 3]);
+                        let (ta, tb) = (t8[first & 7], t8[second & 7]);
                         let (near, far, t_far) = if tb < ta {
                             (second, first, ta)
                         } else {
@@ -1785,10 +1799,6 @@ impl TriangleBvh8 {
                     // they are nearer than no hit lane and the hit lanes fill the `k` slots
                     // exactly. The order is only a heuristic (every pushed child within
                     // reach is visited), so the coarsened key changes no result.
-                    let t8 = [
-                        tn[0][0], tn[0][1], tn[0][2], tn[0][3], tn[1][0], tn[1][1], tn[1][2],
-                        tn[1][3],
-                    ];
                     let nearer = (k.rank)(t8);
                     let top = sp + mask.count_ones() as usize - 1;
                     let mut m = mask;
@@ -1877,6 +1887,83 @@ impl TriangleBvh8 {
 mod tests {
     use super::*;
     use crate::bvh::BuildQuality;
+
+    /// [`TriangleBvh8::slab8`] compiled for `isa` (for the tests).
+    fn slab8_isa(isa: Isa, n: &Node8, r: &Ray8, reach: f32) -> (u32, [Vec4; 2]) {
+        match isa {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2Fma(_) => {
+                #[allow(unsafe_code)]
+                // SAFETY: `slab8_avx` only needs AVX2; holding an `Isa::Avx2Fma` proves
+                // `Isa::detect` checked it (see `closest_isa`).
+                unsafe {
+                    TriangleBvh8::slab8_avx(n, r, reach)
+                }
+            }
+            _ => TriangleBvh8::slab8(n, r, reach),
+        }
+    }
+
+    #[test]
+    fn bvh8_slab_is_conservative_and_equal_in_both_versions() {
+        // Boxes and rays on a dyadic grid (multiples of 1/8 in [-16, 16]), so that `d = p − o`
+        // is exact and the exact ray passes through the aim point `p` at t = 1. With `p` in
+        // a box's closed interior (corners, edges, faces, flat boxes included), the exact
+        // interval holds t = 1, so a conservative test must report the lane for reach 1.
+        // Both compiled versions must return the same mask and entry bits.
+        let mut rng = crate::testing::SplitMix::new(99);
+        let grid =
+            |rng: &mut crate::testing::SplitMix| ((rng.next_u64() % 257) as f32 - 128.0) / 8.0;
+        let mut checked = 0;
+        for _ in 0..3000 {
+            let mut n = Node8 {
+                b: [[[Vec4::INFINITY; 2], [Vec4::NEG_INFINITY; 2]]; 3],
+                child: [0; 8],
+            };
+            let lanes = 1 + (rng.next_u64() % 8) as usize;
+            let mut boxes = Vec::new();
+            for lane in 0..lanes {
+                let (mut lo, mut hi) = ([0.0f32; 3], [0.0f32; 3]);
+                for a in 0..3 {
+                    let (u, v) = (grid(&mut rng), grid(&mut rng));
+                    // One box in three is flat on this axis.
+                    let v = if rng.next_u64() % 3 == 0 { u } else { v };
+                    (lo[a], hi[a]) = (u.min(v), u.max(v));
+                    n.b[a][0][lane / 4][lane % 4] = lo[a];
+                    n.b[a][1][lane / 4][lane % 4] = hi[a];
+                }
+                boxes.push((lo, hi));
+            }
+            let (lo, hi) = boxes[(rng.next_u64() % lanes as u64) as usize];
+            // Aim at a corner, an edge or face point, or an inner grid point of that box.
+            let p: [f32; 3] = std::array::from_fn(|a| match rng.next_u64() % 3 {
+                0 => lo[a],
+                1 => hi[a],
+                _ => (lo[a] + hi[a]) * 0.5,
+            });
+            let o: [f32; 3] = std::array::from_fn(|_| grid(&mut rng));
+            let d = Vec3::from(p) - Vec3::from(o);
+            let Some(r) = Ray8::new(Vec3::from(o), d) else {
+                continue;
+            };
+            let (mask, t) = TriangleBvh8::slab8(&n, &r, 1.0);
+            for isa in [Isa::Portable, Isa::detect()] {
+                let (m, u) = slab8_isa(isa, &n, &r, 1.0);
+                assert_eq!(m, mask, "{isa:?}");
+                let bits = |t: [Vec4; 2]| flat8(t).map(f32::to_bits);
+                assert_eq!(bits(u), bits(t), "{isa:?}");
+            }
+            for (lane, &(l, h)) in boxes.iter().enumerate() {
+                if (0..3).all(|a| l[a] <= p[a] && p[a] <= h[a]) {
+                    assert!(mask >> lane & 1 == 1, "{l:?} {h:?} {o:?} {p:?}");
+                    checked += 1;
+                }
+            }
+            // Empty lanes are never entered.
+            assert_eq!(mask >> lanes, 0);
+        }
+        assert!(checked > 3000, "{checked}");
+    }
 
     #[test]
     fn bvh8_rank_orders_hit_lanes_in_both_versions() {

@@ -46,12 +46,14 @@ impl TriangleRay {
         // ties go as in pbrt's nested comparisons (`x > y ? (x > z ? x : z) : (y > z ? y : z)`),
         // here chosen by selects, not branches: on random rays the nested `if`s mispredicted
         // ~0.9 times per ray (callgrind branch simulation).
-        // (`<=` is `!(>)` here: the direction is finite, no NaN.)
-        let y_wins = ad.x <= ad.y;
-        let m = if y_wins { ad.y } else { ad.x };
-        let kz = if m > ad.z { usize::from(y_wins) } else { 2 };
-        let kx = if kz == 2 { 0 } else { kz + 1 };
-        let ky = if kx == 2 { 0 } else { kx + 1 };
+        // (`<=` is `!(>)` here: the direction is finite, no NaN.) Integer arithmetic on the
+        // comparison bits, not `if`s: LLVM turned the selects back into branches.
+        let y_wins = usize::from(ad.x <= ad.y);
+        let z_wins = usize::from(ad.x.max(ad.y) <= ad.z);
+        let kz = (y_wins & (z_wins ^ 1)) | (z_wins << 1);
+        // kx = (kz + 1) mod 3 and ky = (kz + 2) mod 3, as 2-bit fields of a constant.
+        let kx = (0b00_10_01 >> (2 * kz)) & 3;
+        let ky = (0b01_00_10 >> (2 * kz)) & 3;
         // Four-lane copies indexed by `k & 3`: no bounds check, no branch.
         let (o, d) = (ray.origin, ray.direction);
         let (oa, da) = ([o.x, o.y, o.z, o.z], [d.x, d.y, d.z, d.z]);
