@@ -16,7 +16,7 @@
 
 use infographe_raytrace::bvh::BuildQuality;
 use infographe_raytrace::bvh8::NodeFormat;
-use infographe_raytrace::mesh::MeshGeometry;
+use infographe_raytrace::mesh::{MeshGeometry, MeshHit};
 
 #[path = "../workload.rs"]
 mod workload;
@@ -55,9 +55,12 @@ fn main() {
     let reps: usize = arg(5, "1").parse().expect("repetitions");
     let mut hits = 0usize;
     let mut best = f64::INFINITY;
+    // The slice API's outputs, kept across repetitions as raybench keeps them (a fresh
+    // buffer per repetition timed its page faults).
+    let mut outs = (Vec::new(), Vec::new());
     for _ in 0..reps {
         let start = thread_cpu_s();
-        hits = trace(&g, &rays, &query);
+        hits = trace(&g, &rays, &query, &mut outs);
         if let (Some(a), Some(b)) = (start, thread_cpu_s()) {
             best = best.min(b - a);
         }
@@ -76,16 +79,19 @@ fn main() {
 }
 
 /// The hit count of `query` over `rays` (see the file's doc).
-fn trace(g: &MeshGeometry, rays: &[infographe_raytrace::ray::Ray], query: &str) -> usize {
+fn trace(
+    g: &MeshGeometry,
+    rays: &[infographe_raytrace::ray::Ray],
+    query: &str,
+    (hit_out, occ_out): &mut (Vec<Option<MeshHit>>, Vec<bool>),
+) -> usize {
     let mut hits = 0usize;
     if query == "closest_many" {
-        let mut out = Vec::new();
-        g.intersect_many(rays, f32::INFINITY, &mut out);
-        hits += out.iter().filter(|h| h.is_some()).count();
+        g.intersect_many(rays, f32::INFINITY, hit_out);
+        hits += hit_out.iter().filter(|h| h.is_some()).count();
     } else if query == "occluded_many" {
-        let mut out = Vec::new();
-        g.occluded_many(rays, f32::INFINITY, &mut out);
-        hits += out.iter().filter(|&&o| o).count();
+        g.occluded_many(rays, f32::INFINITY, occ_out);
+        hits += occ_out.iter().filter(|&&o| o).count();
     } else if query != "occluded" && query != "none" {
         hits += rays
             .iter()

@@ -67,8 +67,18 @@ use crate::ray::Ray;
 use crate::triangle::intersect_triangle4_avx;
 use crate::triangle::{Hit4, Triangle4, TriangleRay, intersect_triangle4};
 
-/// Exit widening `2γ₃` (see [`crate::bvh`]).
+/// Exit widening `2γ₃` (see [`crate::bvh`]; the quantised slab test).
 const EXIT_WIDEN: f32 = 2.0 * 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
+
+/// The widening of the exact-box slab test, applied to the far planes' reciprocal direction
+/// ([`Ray8::inv_far`]) and to the reach, so that no multiply follows the exit's `min`: `2γ₄`.
+/// Why enough: with `u = ε/2`, a far-plane `t` is `(far − o)·round(round(1/d)·(1+w))`, four
+/// roundings, so at least `t_exact·(1+w)·(1−u)⁴`, while a near-plane `t` (three roundings)
+/// is at most `t_exact·(1+u)³`; `(1+8u)(1−u)⁴ ≥ (1+u)³`, so an exact interval that is not
+/// empty stays not empty (and one reaching `reach` keeps `t_near ≤ round(reach·(1+w))`).
+/// (The `2γ₃` of pbrt's `IntersectP`, widening after the `min`, also takes four roundings
+/// and is about one `u` short of this bound.)
+const FAR_WIDEN: f32 = 2.0 * 4.0 * (f32::EPSILON * 0.5) / (1.0 - 4.0 * (f32::EPSILON * 0.5));
 
 /// Leaves hold at most this many triangles (one [`Triangle4`] batch).
 const LEAF_MAX: u32 = 4;
@@ -477,6 +487,8 @@ impl Isa {
 pub struct Ray8 {
     o: [Vec4; 3],
     inv: [Vec4; 3],
+    /// `inv·(1 + FAR_WIDEN)`, for the far planes of the exact slab test.
+    inv_far: [Vec4; 3],
     /// Per axis, whether `d < 0` (then the near plane is the maximum): `Node8::b[a][neg]` is
     /// the near plane, `b[a][!neg]` the far one. A `bool` index needs no bounds check.
     neg: [bool; 3],
@@ -487,19 +499,25 @@ impl Ray8 {
     const IDLE: Self = Self {
         o: [Vec4::ZERO; 3],
         inv: [Vec4::ONE; 3],
+        inv_far: [Vec4::ONE; 3],
         neg: [false; 3],
     };
 
-    /// `None` when some `1/d` is infinite (use the binary traversal then).
+    /// `None` when some `1/d` (or its widened [`Ray8::inv_far`]) is infinite (use the binary
+    /// traversal then).
     #[inline]
     pub fn new(origin: Vec3, direction: Vec3) -> Option<Self> {
         let inv = Vec3::ONE / direction;
-        if !inv.is_finite() {
+        // The widened reciprocal must be finite too (it overflows only for direction
+        // components within a factor 1 + 2γ₄ of 1/f32::MAX).
+        let inv_far = inv * (1.0 + FAR_WIDEN);
+        if !inv_far.is_finite() {
             return None;
         }
         Some(Self {
             o: [origin.x, origin.y, origin.z].map(Vec4::splat),
             inv: [inv.x, inv.y, inv.z].map(Vec4::splat),
+            inv_far: [inv_far.x, inv_far.y, inv_far.z].map(Vec4::splat),
             neg: [direction.x < 0.0, direction.y < 0.0, direction.z < 0.0],
         })
     }
@@ -834,24 +852,22 @@ impl TriangleBvh8 {
     fn slab8(n: &Node8, r: &Ray8, reach: f32) -> (u32, [Vec4; 2]) {
         let mut mask = 0u32;
         let mut entries = [Vec4::ZERO; 2];
-        let far_init = Vec4::splat(reach);
+        let far_init = Vec4::splat(reach * (1.0 + FAR_WIDEN));
         for (g, entry) in entries.iter_mut().enumerate() {
             let plane = |a: usize, near: bool| {
                 let side = usize::from(r.neg[a] == near);
-                (n.b[a][side][g] - r.o[a]) * r.inv[a]
+                let inv = if near { r.inv[a] } else { r.inv_far[a] };
+                (n.b[a][side][g] - r.o[a]) * inv
             };
-            // Pairwise reductions (depth 2, not a chain of 3): a node visit is one link of
-            // the ray's chain of dependent loads, so its latency is the ray's.
+            // Pairwise reductions (depth 2, not a chain of 3), and the widening in the far
+            // planes' reciprocal ([`FAR_WIDEN`]), not a multiply after the `min`: a node visit
+            // is one link of the ray's chain of dependent loads, so its latency is the ray's.
             let tn = plane(0, true)
                 .max(plane(1, true))
                 .max(plane(2, true).max(Vec4::ZERO));
-            let tf = plane(0, false)
+            let exit = plane(0, false)
                 .min(plane(1, false))
                 .min(plane(2, false).min(far_init));
-            // The exit widened: `tf·(1+w)` is `max(tf, tf·(1+w))` wherever it decides
-            // (tf ≥ 0; for tf < 0 both reject, since tn ≥ 0), and widening the smallest exit
-            // widens each (multiplication by 1+w > 0 is monotone under rounding).
-            let exit = tf * (1.0 + EXIT_WIDEN);
             let hit = tn.cmple(exit);
             mask |= hit.bitmask() << (4 * g);
             *entry = Vec4::select(hit, tn, Vec4::NAN);
@@ -876,20 +892,17 @@ impl TriangleBvh8 {
         let splat = |v: Vec4| _mm256_set_m128(v.into(), v.into());
         let plane = |a: usize, near: bool| {
             let side = usize::from(r.neg[a] == near);
-            _mm256_mul_ps(
-                _mm256_sub_ps(wide(n.b[a][side]), splat(r.o[a])),
-                splat(r.inv[a]),
-            )
+            let inv = if near { r.inv[a] } else { r.inv_far[a] };
+            _mm256_mul_ps(_mm256_sub_ps(wide(n.b[a][side]), splat(r.o[a])), splat(inv))
         };
         let tn = _mm256_max_ps(
             _mm256_max_ps(plane(0, true), plane(1, true)),
             _mm256_max_ps(plane(2, true), _mm256_set1_ps(0.0)),
         );
-        let tf = _mm256_min_ps(
+        let exit = _mm256_min_ps(
             _mm256_min_ps(plane(0, false), plane(1, false)),
-            _mm256_min_ps(plane(2, false), _mm256_set1_ps(reach)),
+            _mm256_min_ps(plane(2, false), _mm256_set1_ps(reach * (1.0 + FAR_WIDEN))),
         );
-        let exit = _mm256_mul_ps(tf, _mm256_set1_ps(1.0 + EXIT_WIDEN));
         let hit = _mm256_cmp_ps::<_CMP_LE_OQ>(tn, exit);
         let mask = _mm256_movemask_ps(hit) as u32;
         let tn = _mm256_blendv_ps(_mm256_set1_ps(f32::NAN), tn, hit);
@@ -1053,6 +1066,16 @@ impl TriangleBvh8 {
     /// the fallback rather than a panic.
     #[inline]
     pub fn closest(&self, isa: Isa, ray: &Ray, t_max: f32) -> Option<Option<Closest>> {
+        self.closest_raw(isa, ray, t_max)
+            .map(|c| (c.prim != u32::MAX).then_some(c))
+    }
+
+    /// [`Self::closest`] with a miss as [`NO_HIT`] (`prim == u32::MAX`) rather than `None`:
+    /// the form the traversals return, so that the slice API needs no branch per ray to
+    /// pass a result on (the hit-or-miss branch of the conversion mispredicted ~0.5 times
+    /// per random ray).
+    #[inline]
+    pub(crate) fn closest_raw(&self, isa: Isa, ray: &Ray, t_max: f32) -> Option<Closest> {
         // The borrow is taken here, outside the compiled code: `LocalKey::with` is not inlined
         // into a `#[target_feature]` function, and a closure run by it lost the AVX2 inlining
         // (callgrind: +100 instructions per ray).
@@ -1069,7 +1092,7 @@ impl TriangleBvh8 {
         ray: &Ray,
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
-    ) -> Option<Option<Closest>> {
+    ) -> Option<Closest> {
         match isa {
             #[cfg(target_arch = "x86_64")]
             Isa::Avx2Fma(_) => {
@@ -1133,7 +1156,7 @@ impl TriangleBvh8 {
         ray: &Ray,
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
-    ) -> Option<Option<Closest>> {
+    ) -> Option<Closest> {
         if self.qnodes.is_empty() {
             self.closest_portable_fmt::<false>(ray, t_max, stack)
         } else {
@@ -1156,7 +1179,7 @@ impl TriangleBvh8 {
         ray: &Ray,
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
-    ) -> Option<Option<Closest>> {
+    ) -> Option<Closest> {
         with_portable!(Q, self, |k| self.closest_one(ray, t_max, stack, k))
     }
 
@@ -1177,7 +1200,7 @@ impl TriangleBvh8 {
         ray: &Ray,
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
-    ) -> Option<Option<Closest>> {
+    ) -> Option<Closest> {
         if self.qnodes.is_empty() {
             self.closest_avx2_fmt::<false>(ray, t_max, stack)
         } else {
@@ -1203,7 +1226,7 @@ impl TriangleBvh8 {
         ray: &Ray,
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
-    ) -> Option<Option<Closest>> {
+    ) -> Option<Closest> {
         // (A closure inherits its function's target features, so it may call `slab8_avx`.)
         with_avx2!(Q, self, |k| self.closest_one(ray, t_max, stack, k))
     }
@@ -1227,7 +1250,7 @@ impl TriangleBvh8 {
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
         k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
-    ) -> Option<Option<Closest>> {
+    ) -> Option<Closest> {
         let r8 = Ray8::new(ray.origin, ray.direction)?;
         let tr = TriangleRay::new(ray);
         Some(self.closest_impl(&tr, &r8, t_max, stack, k))
@@ -1248,15 +1271,17 @@ impl TriangleBvh8 {
 
     /// [`Self::closest`] over many rays in one call: `out[i]` is `None` when ray `i` is not
     /// this tree's to trace (some `1/d` infinite: the caller uses the binary traversal),
-    /// `Some(None)` for an invalid ray or a miss, else `Some(Some(hit))`, bit-identical to
-    /// [`Self::closest`]. One dispatch, one stack and one setup for the whole slice: on the
-    /// bunny's camera rays that is ~100 of ~600 instructions per ray (callgrind).
+    /// `Some(NO_HIT)` for an invalid ray or a miss (see [`Self::closest_raw`]), else
+    /// `Some(hit)`, bit-identical to [`Self::closest`]. One dispatch, one stack and one setup
+    /// for the whole slice: on the bunny's camera rays that is ~100 of ~600 instructions per
+    /// ray (callgrind). (Calling the out-of-line per-ray traversal per ray instead measured
+    /// the same on random rays and 7% slower on camera rays.)
     pub(crate) fn closest_many(
         &self,
         isa: Isa,
         rays: &[Ray],
         t_max: f32,
-        out: &mut [Option<Option<Closest>>],
+        out: &mut [Option<Closest>],
     ) {
         let mut stack = [(0u32, 0.0f32); STACK];
         let interleave = self.interleave_for(rays);
@@ -1336,7 +1361,7 @@ impl TriangleBvh8 {
         &self,
         rays: &[Ray],
         t_max: f32,
-        out: &mut [Option<Option<Closest>>],
+        out: &mut [Option<Closest>],
         stack: &mut [(u32, f32); STACK],
     ) {
         with_avx2!(Q, self, |k| if I {
@@ -1390,7 +1415,7 @@ impl TriangleBvh8 {
         &self,
         rays: &[Ray],
         t_max: f32,
-        out: &mut [Option<Option<Closest>>],
+        out: &mut [Option<Closest>],
         k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
     ) {
         let idle = ClosestWalk {
@@ -1413,7 +1438,7 @@ impl TriangleBvh8 {
                     let (i, ray) = (next, &rays[next]);
                     next += 1;
                     if !ray.is_valid() {
-                        out[i] = Some(None);
+                        out[i] = Some(NO_HIT);
                     } else if let Some(r8) = Ray8::new(ray.origin, ray.direction) {
                         w.tr = TriangleRay::new(ray);
                         w.r = r8;
@@ -1432,7 +1457,7 @@ impl TriangleBvh8 {
                 }
                 active = true;
                 if !self.closest_step(w, k) {
-                    out[*lane] = Some((w.best.prim != u32::MAX).then_some(w.best));
+                    out[*lane] = Some(w.best);
                     *lane = usize::MAX;
                 }
             }
@@ -1606,13 +1631,13 @@ impl TriangleBvh8 {
         &self,
         rays: &[Ray],
         t_max: f32,
-        out: &mut [Option<Option<Closest>>],
+        out: &mut [Option<Closest>],
         stack: &mut [(u32, f32); STACK],
         k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
     ) {
         for (ray, o) in rays.iter().zip(out.iter_mut()) {
             *o = if !ray.is_valid() {
-                Some(None)
+                Some(NO_HIT)
             } else {
                 self.closest_one(ray, t_max, stack, k)
             };
@@ -1642,7 +1667,7 @@ impl TriangleBvh8 {
     // the same bits.
     #[cold]
     #[inline(never)]
-    fn closest_fresh_stack(&self, ray: &Ray, t_max: f32) -> Option<Option<Closest>> {
+    fn closest_fresh_stack(&self, ray: &Ray, t_max: f32) -> Option<Closest> {
         with_portable!(!self.qnodes.is_empty(), self, |k| self.closest_one(
             ray,
             t_max,
@@ -1727,7 +1752,7 @@ impl TriangleBvh8 {
         t_max: f32,
         stack: &mut [(u32, f32); STACK],
         k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
-    ) -> Option<Closest> {
+    ) -> Closest {
         let mut best = Closest {
             prim: u32::MAX,
             t: f32::INFINITY,
@@ -1739,7 +1764,7 @@ impl TriangleBvh8 {
         } else if !k.nodes.is_empty() {
             self.closest_loop(tr, r, t_max, &mut best, stack, k);
         }
-        (best.prim != u32::MAX).then_some(best)
+        best
     }
 
     #[inline(always)]
@@ -2140,7 +2165,8 @@ mod tests {
                 for (i, ray) in rays.iter().enumerate() {
                     let e = bits(exact.closest(isa, ray, f32::INFINITY));
                     assert_eq!(e, bits(quant.closest(isa, ray, f32::INFINITY)), "{i}");
-                    assert_eq!((e, e), (bits(me[i]), bits(mq[i])), "{i}");
+                    let raw = |h: Option<Closest>| h.map(|c| (c.prim != u32::MAX).then_some(c));
+                    assert_eq!((e, e), (bits(raw(me[i])), bits(raw(mq[i]))), "{i}");
                     let o = exact.occluded(isa, ray, f32::INFINITY);
                     assert_eq!(o, quant.occluded(isa, ray, f32::INFINITY), "{i}");
                     assert_eq!((o, o), (oe[i], oq[i]), "{i}");
@@ -2189,7 +2215,8 @@ mod tests {
                         } else {
                             Some(None)
                         };
-                        assert_eq!(bits(many[i]), bits(one), "{i}");
+                        let raw = many[i].map(|c| (c.prim != u32::MAX).then_some(c));
+                        assert_eq!(bits(raw), bits(one), "{i}");
                         let one = if ray.is_valid() {
                             tree.occluded(isa, ray, f32::INFINITY)
                         } else {

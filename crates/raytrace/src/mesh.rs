@@ -317,8 +317,9 @@ impl MeshGeometry {
             let buf = &mut buf[..chunk.len()];
             self.bvh8.closest_many(self.isa, chunk, t_max, buf);
             for (i, r) in buf.iter().enumerate() {
-                out.push(match r {
-                    Some(c) => c.map(MeshHit::from),
+                out.push(match *r {
+                    // A miss is `prim == u32::MAX` (see `TriangleBvh8::closest_raw`).
+                    Some(c) => (c.prim != u32::MAX).then_some(MeshHit::from(c)),
                     // Infinite 1/d: the binary traversal, as `intersect_fast` does.
                     None => self.intersect_fast(&rays[k * CHUNK + i], t_max),
                 });
