@@ -83,6 +83,9 @@ use crate::texture::Image;
 use crate::wrap::WrapMode;
 use glam::{Vec2, Vec4};
 
+mod fixed;
+use fixed::block_rows_fixed;
+
 /// A stored RGBA texel type the fast kernels read, decoding in registers: exactly
 /// [`StoredTexel::decode`], a test compares the two on every code.
 pub(crate) trait FastTexel: StoredTexel<Value = Vec4> {
@@ -1276,203 +1279,6 @@ fn fixed_block_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
     }
 }
 
-/// [`interior`] for the fixed-point kernel: the footprints' top-left texels (level-relative)
-/// and the 8-bit weights `α`, `β` of [`fixed_level`], in lanes; `None` unless every lane has
-/// `|u|, |v| < 2^22` (then `256·u` needs no clamp and `cvtps2dq` is the scalar rounding) and
-/// lies away from the level's edges, on a level of at most 2^24 texels.
-#[inline(always)]
-fn interior_fixed<S: Wrap, T: Wrap>(
-    l: LevelInfo,
-    sx: Vec4,
-    sy: Vec4,
-) -> Option<([u32; 4], wide::i32x4, wide::i32x4)> {
-    use wide::{f32x4, i32x4};
-    let u = sx * l.wf;
-    let v = sy * l.hf;
-    let small = u.abs().max(v.abs()).cmplt(Vec4::splat(4_194_304.0)).all();
-    if !small || l.wf * l.hf > 16_777_216.0 {
-        return None;
-    }
-    let fixed = |x: Vec4| f32x4::new((x * 256.0).to_array()).fast_round_int() - i32x4::splat(128);
-    let (u, v): (i32x4, i32x4) = (fixed(u), fixed(v));
-    let (iu, iv): (i32x4, i32x4) = (u >> 8, v >> 8);
-    let x0 = if S::REPEAT {
-        iu & i32x4::splat(l.w - 1)
-    } else {
-        iu
-    };
-    let y0 = if T::REPEAT {
-        iv & i32x4::splat(l.h - 1)
-    } else {
-        iv
-    };
-    let inside = x0.simd_gt(i32x4::splat(-1))
-        & i32x4::splat(l.w - 1).simd_gt(x0)
-        & y0.simd_gt(i32x4::splat(-1))
-        & i32x4::splat(l.h - 1).simd_gt(y0);
-    if !inside.all() {
-        return None;
-    }
-    let (xf, yf) = (f32x4::from_i32x4(x0), f32x4::from_i32x4(y0));
-    let i = (yf * f32x4::splat(l.wf) + xf).fast_trunc_int().to_array();
-    let byte = i32x4::splat(255);
-    Some((i.map(|i| i as u32), u & byte, v & byte))
-}
-
-/// Weights `[x₀, x₁, x₂, x₃]` (`0..=256`) as two 16-bit patterns `[x₀ ×4, x₁ ×4]`,
-/// `[x₂ ×4, x₃ ×4]`: one weight per pixel of a pair, over its four channels.
-#[inline(always)]
-fn pair_weights(x: wide::i32x4) -> (wide::u16x8, wide::u16x8) {
-    use wide::bytemuck::cast;
-    let x: wide::u32x4 = cast(x);
-    let d: wide::u32x4 = x | (x << 16);
-    (cast(d.unpack_lo(d)), cast(d.unpack_hi(d)))
-}
-
-/// [`fixed_level`] for a row of four points on [`interior_fixed`] footprints, in 16-bit
-/// lanes: the codes of points (0, 1) and (2, 3), four channels each. Per pair the left and
-/// the right texels of each footprint row share a register, so that each lerp is two
-/// multiplies, two adds and a shift for two pixels' four channels.
-#[inline(always)]
-fn fixed_row<D: FastTexel>(
-    level: &[D],
-    w: u32,
-    (i, a, b): ([u32; 4], wide::i32x4, wide::i32x4),
-) -> [wide::u16x8; 2] {
-    use wide::bytemuck::cast;
-    use wide::{u8x16, u16x8, u32x4, u64x2};
-    let (a01, a23) = pair_weights(a);
-    let (b01, b23) = pair_weights(b);
-    // Each footprint row's two texels as one 64-bit word (one load), left texel low.
-    let words = |k: usize| {
-        let (t00, t10, t01, t11) = footprint(level, w, i[k]);
-        let pair = |l: D, r: D| u64::from(l.word()) | u64::from(r.word()) << 32;
-        [pair(t00, t10), pair(t01, t11)]
-    };
-    let (k256, k128) = (u16x8::splat(256), u16x8::splat(128));
-    let pair = |p: [u64; 2], q: [u64; 2], wa: u16x8, wb: u16x8| {
-        // [left of p, left of q, right of p, right of q] per footprint row: `punpckldq`.
-        let row = |p: u64, q: u64| -> u8x16 {
-            let (p, q): (u32x4, u32x4) = (cast(u64x2::new([p, 0])), cast(u64x2::new([q, 0])));
-            cast(p.unpack_lo(q))
-        };
-        let (top, bottom) = (row(p[0], q[0]), row(p[1], q[1]));
-        let swa = k256 - wa;
-        let lerp = |x: u8x16| {
-            let (left, right) = (u16x8::from_u8x16_low(x), u16x8::from_u8x16_high(x));
-            (left * swa + right * wa + k128) >> 8
-        };
-        let (ht, hb) = (lerp(top), lerp(bottom));
-        (ht * (k256 - wb) + hb * wb + k128) >> 8
-    };
-    [
-        pair(words(0), words(1), a01, b01),
-        pair(words(2), words(3), a23, b23),
-    ]
-}
-
-/// [`block_rows`] in fixed point: the same level choice (`half_log2_rho` `None` for the
-/// bilinear kind: the base level only), [`fixed_row`] per row and level, the level blend of
-/// [`fixed_codes`] per pixel pair (a pair lies in one quad); the codes as one word per pixel
-/// (0 for the pixels of quads with no active pixel). Returns `false`, having written
-/// nothing, when the block does not qualify.
-#[inline(always)]
-fn block_rows_fixed<S: Wrap, T: Wrap, D: FastTexel>(
-    img: &Image<D>,
-    lod: &LodParams,
-    half_log2_rho: Option<[f32; 4]>,
-    s: &[f32; 16],
-    t: &[f32; 16],
-    mask: u16,
-    out: &mut [u32; 16],
-) -> bool {
-    use wide::bytemuck::cast;
-    use wide::{i16x8, u8x16, u16x8, u32x4};
-    let (base, l0) = img.base();
-    let (data, la, lb, f): (&[D], LevelInfo, Option<LevelInfo>, Vec4);
-    let lambda = half_log2_rho.map(|h| apply_lod4(Vec4::from_array(h), lod));
-    match lambda {
-        Some(lambda) if !lambda.cmple(Vec4::ZERO).all() => {
-            let (block, info) = img.chain().parts();
-            let (d, fl) = linear_levels4(lambda, (info.len() - 1) as u32);
-            if d.iter().any(|&x| x != d[0]) {
-                return false;
-            }
-            (data, la, f) = (block, info[d[0] as usize], fl);
-            lb = if fl.cmpne(Vec4::ZERO).any() {
-                Some(info[d[0] as usize + 1])
-            } else {
-                None
-            };
-        }
-        _ => (data, la, lb, f) = (base, l0, None, Vec4::ZERO),
-    }
-    let zero_nan = |v: Vec4| Vec4::select(v.is_nan_mask(), Vec4::ZERO, v);
-    let (rs, rt) = (rows(s), rows(t));
-    let (rs, rt) = (four(|r| zero_nan(rs[r])), four(|r| zero_nan(rt[r])));
-    let [Some(a0), Some(a1), Some(a2), Some(a3)] = [
-        interior_fixed::<S, T>(la, rs[0], rt[0]),
-        interior_fixed::<S, T>(la, rs[1], rt[1]),
-        interior_fixed::<S, T>(la, rs[2], rt[2]),
-        interior_fixed::<S, T>(la, rs[3], rt[3]),
-    ] else {
-        return false;
-    };
-    let fb = match lb {
-        None => None,
-        Some(lb) => {
-            let [Some(b0), Some(b1), Some(b2), Some(b3)] = [
-                interior_fixed::<S, T>(lb, rs[0], rt[0]),
-                interior_fixed::<S, T>(lb, rs[1], rt[1]),
-                interior_fixed::<S, T>(lb, rs[2], rt[2]),
-                interior_fixed::<S, T>(lb, rs[3], rt[3]),
-            ] else {
-                return false;
-            };
-            Some((&data[lb.offset..], lb.w as u32, [b0, b1, b2, b3]))
-        }
-    };
-    let fa = [a0, a1, a2, a3];
-    let (da, wa) = (&data[la.offset..], la.w as u32);
-    // The level weights per quad, `round(256·f)` by `cvtps2dq` (= `fixed_mip_weight`).
-    let wf = wide::f32x4::new((f * 256.0).to_array())
-        .fast_round_int()
-        .to_array();
-    let (k256, k128) = (u16x8::splat(256), u16x8::splat(128));
-    let live = |q: usize| {
-        if mask & (0x33 << QUAD_SHIFT[q]) != 0 {
-            u32::MAX
-        } else {
-            0
-        }
-    };
-    let keep = [
-        u32x4::new([live(0), live(0), live(1), live(1)]),
-        u32x4::new([live(2), live(2), live(3), live(3)]),
-    ];
-    for r in 0..4 {
-        let mut codes = fixed_row(da, wa, fa[r]);
-        if let Some((db, wb, fb)) = &fb {
-            let second = fixed_row(db, *wb, fb[r]);
-            for (pair, c) in codes.iter_mut().enumerate() {
-                let w = u16x8::splat(wf[r / 2 * 2 + pair] as u16);
-                *c = (*c * (k256 - w) + second[pair] * w + k128) >> 8;
-            }
-        }
-        // Codes ≤ 255: the saturating pack to bytes is exact; the four words are the row's
-        // four pixels.
-        let bytes = u8x16::narrow_i16x8(cast::<u16x8, i16x8>(codes[0]), cast(codes[1]));
-        let words = cast::<u8x16, u32x4>(bytes);
-        let words = if mask == u16::MAX {
-            words
-        } else {
-            words & keep[r / 2]
-        };
-        out[4 * r..4 * r + 4].copy_from_slice(&words.to_array());
-    }
-    true
-}
-
 /// A resolved fast path: lookup kind and wrap pair, decided once per sampler and image
 /// (by [`plan`]) so that a lookup only dispatches on one small integer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -2250,8 +2056,9 @@ mod tests {
                 }
             }
         }
-        // 977 of the 4800 blocks (most screen-like ones on the fast sizes) take it.
-        assert!(lane_kernel > 500, "{lane_kernel}");
+        // 2041 of the 4800 blocks (the screen-like ones on the fast sizes, edges included)
+        // take it.
+        assert!(lane_kernel > 1500, "{lane_kernel}");
         // The exact filter has no codes.
         let linear8 = random_texture8(64, 16, 5, ColorSpace::Linear);
         let (zero, d) = ([0.0; 16], [Vec2::ZERO; 4]);
@@ -2284,6 +2091,174 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The lane kernel on one wrap pair's monomorphisation, and the per-point definition
+    /// (`fixed_quad_codes_k` per quad, `fixed_codes` per pixel; 0 for quads with no active
+    /// pixel).
+    #[allow(clippy::too_many_arguments)]
+    fn lane_kernel_and_definition<S: Wrap, T: Wrap>(
+        img: &Image<Unorm8>,
+        s: &Sampler,
+        st: &[Vec2; 16],
+        dx: &[Vec2; 4],
+        dy: &[Vec2; 4],
+        mask: u16,
+    ) -> (Option<[u32; 16]>, [u32; 16]) {
+        let (ss, ts) = (st.map(|p| p.x), st.map(|p| p.y));
+        let (_, l) = img.base();
+        let trilinear = s.mip == MipFilter::Linear;
+        let hl = trilinear.then(|| lod::half_log2_rho4(dx, dy, l.wf, l.hf));
+        let mut o = [0u32; 16];
+        let taken = block_rows_fixed::<S, T, _>(img, &s.lod, hl, &ss, &ts, mask, &mut o);
+        let mut want = [0u32; 16];
+        for (q, px) in BLOCK_QUADS.iter().enumerate() {
+            if mask & (0x33 << QUAD_SHIFT[q]) == 0 {
+                continue;
+            }
+            let p = px.map(|k| st[k]);
+            let c = if trilinear {
+                fixed_quad_codes_k::<2, S, T, _>(img, &s.lod, p, dx[q], dy[q])
+            } else {
+                fixed_quad_codes_k::<1, S, T, _>(img, &s.lod, p, dx[q], dy[q])
+            };
+            for (i, &k) in px.iter().enumerate() {
+                want[k] = c[i];
+            }
+        }
+        (taken.then_some(o), want)
+    }
+
+    #[test]
+    fn fast_fixed8_lane_kernel_equals_definition() {
+        // `block_rows_fixed` (the 16-bit lane kernel) against the per-point definition,
+        // code for code, on blocks aimed at its branches: screen-like blocks on the repeat
+        // seam and the clamped edges (footprints wrapping or clamped, read through the
+        // per-texel wraps), screen-like blocks anywhere (λ from magnification to a few
+        // levels down, so one-level, two-level and level-straddling blocks), random
+        // coordinates and derivatives (huge, infinite, NaN: the kernel must decline or
+        // agree), screen-like blocks with one NaN or infinite pixel, full and partial masks;
+        // on power-of-two, odd, tiny, one-texel and one-column sizes, every fast wrap pair
+        // and LOD clamp. Counted: blocks the kernel took, and those among them with a
+        // footprint on an edge of the level it read first, so that the test cannot pass
+        // without both fetches.
+        let mut rng = SplitMix64::new(81);
+        let (mut taken, mut edge_taken) = (0usize, 0usize);
+        for (w, h) in [
+            (256, 128),
+            (64, 16),
+            (16, 4),
+            (2, 2),
+            (1, 1),
+            (1, 16),
+            (37, 20),
+        ] {
+            let tex = random_texture8(w, h, rng.next_u64(), ColorSpace::Linear);
+            let img = tex.unorm8_image().unwrap();
+            for s in &fixed_samplers() {
+                if !tex.bind(s).is_fast() {
+                    continue;
+                }
+                for n in 0..48 {
+                    let step = |rng: &mut SplitMix64| 2f32.powf(rng.uniform_f32(-11.0, -3.0));
+                    let (mut st, dx, dy) = match n % 4 {
+                        0 => {
+                            // Within a few texels of s or t = 0 or 1.
+                            let mut near = |size: usize| {
+                                let e = (rng.next_u64() % 2) as f32;
+                                e + rng.uniform_f32(-3.0, 3.0) / size as f32
+                            };
+                            let o = Vec2::new(near(w), near(h));
+                            screen_block(o, Vec2::new(step(&mut rng), step(&mut rng)))
+                        }
+                        1 | 3 => {
+                            let o =
+                                Vec2::new(rng.uniform_f32(-2.0, 2.0), rng.uniform_f32(-2.0, 2.0));
+                            screen_block(o, Vec2::new(step(&mut rng), step(&mut rng)))
+                        }
+                        _ => (
+                            std::array::from_fn(|_| Vec2::new(coord(&mut rng), coord(&mut rng))),
+                            std::array::from_fn(|_| derivative(&mut rng)),
+                            std::array::from_fn(|_| derivative(&mut rng)),
+                        ),
+                    };
+                    if n % 4 == 3 {
+                        let k = (rng.next_u64() % 16) as usize;
+                        let bad = [f32::NAN, f32::INFINITY, -1e30][(rng.next_u64() % 3) as usize];
+                        st[k] = if n % 8 == 3 {
+                            Vec2::new(bad, st[k].y)
+                        } else {
+                            Vec2::new(st[k].x, bad)
+                        };
+                    }
+                    let mask = if n % 3 == 0 {
+                        rng.next_u64() as u16
+                    } else {
+                        u16::MAX
+                    };
+                    let (got, want) = match (s.wrap_s, s.wrap_t) {
+                        (WrapMode::Repeat, WrapMode::Repeat) => {
+                            lane_kernel_and_definition::<RepeatPow2, RepeatPow2>(
+                                img, s, &st, &dx, &dy, mask,
+                            )
+                        }
+                        (WrapMode::Repeat, _) => {
+                            lane_kernel_and_definition::<RepeatPow2, ClampEdge>(
+                                img, s, &st, &dx, &dy, mask,
+                            )
+                        }
+                        (_, WrapMode::Repeat) => {
+                            lane_kernel_and_definition::<ClampEdge, RepeatPow2>(
+                                img, s, &st, &dx, &dy, mask,
+                            )
+                        }
+                        _ => lane_kernel_and_definition::<ClampEdge, ClampEdge>(
+                            img, s, &st, &dx, &dy, mask,
+                        ),
+                    };
+                    let Some(got) = got else { continue };
+                    taken += 1;
+                    assert_eq!(
+                        got, want,
+                        "{w}×{h} {s:?} {st:?} {dx:?} {dy:?} mask {mask:#x}"
+                    );
+                    // The level read first (as the kernel chooses it) and whether some
+                    // footprint on it starts on its last column or row or outside it.
+                    let (_, l) = img.base();
+                    let la = if s.mip == MipFilter::Linear {
+                        let hl = lod::half_log2_rho4(&dx, &dy, l.wf, l.hf);
+                        let lambda = apply_lod4(Vec4::from_array(hl), &s.lod);
+                        if lambda.cmple(Vec4::ZERO).all() {
+                            l
+                        } else {
+                            let info = img.chain().parts().1;
+                            info[linear_levels4(lambda, (info.len() - 1) as u32).0[0] as usize]
+                        }
+                    } else {
+                        l
+                    };
+                    let on_edge = |x: f32, size: i32, repeat: bool| {
+                        let i = fixed_coord(x * size as f32) >> 8;
+                        if repeat {
+                            i & (size - 1) == size - 1
+                        } else {
+                            i < 0 || i > size - 2
+                        }
+                    };
+                    let edge = st.iter().any(|p| {
+                        on_edge(p.x, la.w, s.wrap_s == WrapMode::Repeat)
+                            || on_edge(p.y, la.h, s.wrap_t == WrapMode::Repeat)
+                    });
+                    edge_taken += usize::from(edge);
+                }
+            }
+        }
+        // Measured: 3600 blocks taken, 3070 of them with an edge footprint (the tiny
+        // textures have few interior texels).
+        assert!(
+            taken > 3000 && edge_taken > 2500 && taken - edge_taken > 400,
+            "{taken} taken, {edge_taken} on an edge"
+        );
     }
 
     #[test]
