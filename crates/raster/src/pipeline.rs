@@ -101,6 +101,8 @@ struct Ctx<'a> {
     over: bool,
     /// The target's colour format.
     color: ColorFormat,
+    /// The shader's constant colour, prepared once for the draw's full blocks.
+    constant8: Option<Constant8>,
 }
 
 /// Draws an indexed triangle list.
@@ -194,6 +196,7 @@ pub fn draw<VS: VertexShader, FS: FragmentShader>(
         opaque_skip: state.blend.is_some_and(|b| b.opaque_passes_source()),
         over: state.blend.is_some_and(|b| b.is_over()),
         color: target.color_format(),
+        constant8: Constant8::new(fs, state, target.color_format()),
     };
 
     // Vertex stage: each vertex once, results by index.
@@ -835,50 +838,57 @@ fn raster_prim<FS: FragmentShader>(
                             _ => (0, 0),
                         };
                         let mut c = 0;
-                        for k in 0..run as i32 {
-                            c += if ctx.n == 0 {
-                                shade_full_block::<FS, 0>(
-                                    ctx,
-                                    fs,
-                                    tile,
-                                    p,
-                                    arena,
-                                    format,
-                                    f,
-                                    o,
-                                    at(k),
-                                    dr,
-                                    range,
-                                )
-                            } else if ctx.n <= 4 {
-                                shade_full_block::<FS, 4>(
-                                    ctx,
-                                    fs,
-                                    tile,
-                                    p,
-                                    arena,
-                                    format,
-                                    f,
-                                    o,
-                                    at(k),
-                                    dr,
-                                    range,
-                                )
-                            } else {
-                                shade_full_block::<FS, MAX_VARYINGS>(
-                                    ctx,
-                                    fs,
-                                    tile,
-                                    p,
-                                    arena,
-                                    format,
-                                    f,
-                                    o,
-                                    at(k),
-                                    dr,
-                                    range,
-                                )
-                            };
+                        if let Some(kc) = &ctx.constant8 {
+                            for k in 0..run as i32 {
+                                c +=
+                                    constant_full_block(ctx, tile, p, format, at(k), dr, range, kc);
+                            }
+                        } else {
+                            for k in 0..run as i32 {
+                                c += if ctx.n == 0 {
+                                    shade_full_block::<FS, 0>(
+                                        ctx,
+                                        fs,
+                                        tile,
+                                        p,
+                                        arena,
+                                        format,
+                                        f,
+                                        o,
+                                        at(k),
+                                        dr,
+                                        range,
+                                    )
+                                } else if ctx.n <= 4 {
+                                    shade_full_block::<FS, 4>(
+                                        ctx,
+                                        fs,
+                                        tile,
+                                        p,
+                                        arena,
+                                        format,
+                                        f,
+                                        o,
+                                        at(k),
+                                        dr,
+                                        range,
+                                    )
+                                } else {
+                                    shade_full_block::<FS, MAX_VARYINGS>(
+                                        ctx,
+                                        fs,
+                                        tile,
+                                        p,
+                                        arena,
+                                        format,
+                                        f,
+                                        o,
+                                        at(k),
+                                        dr,
+                                        range,
+                                    )
+                                };
+                            }
                         }
                         c
                     }
@@ -955,6 +965,29 @@ fn shade_block_single<FS: FragmentShader>(
     let mut count = 0u64;
     let lx0 = (bx as u32 - tile.x0) as usize;
     let ly0 = (by as u32 - tile.y0) as usize;
+    if let Some(k) = &ctx.constant8 {
+        // A constant colour: the depth test and the prepared colour, pixel by pixel (the
+        // same bytes as shading each fragment and writing its colour).
+        let mut bits = m;
+        while bits != 0 {
+            let t = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let (i, j) = (t & 3, t >> 2);
+            let code = format.encode((zcols[i] + zrows[j]) as f32);
+            let idx = (ly0 + j) * TILE as usize + lx0 + i;
+            if let Some(ds) = depth {
+                if !ds.func.passes(code, tile.depth[idx]) {
+                    continue;
+                }
+                if ds.write {
+                    tile.depth[idx] = code;
+                }
+            }
+            count += 1;
+            tile.color8[idx] = k.apply(tile.color8[idx]);
+        }
+        return count;
+    }
     if !derivs {
         // Pixel by pixel over the set bits; λ₁ and λ₂ (for z) first, the rest after the
         // depth test. The same expressions as below, so the same bits.
@@ -1155,6 +1188,155 @@ fn block_depth_range(
     )
 }
 
+/// The early depth test of a fully covered block at `(bx, by)` (`drows`: the depth plane's
+/// row terms, `range`: the run's depth-code range, see [`block_depth_range`]): the pixels that
+/// pass and the index of the block's top-left pixel in the tile; the pixels' depth codes go
+/// to `code` when formed (only when a pixel's own code is needed: always when depth is
+/// written).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn full_block_depth(
+    ctx: &Ctx<'_>,
+    tile: &Tile,
+    p: &Prim,
+    format: crate::target::DepthFormat,
+    (bx, by): (i32, i32),
+    drows: &[f64; 4],
+    range: (u32, u32),
+    code: &mut [u32; 16],
+) -> (u16, usize) {
+    // Four column parts plus the row's four parts, term for term [`DepthPlane::at`].
+    let cols = p.depth.cols4(bx);
+    let lx0 = (bx as u32 - tile.x0) as usize;
+    let ly0 = (by as u32 - tile.y0) as usize;
+    let base = ly0 * TILE as usize + lx0;
+    let mask = match ctx.state.depth {
+        // Without depth writes the codes are only needed for the test, which a block whose
+        // code range lies wholly on one side of the stored range decides at once (see
+        // `block_depth_range`).
+        Some(ds)
+            if !ds.write
+                && let Some(all) =
+                    crate::lanes::block_verdict(ds.func, range, &load_rows(&tile.depth, base)) =>
+        {
+            if all {
+                u16::MAX
+            } else {
+                0
+            }
+        }
+        Some(ds) => {
+            let mut z = [0.0f32; 16];
+            for t in 0..16 {
+                z[t] = (cols[t & 3] + drows[t >> 2]) as f32;
+            }
+            format.encode_16(&z, code);
+            crate::lanes::depth_mask(ds.func, code, &load_rows(&tile.depth, base))
+        }
+        None => u16::MAX,
+    };
+    (mask, base)
+}
+
+/// A draw's constant colour prepared for an RGBA8 target (see
+/// [`FragmentShader::constant_color`]): stored as it is, or blended over the destination.
+#[derive(Clone, Copy, Debug)]
+enum Constant8 {
+    Store(u32),
+    Over(crate::lanes::OverSource),
+}
+
+impl Constant8 {
+    /// The preparation of `fs`'s constant colour for a draw of `state` into `color`, when
+    /// the shader has one and the store needs no more than [`Constant8`] holds: an RGBA8
+    /// target with no blending or the over operator (others take the general path).
+    fn new<FS: FragmentShader>(fs: &FS, state: &PipelineState, color: ColorFormat) -> Option<Self> {
+        let c = fs.constant_color().filter(|_| !fs.writes_depth())?;
+        if color != ColorFormat::Rgba8Unorm {
+            return None;
+        }
+        let code = crate::color::unorm8_encode4(c);
+        match state.blend {
+            None => Some(Constant8::Store(code)),
+            // An opaque source is its own over result (`round(255·S/255) = S`).
+            Some(b) if b.is_over() => Some(if code >> 24 == 255 {
+                Constant8::Store(code)
+            } else {
+                Constant8::Over(crate::lanes::OverSource::new(code))
+            }),
+            Some(_) => None,
+        }
+    }
+
+    /// The colour's code written onto a destination code `d`.
+    #[inline(always)]
+    fn apply(&self, d: u32) -> u32 {
+        match self {
+            Constant8::Store(c) => *c,
+            Constant8::Over(src) => crate::blend::over_unorm8(src.source(), d),
+        }
+    }
+}
+
+/// A fully covered block of a shader with a constant colour (`k`, see [`Constant8`]): the
+/// depth test of [`shade_full_block`], then the colour stored or blended over the block's
+/// rows, with no shader call and no [`BlockOutput`]. The same bytes as [`store_block`] with
+/// that colour as a uniform block.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn constant_full_block(
+    ctx: &Ctx<'_>,
+    tile: &mut Tile,
+    p: &Prim,
+    format: crate::target::DepthFormat,
+    (bx, by): (i32, i32),
+    drows: &[f64; 4],
+    range: (u32, u32),
+    k: &Constant8,
+) -> u64 {
+    let mut code = [0u32; 16];
+    let (mask, base) = full_block_depth(ctx, tile, p, format, (bx, by), drows, range, &mut code);
+    if mask == 0 {
+        return 0;
+    }
+    if ctx.state.depth.is_some_and(|d| d.write) {
+        store_rows(&mut tile.depth, base, mask, &code);
+    }
+    // Each case its own loop, unrolled over the four rows.
+    let span = &mut tile.color8[base..base + 3 * TILE as usize + 4];
+    let row = |j: usize| j * TILE as usize..j * TILE as usize + 4;
+    match (k, mask == u16::MAX) {
+        (Constant8::Store(c), true) => {
+            for j in 0..4 {
+                span[row(j)].fill(*c);
+            }
+        }
+        (Constant8::Over(src), true) => {
+            for j in 0..4 {
+                let r = &mut span[row(j)];
+                let d = [r[0], r[1], r[2], r[3]];
+                r.copy_from_slice(&src.apply(d));
+            }
+        }
+        (_, false) => {
+            let mut new = [0u32; 16];
+            for j in 0..4 {
+                let r = &span[row(j)];
+                new[4 * j..4 * j + 4].copy_from_slice(&match k {
+                    Constant8::Store(c) => [*c; 4],
+                    Constant8::Over(src) => src.apply([r[0], r[1], r[2], r[3]]),
+                });
+            }
+            store_rows(&mut tile.color8, base, mask, &new);
+        }
+    }
+    if mask == u16::MAX {
+        16
+    } else {
+        u64::from(mask.count_ones())
+    }
+}
+
 /// A fully covered 4×4 block, single sample, early depth: the same values as
 /// [`shade_block_single`] bit for bit, computed in arrays the compiler vectorises, with the
 /// exact edge functions stepped in f64 ([`FullSetup`]). λ₀ is only formed when varyings need
@@ -1183,40 +1365,13 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         fset.rows_cols(2, bx, by),
     ];
     // Depth: four column parts plus the row's four parts (`drows`, [`DepthPlane::rows4`],
-    // the same for a run's blocks), term for term [`DepthPlane::at`].
-    let cols = p.depth.cols4(bx);
-    let lx0 = (bx as u32 - tile.x0) as usize;
-    let ly0 = (by as u32 - tile.y0) as usize;
-    let base = ly0 * TILE as usize + lx0;
+    // the same for a run's blocks).
     let mut code = [0u32; 16];
-    let mask = match ctx.state.depth {
-        // Without depth writes the codes are only needed for the test, which a block whose
-        // code range lies wholly on one side of the stored range decides at once (see
-        // `block_depth_range`).
-        Some(ds)
-            if !ds.write
-                && let Some(all) =
-                    crate::lanes::block_verdict(ds.func, range, &load_rows(&tile.depth, base)) =>
-        {
-            if all {
-                u16::MAX
-            } else {
-                0
-            }
-        }
-        Some(ds) => {
-            let mut z = [0.0f32; 16];
-            for t in 0..16 {
-                z[t] = (cols[t & 3] + drows[t >> 2]) as f32;
-            }
-            format.encode_16(&z, &mut code);
-            crate::lanes::depth_mask(ds.func, &code, &load_rows(&tile.depth, base))
-        }
-        None => u16::MAX,
-    };
+    let (mask, base) = full_block_depth(ctx, tile, p, format, (bx, by), drows, range, &mut code);
     if mask == 0 {
         return 0;
     }
+    let cols = p.depth.cols4(bx);
     // NV = 0 when nothing is interpolated, so that no varying storage is even zeroed.
     let mut vary = [[0.0f32; 16]; NV];
     if n > 0 {
@@ -1749,6 +1904,7 @@ mod tests {
             opaque_skip: false,
             over: false,
             color: ColorFormat::Rgba32F,
+            constant8: None,
         };
         let mut seed = 99u64;
         let mut rnd = || {

@@ -113,6 +113,15 @@ pub trait FragmentShader: Sync {
     fn writes_depth(&self) -> bool {
         false
     }
+    /// The colour this shader returns for every fragment, when it is one constant: it never
+    /// discards and writes no depth, and [`shade`](Self::shade) returns `Some` of this
+    /// colour whatever its input. The pipeline then stores fully covered blocks without
+    /// calling the shader, the colour quantised and prepared once per draw (what a shader
+    /// compiler does with `color = c` for a uniform `c`). `None`, the default, for every other
+    /// shader.
+    fn constant_color(&self) -> Option<Vec4> {
+        None
+    }
     /// Shades one fragment.
     fn shade(&self, frag: &FragmentInput<'_>) -> Option<FragmentOutput>;
     /// Shades the four fragments of a 2×2 quad — top-left, top-right, bottom-left,
@@ -485,12 +494,18 @@ impl BlockOutput {
 }
 
 /// A fragment shader writing one colour everywhere: the course's flat fill, and what a
-/// shader compiler makes of `color = c` with a uniform `c`. Its block entry point shades a
-/// block with one [`BlockOutput::set_uniform`].
+/// shader compiler makes of `color = c` with a uniform `c`. It declares the colour
+/// ([`FragmentShader::constant_color`]), so that an RGBA8 target without blending or with
+/// "over" stores it, quantised once per draw, without calling the shader; elsewhere its block
+/// entry point shades a block with one [`BlockOutput::set_uniform`].
 #[derive(Debug, Clone, Copy)]
 pub struct ConstantColor(pub Vec4);
 
 impl FragmentShader for ConstantColor {
+    fn constant_color(&self) -> Option<Vec4> {
+        Some(self.0)
+    }
+
     fn shade(&self, _: &FragmentInput<'_>) -> Option<FragmentOutput> {
         Some(FragmentOutput {
             color: self.0,

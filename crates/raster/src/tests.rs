@@ -1495,11 +1495,12 @@ fn block_shader_equals_per_fragment_shading() {
 
 #[test]
 fn constant_color_equals_per_fragment_closure() {
-    // The uniform block path (`ConstantColor`: one quantisation and one blend operand per
-    // block, memoised across blocks) and the same colour from a closure (per-pixel colours,
-    // uniformity detected by the pipeline), both against the general per-sample path:
-    // identical bytes in every colour format,
-    // for no blending, over and a non-over equation, opaque and translucent, on a draw with
+    // The constant-colour path (`ConstantColor`: on RGBA8 one quantisation and one blend
+    // operand per draw, no shader call per block; elsewhere one per block, memoised across
+    // blocks) and the same colour from a closure (per-pixel colours, uniformity detected by
+    // the pipeline), both against the general per-sample path: identical bytes in every
+    // colour format, without depth and with a depth test that writes or not over a tilted
+    // depth buffer, for no blending, over and a non-over equation, opaque and translucent, on a draw with
     // full and partial blocks and overlapping triangles of different colours (so the memo
     // must change colour between primitives).
     let tris = [
@@ -1511,6 +1512,26 @@ fn constant_color_equals_per_fragment_closure() {
         Vec4::new(-0.1, 0.8, 0.2, 1.0),
     ];
     let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
+    // Depth from -0.2 at the left to 0.8 at the right (the triangles above lie at 0.1–0.5).
+    let bumps = [
+        Vec4::new(-1.0, -1.0, -0.2, 1.0),
+        Vec4::new(1.0, -1.0, 0.8, 1.0),
+        Vec4::new(1.0, 1.0, 0.8, 1.0),
+        Vec4::new(-1.0, -1.0, -0.2, 1.0),
+        Vec4::new(1.0, 1.0, 0.8, 1.0),
+        Vec4::new(-1.0, 1.0, -0.2, 1.0),
+    ];
+    let depths = [
+        None,
+        Some(DepthState {
+            func: CompareFunc::Less,
+            write: true,
+        }),
+        Some(DepthState {
+            func: CompareFunc::Less,
+            write: false,
+        }),
+    ];
     let add = BlendState {
         color_equation: BlendEquation::ReverseSubtract,
         src_color: BlendFactor::SrcAlpha,
@@ -1522,7 +1543,10 @@ fn constant_color_equals_per_fragment_closure() {
         ColorFormat::Rgba8Unorm,
         ColorFormat::Rgba8Srgb,
     ] {
-        for blend in [None, Some(BlendState::over()), Some(add)] {
+        for (blend, depth) in [None, Some(BlendState::over()), Some(add)]
+            .into_iter()
+            .flat_map(|b| depths.map(|d| (b, d)))
+        {
             for alpha in [1.0, 0.37] {
                 let colours = [
                     Vec4::new(0.2, 0.5, 0.8, alpha),
@@ -1533,8 +1557,20 @@ fn constant_color_equals_per_fragment_closure() {
                         RenderTarget::with_format(53, 41, DepthFormat::Unorm24, pattern, format)
                             .unwrap();
                     t.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
+                    // A tilted plane's depth across the target, so that the depth-tested
+                    // draws below meet blocks that pass, fail and split.
+                    let grey = FragmentFn::new(|_| Some(Vec4::splat(0.5)));
+                    let write = PipelineState {
+                        depth: Some(DepthState {
+                            func: CompareFunc::Always,
+                            write: true,
+                        }),
+                        ..PipelineState::default()
+                    };
+                    draw(&mut t, &write, &vs, &grey, &bumps, &[0, 1, 2, 3, 4, 5]).unwrap();
                     let st = PipelineState {
                         blend,
+                        depth,
                         ..PipelineState::default()
                     };
                     for (k, c) in colours.into_iter().enumerate() {
@@ -1554,7 +1590,7 @@ fn constant_color_equals_per_fragment_closure() {
                 // `Grid(1)`: the same single sample through the general per-sample path,
                 // which stores pixel by pixel.
                 let general = render(true, SamplePattern::Grid(1));
-                let what = format!("{format:?} {blend:?} α {alpha}");
+                let what = format!("{format:?} {blend:?} {depth:?} α {alpha}");
                 assert!(
                     render(true, SamplePattern::Single) == general,
                     "closure {what}"
