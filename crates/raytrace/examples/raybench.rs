@@ -7,7 +7,8 @@
 //! mesh and rays to `target/raybench/`, runs `reference/embree_bench.py` on them (needs
 //! `pip install embreex`), and prints both throughputs, their ratio and the share of rays on
 //! which both report the same triangle. `--no-embree` skips the peer (for profiling ours),
-//! `--quantised` traces the tree with quantised child boxes (`NodeFormat::Quantised`).
+//! `--quantised` traces the tree with quantised child boxes (`NodeFormat::Quantised`),
+//! `--bunny` runs the bunny only at the full ray counts.
 
 // A measurement tool: its output is the table.
 #![allow(clippy::print_stdout)]
@@ -104,7 +105,10 @@ fn main() {
     for _ in 0..4 {
         big = big.subdivide_midpoint();
     }
-    let meshes: Vec<(&str, TriangleMesh)> = if quick {
+    // `--bunny`: the bunny only, at the full ray counts (the 940k mesh's build and rays
+    // take most of a full run).
+    let bunny_only = std::env::args().any(|a| a == "--bunny");
+    let meshes: Vec<(&str, TriangleMesh)> = if quick || bunny_only {
         vec![("bunny", bunny)]
     } else {
         vec![("bunny", bunny), ("bunny940k", big)]

@@ -56,6 +56,22 @@
 //! lines of a node arrive together the misses saved were not on the critical chain: 940k random
 //! rays +2–3% (within the noise), camera rays 10–13% slower before interleaving; with it, random
 //! closest −2% and occlusion −9%. So exact boxes stay the default ([`NodeFormat`]).
+//!
+//! **A node visit is a link of a dependent chain** (2026-12-15, second round): the next node's
+//! address is known only once this node's mask is, so the slab test's *latency*, not its
+//! instruction count, is the ray's. Embree under the same callgrind runs about as many
+//! instructions per bunny random ray as we do (~600 in its traversal, ~700 with `rtcIntersect1`
+//! and embreex's loop, against our ~730) and as many simulated mispredictions (7.6 against 7.8),
+//! yet ran ~20% faster. So the slab test reduces pairwise (`max(max(a, b), max(c, 0))`, depth 2
+//! instead of a chain of 3) and widens the exit in the far planes' reciprocal
+//! (`FAR_WIDEN`), with no multiply after the `min`: bunny random closest hit (slice API,
+//! rayprofile, medians of alternations) 6.09 → 6.40 Mrays/s for the reductions, +2% more for
+//! the widening. The batched triangle test has an AVX2 transcription
+//! ([`crate::triangle::intersect_triangle4_avx`], same IEEE operations) whose edge-sign verdict
+//! is one `movmskpd`, and the ray setup chooses the triangle test's axes without branches
+//! (~0.9 simulated mispredictions per random ray fewer). Tried and not kept in this round:
+//! calling the out-of-line per-ray traversal per ray from the slice API (random rays the same,
+//! camera rays −7%), interleaving camera rays on the 940k mesh with 4 or 8 walks (−12%, −11%).
 
 use std::cell::RefCell;
 
@@ -503,7 +519,7 @@ impl Ray8 {
         neg: [false; 3],
     };
 
-    /// `None` when some `1/d` (or its widened [`Ray8::inv_far`]) is infinite (use the binary
+    /// `None` when some `1/d` (or its widened `inv_far`) is infinite (use the binary
     /// traversal then).
     #[inline]
     pub fn new(origin: Vec3, direction: Vec3) -> Option<Self> {
