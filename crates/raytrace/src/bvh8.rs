@@ -523,7 +523,8 @@ impl Ray8 {
     /// traversal then).
     #[inline]
     pub fn new(origin: Vec3, direction: Vec3) -> Option<Self> {
-        let inv = Vec3::ONE / direction;
+        // One four-lane division (the last lane repeats z), not a scalar one and a pair.
+        let inv = Vec4::ONE / Vec4::new(direction.x, direction.y, direction.z, direction.z);
         // The widened reciprocal must be finite too (it overflows only for direction
         // components within a factor 1 + 2γ₄ of 1/f32::MAX).
         let inv_far = inv * (1.0 + FAR_WIDEN);

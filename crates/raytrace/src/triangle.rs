@@ -58,14 +58,17 @@ impl TriangleRay {
         let (o, d) = (ray.origin, ray.direction);
         let (oa, da) = ([o.x, o.y, o.z, o.z], [d.x, d.y, d.z, d.z]);
         let (dx, dy, dz) = (da[kx & 3], da[ky & 3], da[kz & 3]);
+        // `-dx/dz`, `-dy/dz` and `1/dz` as one four-lane division (each lane rounds as the
+        // scalar division would): three divisions per ray were one too many for the divider.
+        let s = Vec4::new(-dx, -dy, 1.0, 1.0) / Vec4::splat(dz);
         Self {
             op: [oa[kx & 3], oa[ky & 3], oa[kz & 3]],
             kx,
             ky,
             kz,
-            sx: -dx / dz,
-            sy: -dy / dz,
-            sz: 1.0 / dz,
+            sx: s.x,
+            sy: s.y,
+            sz: s.z,
         }
     }
 }
