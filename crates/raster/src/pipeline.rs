@@ -1389,7 +1389,7 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
         mask,
         depth: (cols, *drows),
         varyings: &vary[..n],
-        edges,
+        edges: &edges,
         inv_area,
         order: p.order,
         front_facing: p.front,

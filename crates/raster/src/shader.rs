@@ -204,7 +204,7 @@ pub struct BlockInput<'a> {
     /// `pipeline::FullSetup::rows_cols`): [`BlockInput::barycentric`] forms the screen-space
     /// barycentrics from them on demand, with the expression the pipeline's interpolation
     /// uses ([`lane_lambda`]), so that shaders that never read them cost nothing.
-    pub(crate) edges: [([f64; 4], [f64; 4]); 3],
+    pub(crate) edges: &'a [([f64; 4], [f64; 4]); 3],
     /// The inverse of the triangle's doubled area in edge-function units.
     pub(crate) inv_area: f64,
     /// For each oriented vertex, its input position.
