@@ -2111,6 +2111,17 @@ mod tests {
         let hl = trilinear.then(|| lod::half_log2_rho4(dx, dy, l.wf, l.hf));
         let mut o = [0u32; 16];
         let taken = block_rows_fixed::<S, T, _>(img, &s.lod, hl, &ss, &ts, mask, &mut o);
+        // Every instruction set this CPU runs: the same decision and the same codes.
+        for isa in fixed::Isa::available() {
+            let mut oi = [0u32; 16];
+            let t = fixed::block_rows_fixed_on::<S, T, _>(
+                isa, img, &s.lod, hl, &ss, &ts, mask, &mut oi,
+            );
+            assert_eq!(t, taken, "{isa:?}");
+            if t {
+                assert_eq!(oi, o, "{isa:?} {st:?}");
+            }
+        }
         let mut want = [0u32; 16];
         for (q, px) in BLOCK_QUADS.iter().enumerate() {
             if mask & (0x33 << QUAD_SHIFT[q]) == 0 {
@@ -2139,9 +2150,14 @@ mod tests {
         // coordinates and derivatives (huge, infinite, NaN: the kernel must decline or
         // agree), screen-like blocks with one NaN or infinite pixel, full and partial masks;
         // on power-of-two, odd, tiny, one-texel and one-column sizes, every fast wrap pair
-        // and LOD clamp. Counted: blocks the kernel took, and those among them with a
+        // and LOD clamp, on every instruction set the CPU has (SSE2 and, where the CPU has
+        // it, AVX2: the same decisions and codes). Counted: blocks the kernel took, and those among them with a
         // footprint on an edge of the level it read first, so that the test cannot pass
         // without both fetches.
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            assert_eq!(fixed::Isa::available().len(), 2);
+        }
         let mut rng = SplitMix64::new(81);
         let (mut taken, mut edge_taken) = (0usize, 0usize);
         for (w, h) in [

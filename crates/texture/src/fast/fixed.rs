@@ -69,9 +69,10 @@ struct Row {
     /// The integer parts `⌊U/256⌋`, `⌊V/256⌋` before the wrap (for the edge fetch).
     iu: i32x4,
     iv: i32x4,
-    /// The 8-bit weights `U & 255`, `V & 255`.
-    a: i32x4,
-    b: i32x4,
+    /// The fixed-point coordinates `U`, `V`, whose low bytes are the 8-bit weights
+    /// `U & 255`, `V & 255`.
+    u: i32x4,
+    v: i32x4,
     /// Whether some footprint straddles an edge of the level.
     edge: bool,
 }
@@ -119,32 +120,30 @@ fn row<S: Wrap, T: Wrap>(k: &Lanes, s: f32x4, t: f32x4) -> (Row, i32x4) {
     } else {
         cast::<i16x8, i16x8>(cast(x | (y << 16))).dot(k.pairs)
     };
-    let byte = i32x4::splat(255);
     let r = Row {
         idx: cast(idx),
         iu,
         iv,
-        a: u & byte,
-        b: v & byte,
+        u,
+        v,
         edge,
     };
     (r, big)
 }
 
-/// The two texels of each footprint row of the four pixels of `r`, left texel in the low
-/// half: `[top, bottom]` rows of pixels (0, 1) then (2, 3), each `[left of p, left of p + 1,
-/// right of p, right of p + 1]` (16 bytes), the layout [`filter`] reads. Away from the
-/// edges, one bounds-checked window of `w + 2` texels per footprint (32-bit sizes, so that
-/// the window's end cannot overflow and its four reads need no further check); on an edge
-/// row, the definition's wraps per texel.
+/// The two texels of each footprint row of the four pixels of `r` as 64-bit words (left
+/// texel low): `[top, bottom]`, pixel by pixel. Away from the edges, one bounds-checked
+/// window of `w + 2` texels per footprint (32-bit sizes, so that the window's end cannot
+/// overflow and its four reads need no further check); on an edge row, the definition's
+/// wraps per texel.
 #[inline(always)]
-fn row_words<S: Wrap, T: Wrap, D: FastTexel>(level: &[D], w: u32, h: u32, r: &Row) -> [u8x16; 4] {
+fn row_words<S: Wrap, T: Wrap, D: FastTexel>(
+    level: &[D],
+    w: u32,
+    h: u32,
+    r: &Row,
+) -> [[u64; 4]; 2] {
     let pair = |a: D, b: D| u64::from(a.word()) | u64::from(b.word()) << 32;
-    // Pixels p and q: [left p, left q, right p, right q] (`punpckldq`).
-    let merge = |p: u64, q: u64| -> u8x16 {
-        let (p, q): (u32x4, u32x4) = (cast(u64x2::new([p, 0])), cast(u64x2::new([q, 0])));
-        cast(p.unpack_lo(q))
-    };
     if !r.edge {
         let wu = w as usize;
         let one = |i: u32| {
@@ -153,12 +152,7 @@ fn row_words<S: Wrap, T: Wrap, D: FastTexel>(level: &[D], w: u32, h: u32, r: &Ro
         };
         let (p0, p1) = (one(r.idx[0]), one(r.idx[1]));
         let (p2, p3) = (one(r.idx[2]), one(r.idx[3]));
-        return [
-            merge(p0.0, p1.0),
-            merge(p0.1, p1.1),
-            merge(p2.0, p3.0),
-            merge(p2.1, p3.1),
-        ];
+        return [[p0.0, p1.0, p2.0, p3.0], [p0.1, p1.1, p2.1, p3.1]];
     }
     let (wi, hi, wu) = (w as i32, h as i32, w as usize);
     let (iu, iv) = (r.iu.to_array(), r.iv.to_array());
@@ -175,12 +169,7 @@ fn row_words<S: Wrap, T: Wrap, D: FastTexel>(level: &[D], w: u32, h: u32, r: &Ro
         )
     };
     let (p0, p1, p2, p3) = (one(0), one(1), one(2), one(3));
-    [
-        merge(p0.0, p1.0),
-        merge(p0.1, p1.1),
-        merge(p2.0, p3.0),
-        merge(p2.1, p3.1),
-    ]
+    [[p0.0, p1.0, p2.0, p3.0], [p0.1, p1.1, p2.1, p3.1]]
 }
 
 /// Weights `[x₀, x₁, x₂, x₃]` (`0..=256`) as two 16-bit patterns `[x₀ ×4, x₁ ×4]`,
@@ -193,12 +182,24 @@ fn pair_weights(x: i32x4) -> (u16x8, u16x8) {
 }
 
 /// The definition's three lerps for a block row's four pixels (`words` from
-/// [`row_words`], weights `a`, `b`), in 16-bit lanes: the codes of pixels (0, 1) and (2, 3),
+/// [`row_words`], weights the low bytes of `u`, `v`), in 16-bit lanes: the codes of pixels (0, 1) and (2, 3),
 /// four channels each. Per pair the left and the right texels of each footprint row share a
 /// register, so that each lerp is two multiplies, two adds and a shift for two pixels' four
 /// channels.
 #[inline(always)]
-fn filter(words: [u8x16; 4], a: i32x4, b: i32x4) -> [u16x8; 2] {
+fn filter([top, bottom]: [[u64; 4]; 2], u: i32x4, v: i32x4) -> [u16x8; 2] {
+    let (a, b) = (u & i32x4::splat(255), v & i32x4::splat(255));
+    // Pixels p and q: [left p, left q, right p, right q] (`punpckldq`).
+    let merge = |p: u64, q: u64| -> u8x16 {
+        let (p, q): (u32x4, u32x4) = (cast(u64x2::new([p, 0])), cast(u64x2::new([q, 0])));
+        cast(p.unpack_lo(q))
+    };
+    let words = [
+        merge(top[0], top[1]),
+        merge(bottom[0], bottom[1]),
+        merge(top[2], top[3]),
+        merge(bottom[2], bottom[3]),
+    ];
     let (a01, a23) = pair_weights(a);
     let (b01, b23) = pair_weights(b);
     let (k256, k128) = (u16x8::splat(256), u16x8::splat(128));
@@ -217,13 +218,149 @@ fn filter(words: [u8x16; 4], a: i32x4, b: i32x4) -> [u16x8; 2] {
     ]
 }
 
-/// The trilinear (`half_log2_rho` `Some`) or bilinear (`None`: the base level only) block in
-/// fixed point when every quad reads the same levels and every coordinate is in range (see
-/// the module doc): the codes as one word per pixel (0 for the pixels of quads with no
-/// active pixel), the same integers as [`super::fixed_codes`] per pixel. Returns `false` when the
-/// block does not qualify (having perhaps written some rows, which the caller rewrites).
+/// The filter arithmetic of one instruction set: [`filter`] per block row and level, the
+/// level blend and the packing of the codes, on its own register layout. SSE2 holds a row's
+/// codes in two registers (pixel pairs (0, 1) and (2, 3)), AVX2 in the two halves of one.
+trait Filter8: Copy {
+    /// A block row's codes, four channels of four pixels in 16-bit lanes.
+    type Codes: Copy;
+    /// The level weights of a block row pair: `(256 − w, w)` per pixel pair.
+    type Weights: Copy;
+    /// [`filter`] (weights the low bytes of `u`, `v`).
+    fn filter(self, words: [[u64; 4]; 2], u: i32x4, v: i32x4) -> Self::Codes;
+    /// The weights of quads `q`, `q + 1` (pixel pairs (0, 1) and (2, 3) of their rows).
+    fn weights(self, wq: i32, wq1: i32) -> Self::Weights;
+    /// The definition's level blend `(c·(256 − w) + d·w + 128) >> 8`.
+    fn blend(self, c: Self::Codes, d: Self::Codes, w: Self::Weights) -> Self::Codes;
+    /// The four pixels' codes as one little-endian word each (the saturating pack is exact:
+    /// codes are at most 255).
+    fn words(self, c: Self::Codes) -> u32x4;
+}
+
+/// The baseline kernels.
+#[derive(Clone, Copy)]
+struct Sse2;
+
+impl Filter8 for Sse2 {
+    type Codes = [u16x8; 2];
+    type Weights = [(u16x8, u16x8); 2];
+    #[inline(always)]
+    fn filter(self, words: [[u64; 4]; 2], u: i32x4, v: i32x4) -> Self::Codes {
+        filter(words, u, v)
+    }
+    #[inline(always)]
+    fn weights(self, wq: i32, wq1: i32) -> Self::Weights {
+        let k256 = u16x8::splat(256);
+        let (w0, w1) = (u16x8::splat(wq as u16), u16x8::splat(wq1 as u16));
+        [(k256 - w0, w0), (k256 - w1, w1)]
+    }
+    #[inline(always)]
+    fn blend(self, c: Self::Codes, d: Self::Codes, w: Self::Weights) -> Self::Codes {
+        let k128 = u16x8::splat(128);
+        [
+            (c[0] * w[0].0 + d[0] * w[0].1 + k128) >> 8,
+            (c[1] * w[1].0 + d[1] * w[1].1 + k128) >> 8,
+        ]
+    }
+    #[inline(always)]
+    fn words(self, c: Self::Codes) -> u32x4 {
+        cast(u8x16::narrow_i16x8(cast(c[0]), cast(c[1])))
+    }
+}
+
+/// The lane kernel of the baseline: [`kernel`] with [`Sse2`].
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn kernel_sse2<S: Wrap, T: Wrap, D: FastTexel>(
+    img: &Image<D>,
+    lod: &LodParams,
+    half_log2_rho: Option<[f32; 4]>,
+    s: &[f32; 16],
+    t: &[f32; 16],
+    mask: u16,
+    out: &mut [u32; 16],
+) -> bool {
+    kernel::<S, T, D, Sse2>(Sse2, img, lod, half_log2_rho, s, t, mask, out)
+}
+
+/// The instruction sets the lane kernel is compiled for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Isa {
+    /// The baseline (SSE2 on x86-64).
+    Sse2,
+    /// AVX2. Only [`Isa::detect`] makes one, after checking the CPU, so that holding one is
+    /// the proof the AVX2 kernel may run.
+    #[cfg(target_arch = "x86_64")]
+    Avx2(avx2::Proof),
+}
+
+impl Isa {
+    /// The best instruction set of this CPU (`is_x86_feature_detected!` caches its answer,
+    /// so a call costs a load and a test).
+    #[inline(always)]
+    pub(super) fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return Isa::Avx2(avx2::Proof::new());
+        }
+        Isa::Sse2
+    }
+
+    /// Every instruction set this CPU runs (for the tests comparing them).
+    #[cfg(test)]
+    pub(super) fn available() -> Vec<Self> {
+        let mut v = vec![Isa::Sse2];
+        if Isa::detect() != Isa::Sse2 {
+            v.push(Isa::detect());
+        }
+        v
+    }
+}
+
+/// [`kernel`] on the best instruction set of this CPU (see [`block_rows_fixed_on`]).
 #[inline(always)]
 pub(super) fn block_rows_fixed<S: Wrap, T: Wrap, D: FastTexel>(
+    img: &Image<D>,
+    lod: &LodParams,
+    half_log2_rho: Option<[f32; 4]>,
+    s: &[f32; 16],
+    t: &[f32; 16],
+    mask: u16,
+    out: &mut [u32; 16],
+) -> bool {
+    block_rows_fixed_on::<S, T, D>(Isa::detect(), img, lod, half_log2_rho, s, t, mask, out)
+}
+
+/// The trilinear (`half_log2_rho` `Some`) or bilinear (`None`: the base level only) block in
+/// fixed point on `isa` when every quad reads the same levels and every coordinate is in
+/// range (see the module doc): the codes as one word per pixel (0 for the pixels of quads
+/// with no active pixel), the same integers as [`super::fixed_codes`] per pixel on every
+/// instruction set. Returns `false` when the block does not qualify (having perhaps written
+/// some rows, which the caller rewrites).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn block_rows_fixed_on<S: Wrap, T: Wrap, D: FastTexel>(
+    isa: Isa,
+    img: &Image<D>,
+    lod: &LodParams,
+    half_log2_rho: Option<[f32; 4]>,
+    s: &[f32; 16],
+    t: &[f32; 16],
+    mask: u16,
+    out: &mut [u32; 16],
+) -> bool {
+    match isa {
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2(proof) => proof.kernel::<S, T, D>(img, lod, half_log2_rho, s, t, mask, out),
+        Isa::Sse2 => kernel_sse2::<S, T, D>(img, lod, half_log2_rho, s, t, mask, out),
+    }
+}
+
+/// The lane kernel on the instruction set of `isa` (see [`block_rows_fixed_on`]).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
+    isa: F,
     img: &Image<D>,
     lod: &LodParams,
     half_log2_rho: Option<[f32; 4]>,
@@ -269,15 +406,9 @@ pub(super) fn block_rows_fixed<S: Wrap, T: Wrap, D: FastTexel>(
             Some((kb, &data[l.offset..], l.w as u32, l.h as u32))
         }
     };
-    // The level weights per quad, `round(256·f)` by `cvtps2dq` (= `fixed_mip_weight`), as
-    // `(256 − w, w)` splatted per pixel pair of each block row pair.
+    // The level weights per quad, `round(256·f)` by `cvtps2dq` (= `fixed_mip_weight`).
     let wf = (f * f32x4::splat(256.0)).fast_round_int().to_array();
-    let (k256, k128) = (u16x8::splat(256), u16x8::splat(128));
-    let level_w = |q: usize| {
-        let w = u16x8::splat(wf[q] as u16);
-        (k256 - w, w)
-    };
-    let lw = [level_w(0), level_w(1), level_w(2), level_w(3)];
+    let lw = [isa.weights(wf[0], wf[1]), isa.weights(wf[2], wf[3])];
     let live = |q: usize| {
         if mask & (0x33 << QUAD_SHIFT[q]) != 0 {
             u32::MAX
@@ -300,19 +431,13 @@ pub(super) fn block_rows_fixed<S: Wrap, T: Wrap, D: FastTexel>(
         if big.to_bitmask() != 0 {
             return false;
         }
-        let mut codes = filter(row_words::<S, T, D>(da, wa, ha, &ra), ra.a, ra.b);
+        let mut codes = isa.filter(row_words::<S, T, D>(da, wa, ha, &ra), ra.u, ra.v);
         if let Some((kb, db, wb, hb)) = &second {
             let rb = row::<S, T>(kb, sr, tr).0;
-            let cb = filter(row_words::<S, T, D>(db, *wb, *hb, &rb), rb.a, rb.b);
-            for (pair, c) in codes.iter_mut().enumerate() {
-                let (omw, w) = lw[r / 2 * 2 + pair];
-                *c = (*c * omw + cb[pair] * w + k128) >> 8;
-            }
+            let cb = isa.filter(row_words::<S, T, D>(db, *wb, *hb, &rb), rb.u, rb.v);
+            codes = isa.blend(codes, cb, lw[r / 2]);
         }
-        // Codes ≤ 255: the saturating pack to bytes is exact; the four words are the row's
-        // four pixels.
-        let bytes = u8x16::narrow_i16x8(cast::<u16x8, i16x8>(codes[0]), cast(codes[1]));
-        let words = cast::<u8x16, u32x4>(bytes);
+        let words = isa.words(codes);
         let words = if mask == u16::MAX {
             words
         } else {
@@ -321,4 +446,186 @@ pub(super) fn block_rows_fixed<S: Wrap, T: Wrap, D: FastTexel>(
         out[4 * r..4 * r + 4].copy_from_slice(&words.to_array());
     }
     true
+}
+
+/// The AVX2 kernels: [`super::filter`]'s arithmetic on both pixel pairs of a block row at
+/// once (one pair per 128-bit half), the rest of [`super::kernel`] compiled with AVX2 (the
+/// same 128-bit operations, VEX-encoded). Integer operations only, so the same integers.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{Filter8, Image, LodParams, Wrap, cast, i32x4, u32x4};
+    use crate::fast::FastTexel;
+    use std::arch::x86_64::{
+        __m256i, _mm_packus_epi16, _mm_set_epi64x, _mm256_add_epi16, _mm256_broadcastsi128_si256,
+        _mm256_castsi128_si256, _mm256_castsi256_si128, _mm256_extracti128_si256,
+        _mm256_inserti128_si256, _mm256_mullo_epi16, _mm256_set_m128i, _mm256_set1_epi16,
+        _mm256_setr_epi8, _mm256_setzero_si256, _mm256_shuffle_epi8, _mm256_shuffle_epi32,
+        _mm256_srli_epi16, _mm256_sub_epi16, _mm256_unpackhi_epi8, _mm256_unpacklo_epi8,
+    };
+
+    /// Proof that the CPU has AVX2: only [`Proof::new`], called by `Isa::detect` after
+    /// `is_x86_feature_detected!("avx2")`, makes one.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub(in crate::fast) struct Proof(());
+
+    impl Proof {
+        /// Only for `Isa::detect`, once the CPU is known to have AVX2.
+        #[inline(always)]
+        pub(super) fn new() -> Self {
+            Proof(())
+        }
+
+        /// [`super::kernel`] compiled with AVX2.
+        #[inline(always)]
+        #[allow(clippy::too_many_arguments)]
+        pub(super) fn kernel<S: Wrap, T: Wrap, D: FastTexel>(
+            self,
+            img: &Image<D>,
+            lod: &LodParams,
+            half_log2_rho: Option<[f32; 4]>,
+            s: &[f32; 16],
+            t: &[f32; 16],
+            mask: u16,
+            out: &mut [u32; 16],
+        ) -> bool {
+            #[allow(unsafe_code)]
+            // SAFETY: `kernel_avx2` only needs AVX2, which holding a `Proof` guarantees
+            // (`Isa::detect` makes one only after `is_x86_feature_detected!("avx2")`).
+            unsafe {
+                kernel_avx2::<S, T, D>(self, img, lod, half_log2_rho, s, t, mask, out)
+            }
+        }
+    }
+
+    #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
+    fn kernel_avx2<S: Wrap, T: Wrap, D: FastTexel>(
+        proof: Proof,
+        img: &Image<D>,
+        lod: &LodParams,
+        half_log2_rho: Option<[f32; 4]>,
+        s: &[f32; 16],
+        t: &[f32; 16],
+        mask: u16,
+        out: &mut [u32; 16],
+    ) -> bool {
+        super::kernel::<S, T, D, Proof>(proof, img, lod, half_log2_rho, s, t, mask, out)
+    }
+
+    impl Filter8 for Proof {
+        type Codes = __m256i;
+        type Weights = (__m256i, __m256i);
+        #[inline(always)]
+        fn filter(self, words: [[u64; 4]; 2], u: i32x4, v: i32x4) -> __m256i {
+            #[allow(unsafe_code)]
+            // SAFETY: as in `Proof::kernel` (a `Proof` exists only on an AVX2 CPU).
+            unsafe {
+                filter(words, u, v)
+            }
+        }
+        #[inline(always)]
+        fn weights(self, wq: i32, wq1: i32) -> Self::Weights {
+            #[allow(unsafe_code)]
+            // SAFETY: as in `Proof::kernel`.
+            unsafe {
+                weights(wq, wq1)
+            }
+        }
+        #[inline(always)]
+        fn blend(self, c: __m256i, d: __m256i, w: Self::Weights) -> __m256i {
+            #[allow(unsafe_code)]
+            // SAFETY: as in `Proof::kernel`.
+            unsafe {
+                blend(c, d, w)
+            }
+        }
+        #[inline(always)]
+        fn words(self, c: __m256i) -> u32x4 {
+            #[allow(unsafe_code)]
+            // SAFETY: as in `Proof::kernel`.
+            unsafe {
+                words(c)
+            }
+        }
+    }
+
+    /// `[w₀ ×4, w₁ ×4 | w₂ ×4, w₃ ×4]` in 16-bit lanes, `w_k` the low byte of lane `k` of
+    /// `x` (`U & 255`): each pixel's weight over its four channels, pixel pairs in the
+    /// halves, by one byte shuffle of `x` in both halves.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn spread(x: i32x4) -> __m256i {
+        let x = _mm256_broadcastsi128_si256(cast(x));
+        const Z: i8 = -128;
+        #[rustfmt::skip]
+        let pick = _mm256_setr_epi8(
+            0, Z, 0, Z, 0, Z, 0, Z, 4, Z, 4, Z, 4, Z, 4, Z,
+            8, Z, 8, Z, 8, Z, 8, Z, 12, Z, 12, Z, 12, Z, 12, Z,
+        );
+        _mm256_shuffle_epi8(x, pick)
+    }
+
+    /// [`super::filter`] with both pixel pairs in one register: the same lerps, lane for lane.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn filter([top, bottom]: [[u64; 4]; 2], u: i32x4, v: i32x4) -> __m256i {
+        // Per half: [left p, left q, right p, right q] (dwords 0, 2, 1, 3 of the two pairs).
+        let rows = |w: [u64; 4]| {
+            let lo = _mm_set_epi64x(w[1] as i64, w[0] as i64);
+            let hi = _mm_set_epi64x(w[3] as i64, w[2] as i64);
+            _mm256_shuffle_epi32::<0b11_01_10_00>(_mm256_set_m128i(hi, lo))
+        };
+        let (t, bt) = (rows(top), rows(bottom));
+        let (wa, wb) = (spread(u), spread(v));
+        let (k256, k128) = (_mm256_set1_epi16(256), _mm256_set1_epi16(128));
+        let zero = _mm256_setzero_si256();
+        let swa = _mm256_sub_epi16(k256, wa);
+        let lerp = |x: __m256i, ws: __m256i, w: __m256i, y: __m256i| {
+            _mm256_srli_epi16::<8>(_mm256_add_epi16(
+                _mm256_add_epi16(_mm256_mullo_epi16(x, ws), _mm256_mullo_epi16(y, w)),
+                k128,
+            ))
+        };
+        let h = |x: __m256i| {
+            lerp(
+                _mm256_unpacklo_epi8(x, zero),
+                swa,
+                wa,
+                _mm256_unpackhi_epi8(x, zero),
+            )
+        };
+        let (ht, hb) = (h(t), h(bt));
+        lerp(ht, _mm256_sub_epi16(k256, wb), wb, hb)
+    }
+
+    /// [`Filter8::weights`]: quad `q`'s weight over the first half, `q + 1`'s over the second.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn weights(wq: i32, wq1: i32) -> (__m256i, __m256i) {
+        let w = _mm256_inserti128_si256::<1>(
+            _mm256_castsi128_si256(cast(wide::u16x8::splat(wq as u16))),
+            cast(wide::u16x8::splat(wq1 as u16)),
+        );
+        (_mm256_sub_epi16(_mm256_set1_epi16(256), w), w)
+    }
+
+    /// [`Filter8::blend`].
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn blend(c: __m256i, d: __m256i, (omw, w): (__m256i, __m256i)) -> __m256i {
+        _mm256_srli_epi16::<8>(_mm256_add_epi16(
+            _mm256_add_epi16(_mm256_mullo_epi16(c, omw), _mm256_mullo_epi16(d, w)),
+            _mm256_set1_epi16(128),
+        ))
+    }
+
+    /// [`Filter8::words`].
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn words(c: __m256i) -> u32x4 {
+        cast(_mm_packus_epi16(
+            _mm256_castsi256_si128(c),
+            _mm256_extracti128_si256::<1>(c),
+        ))
+    }
 }
