@@ -3,7 +3,8 @@
 //!
 //! `cargo run --release -p infographe-raytrace --example rayprofile -- MESH RAYS QUERY N Q`
 //! with MESH `bunny` or `bunny940k`, RAYS `camera` or `random` (the rays of `raybench`),
-//! QUERY `closest`, `occluded`, `both`, `closest_many`, `occluded_many` (the slice API) or
+//! QUERY `closest`, `occluded`, `both`, `closest_many`, `occluded_many` (the slice API),
+//! `closest_vec` (the per-ray API writing the slice API's output) or
 //! `none` (setup only, to subtract), N rays (default
 //! 65 536) and the build quality Q, `fast` (default, as `MeshGeometry::new`), `medium` or `slow`. Instruction counts
 //! under callgrind are deterministic, so they compare traversal variants on a loaded machine
@@ -89,6 +90,12 @@ fn trace(
     if query == "closest_many" {
         g.intersect_many(rays, f32::INFINITY, hit_out);
         hits += hit_out.iter().filter(|h| h.is_some()).count();
+    } else if query == "closest_vec" {
+        // The per-ray API writing the slice API's output (to separate the traversal from
+        // the cost of writing and re-reading 24 bytes per ray).
+        hit_out.clear();
+        hit_out.extend(rays.iter().map(|r| g.intersect_fast(r, f32::INFINITY)));
+        hits += hit_out.iter().filter(|h| h.is_some()).count();
     } else if query == "occluded_many" {
         g.occluded_many(rays, f32::INFINITY, occ_out);
         hits += occ_out.iter().filter(|&&o| o).count();
@@ -98,7 +105,8 @@ fn trace(
             .filter(|r| g.intersect_fast(r, f32::INFINITY).is_some())
             .count();
     }
-    if query != "closest" && query != "none" && !query.ends_with("_many") {
+    if query != "closest" && query != "none" && !query.ends_with("_many") && query != "closest_vec"
+    {
         hits += rays.iter().filter(|r| g.occluded(r, f32::INFINITY)).count();
     }
     hits
