@@ -6,8 +6,8 @@
 //! interval) and does not widen the interval for rounding, so rays through shared edges at box
 //! boundaries can be culled. Here `1/d` is exact (`±∞` for zero components; the `0·∞` NaN of
 //! an origin on a slab plane is read as "no constraint"), and the exit distance is widened by
-//! `2γ₃` (pbrt-v4 `util/vecmath.h`: the two roundings of `(b − o)·(1/d)` on both ends plus the
-//! reciprocal). A box is entered when `max(t_entry, 0) ≤ min(t_exit, t_max)`, ties included, so
+//! `2γ₄` (pbrt-v4 `util/vecmath.h` widens by `2γ₃`: the two roundings of `(b − o)·(1/d)` on
+//! both ends plus the reciprocal; the widening's own product is a fourth rounding). A box is entered when `max(t_entry, 0) ≤ min(t_exit, t_max)`, ties included, so
 //! a primitive hit at exactly `t_max` is still reached (needed for the tie rule below).
 //!
 //! Nodes are re-packed from obvhs's 48-byte `Bvh2Node` into 32 bytes (`min`, `count`, `max`,
@@ -112,8 +112,11 @@ impl SlabRay {
 /// are still decided by the primitive tests against the exact `t_max`.
 pub const TIE_SLACK: f32 = 1.0 / (1u32 << 18) as f32;
 
-/// Widening factor of the exit distance, `2γ₃`.
-const EXIT_WIDEN: f32 = 2.0 * 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
+/// Widening factor of the exit distance, `2γ₄`: each end's `t` takes three roundings (the
+/// reciprocal, the subtraction, the product) and the widening's own product a fourth, and
+/// `(1+8u)(1−u)⁴ ≥ (1+u)³` (`u = ε/2`) is what they need; pbrt's `2γ₃` leaves out the fourth
+/// and is about one `u` short in the worst case.
+const EXIT_WIDEN: f32 = 2.0 * 4.0 * (f32::EPSILON * 0.5) / (1.0 - 4.0 * (f32::EPSILON * 0.5));
 
 /// The conservative slab test: the entry distance when `[min, max]` meets `(0, t_max]`, else
 /// `∞`. `SAFE` handles infinite `1/d` (NaN lanes), the fast path assumes finite ones.
@@ -391,7 +394,7 @@ mod tests {
 
     #[test]
     fn exit_widen_constant_matches_gamma() {
-        assert_eq!(EXIT_WIDEN, 2.0 * gamma(3));
+        assert_eq!(EXIT_WIDEN, 2.0 * gamma(4));
     }
 
     #[test]

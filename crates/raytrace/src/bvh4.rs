@@ -6,7 +6,7 @@
 //! The collapse keeps the binary tree's leaves (same primitive slots), so the set of
 //! primitives reachable by a ray is the same and the conservative slab test is the binary
 //! one evaluated four lanes at a time: near/far planes picked by the sign of the direction
-//! (no min/max), exit widened by `2γ₃` on positive exits. Only rays whose `1/d` is finite take
+//! (no min/max), exit widened by `2γ₄` on positive exits. Only rays whose `1/d` is finite take
 //! this path; axis-parallel rays (an infinite `1/d`, where `0·∞` needs care) use the binary
 //! traversal. Tests check that both give the brute-force result bit for bit.
 
@@ -19,8 +19,8 @@ use crate::bvh::{Bvh, TIE_SLACK};
 /// it is zeroed for every ray.
 const STACK: usize = 64;
 
-/// Exit widening `2γ₃` (see [`crate::bvh`]).
-const EXIT_WIDEN: f32 = 2.0 * 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
+/// Exit widening `2γ₄` (see [`crate::bvh`]).
+const EXIT_WIDEN: f32 = 2.0 * 4.0 * (f32::EPSILON * 0.5) / (1.0 - 4.0 * (f32::EPSILON * 0.5));
 
 /// `4L` children's boxes in SoA layout (`L` groups of four lanes), and what each child is.
 #[derive(Debug, Clone, Copy)]

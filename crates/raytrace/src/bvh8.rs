@@ -4,7 +4,7 @@
 //! `avx2,fma` enabled, chosen at run time ([`Isa::detect`]).
 //!
 //! Why it is exact: the slab test is the conservative one of [`crate::bvh`] (near/far planes
-//! picked by the sign of the direction, exit widened by `2γ₃`, culling at
+//! picked by the sign of the direction, exit widened by `2γ₄`, culling at
 //! `t_max·(1 + TIE_SLACK)`), evaluated eight lanes at a time; a merged leaf's box is the union
 //! of the boxes it replaces, so every triangle whose binary leaf a ray reaches is still
 //! offered to the triangle test; the batched triangle test is lane-for-lane the scalar
@@ -83,8 +83,8 @@ use crate::ray::Ray;
 use crate::triangle::intersect_triangle4_avx;
 use crate::triangle::{Hit4, Triangle4, TriangleRay, intersect_triangle4};
 
-/// Exit widening `2γ₃` (see [`crate::bvh`]; the quantised slab test).
-const EXIT_WIDEN: f32 = 2.0 * 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
+/// Exit widening `2γ₄` (see [`crate::bvh`]; the quantised slab test).
+const EXIT_WIDEN: f32 = 2.0 * 4.0 * (f32::EPSILON * 0.5) / (1.0 - 4.0 * (f32::EPSILON * 0.5));
 
 /// The widening of the exact-box slab test, applied to the far planes' reciprocal direction
 /// ([`Ray8::inv_far`]) and to the reach, so that no multiply follows the exit's `min`: `2γ₄`.
@@ -92,8 +92,9 @@ const EXIT_WIDEN: f32 = 2.0 * 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EP
 /// roundings, so at least `t_exact·(1+w)·(1−u)⁴`, while a near-plane `t` (three roundings)
 /// is at most `t_exact·(1+u)³`; `(1+8u)(1−u)⁴ ≥ (1+u)³`, so an exact interval that is not
 /// empty stays not empty (and one reaching `reach` keeps `t_near ≤ round(reach·(1+w))`).
-/// (The `2γ₃` of pbrt's `IntersectP`, widening after the `min`, also takes four roundings
-/// and is about one `u` short of this bound.)
+/// (pbrt's `IntersectP` widens by `2γ₃` after the `min`, also four roundings, and is about one
+/// `u` short of this bound; [`crate::bvh`], the 4-wide tree, the quantised slab test and the
+/// kd-tree now widen by `2γ₄` too.)
 const FAR_WIDEN: f32 = 2.0 * 4.0 * (f32::EPSILON * 0.5) / (1.0 - 4.0 * (f32::EPSILON * 0.5));
 
 /// Leaves hold at most this many triangles (one [`Triangle4`] batch).

@@ -9,7 +9,7 @@
 //! objects). Depth is limited to `8 + 1.3·log₂ N`.
 //!
 //! Traversal is front to back with a parametric interval per node. To stay conservative, the
-//! split distance `(s − o)/d` is widened by `2γ₃` on both sides (so a child whose interval
+//! split distance `(s − o)/d` is widened by `2γ₄` on both sides (so a child whose interval
 //! only touches the plane within rounding is still visited), and the search stops only when
 //! the next node starts beyond the best hit by more than the BVH's tie slack. Rays parallel to
 //! the split plane go to the side of their origin (both when they lie in it).
@@ -23,7 +23,8 @@ use crate::triangle::{TriangleHit, TriangleRay, intersect_triangle_arrays};
 const TRAVERSAL_COST: f32 = 1.0;
 const ISECT_COST: f32 = 80.0;
 const EMPTY_BONUS: f32 = 0.5;
-const WIDEN: f32 = 2.0 * 3.0 * (f32::EPSILON * 0.5) / (1.0 - 3.0 * (f32::EPSILON * 0.5));
+/// The split-distance widening, `2γ₄` (see `crate::bvh`'s exit widening).
+const WIDEN: f32 = 2.0 * 4.0 * (f32::EPSILON * 0.5) / (1.0 - 4.0 * (f32::EPSILON * 0.5));
 
 #[derive(Debug, Clone, Copy)]
 enum KdNode {
