@@ -1237,9 +1237,7 @@ fn fixed_block_codes_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
     mask: u16,
     out: &mut [u32; 16],
 ) {
-    let (_, l) = img.base();
-    let hl = (K == 2).then(|| lod::half_log2_rho4(dx, dy, l.wf, l.hf));
-    if block_rows_fixed::<S, T, D>(img, lod, hl, s, t, mask, out) {
+    if block_rows_fixed::<S, T, D>(img, lod, (K == 2).then_some((dx, dy)), s, t, mask, out) {
         return;
     }
     for (q, px) in BLOCK_QUADS.iter().enumerate() {
@@ -1840,6 +1838,16 @@ mod tests {
                         let want = if d2 == d1 { 0.0 } else { f1 };
                         assert_eq!((d[k] as u32, f[k]), (d1, want), "{p:?} {hl:?} q = {q}");
                     }
+                    // The lane kernel's version: the same level and weights when the four
+                    // first levels agree, else none.
+                    let one = fixed::one_level4(Vec4::from_array(lanes), q);
+                    if d.iter().all(|&x| x == d[0]) {
+                        let (d0, f0) = one.unwrap();
+                        assert_eq!(d0 as i32, d[0]);
+                        assert_eq!(f0.to_array().map(f32::to_bits), bits(f));
+                    } else {
+                        assert!(one.is_none(), "{lanes:?} q = {q}");
+                    }
                 }
             }
         }
@@ -2009,9 +2017,7 @@ mod tests {
                     // Repeat on a non-power-of-two side, has none).
                     assert_eq!(codes.is_some(), b.is_fast(), "{w}×{h} {s:?}");
                     let img = tex.unorm8_image().unwrap();
-                    let (_, l) = img.base();
-                    let hl = (s.mip == MipFilter::Linear)
-                        .then(|| lod::half_log2_rho4(&dx, &dy, l.wf, l.hf));
+                    let hl = (s.mip == MipFilter::Linear).then_some((&dx, &dy));
                     let mut o = [0u32; 16];
                     // (Repeat on a non-power-of-two side is the general path, exact.)
                     let direct = b.is_fast()
@@ -2106,9 +2112,8 @@ mod tests {
         mask: u16,
     ) -> (Option<[u32; 16]>, [u32; 16]) {
         let (ss, ts) = (st.map(|p| p.x), st.map(|p| p.y));
-        let (_, l) = img.base();
         let trilinear = s.mip == MipFilter::Linear;
-        let hl = trilinear.then(|| lod::half_log2_rho4(dx, dy, l.wf, l.hf));
+        let hl = trilinear.then_some((dx, dy));
         let mut o = [0u32; 16];
         let taken = block_rows_fixed::<S, T, _>(img, &s.lod, hl, &ss, &ts, mask, &mut o);
         // Every instruction set this CPU runs: the same decision and the same codes.

@@ -20,10 +20,12 @@
 //! ([`Isa`], detected once): the same integer operations on the same values, so the same
 //! bits (a test compares both on this machine).
 
-use super::{FastTexel, QUAD_SHIFT, Wrap, apply_lod4, linear_levels4};
+use super::{FastTexel, QUAD_SHIFT, Wrap, apply_lod4};
+use crate::lod;
 use crate::lod::LodParams;
 use crate::mipmap::LevelInfo;
 use crate::texture::Image;
+use glam::Vec2;
 use wide::bytemuck::cast;
 use wide::{f32x4, i16x8, i32x4, u8x16, u16x8, u32x4, u64x2};
 
@@ -274,13 +276,13 @@ impl Filter8 for Sse2 {
 fn kernel_sse2<S: Wrap, T: Wrap, D: FastTexel>(
     img: &Image<D>,
     lod: &LodParams,
-    half_log2_rho: Option<[f32; 4]>,
+    derivatives: Option<(&[Vec2; 4], &[Vec2; 4])>,
     s: &[f32; 16],
     t: &[f32; 16],
     mask: u16,
     out: &mut [u32; 16],
 ) -> bool {
-    kernel::<S, T, D, Sse2>(Sse2, img, lod, half_log2_rho, s, t, mask, out)
+    kernel::<S, T, D, Sse2>(Sse2, img, lod, derivatives, s, t, mask, out)
 }
 
 /// The instruction sets the lane kernel is compiled for.
@@ -322,13 +324,13 @@ impl Isa {
 pub(super) fn block_rows_fixed<S: Wrap, T: Wrap, D: FastTexel>(
     img: &Image<D>,
     lod: &LodParams,
-    half_log2_rho: Option<[f32; 4]>,
+    derivatives: Option<(&[Vec2; 4], &[Vec2; 4])>,
     s: &[f32; 16],
     t: &[f32; 16],
     mask: u16,
     out: &mut [u32; 16],
 ) -> bool {
-    block_rows_fixed_on::<S, T, D>(Isa::detect(), img, lod, half_log2_rho, s, t, mask, out)
+    block_rows_fixed_on::<S, T, D>(Isa::detect(), img, lod, derivatives, s, t, mask, out)
 }
 
 /// The trilinear (`half_log2_rho` `Some`) or bilinear (`None`: the base level only) block in
@@ -343,7 +345,7 @@ pub(super) fn block_rows_fixed_on<S: Wrap, T: Wrap, D: FastTexel>(
     isa: Isa,
     img: &Image<D>,
     lod: &LodParams,
-    half_log2_rho: Option<[f32; 4]>,
+    derivatives: Option<(&[Vec2; 4], &[Vec2; 4])>,
     s: &[f32; 16],
     t: &[f32; 16],
     mask: u16,
@@ -351,9 +353,26 @@ pub(super) fn block_rows_fixed_on<S: Wrap, T: Wrap, D: FastTexel>(
 ) -> bool {
     match isa {
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2(proof) => proof.kernel::<S, T, D>(img, lod, half_log2_rho, s, t, mask, out),
-        Isa::Sse2 => kernel_sse2::<S, T, D>(img, lod, half_log2_rho, s, t, mask, out),
+        Isa::Avx2(proof) => proof.kernel::<S, T, D>(img, lod, derivatives, s, t, mask, out),
+        Isa::Sse2 => kernel_sse2::<S, T, D>(img, lod, derivatives, s, t, mask, out),
     }
+}
+
+/// `linear_levels4` when the four quads read the same first level (`None` otherwise): that
+/// level `d` and the weights of level `d + 1` (0 where only `d` is read). The same operations
+/// per lane, with the level chosen and compared in integer lanes.
+#[inline(always)]
+pub(super) fn one_level4(lambda: glam::Vec4, q: u32) -> Option<(usize, f32x4)> {
+    let l = f32x4::new(lambda.max(glam::Vec4::ZERO).to_array());
+    let last = l.simd_ge(f32x4::splat(q as f32));
+    // `0 ≤ l < q ≤ 24` in the lanes that keep it: truncation is the floor.
+    let d = l.fast_trunc_int();
+    let f = last.bitselect(f32x4::ZERO, l - f32x4::from_i32x4(d));
+    let d = cast::<f32x4, i32x4>(last).bitselect(i32x4::splat(q as i32), d);
+    let d0 = d.to_array()[0];
+    d.simd_eq(i32x4::splat(d0))
+        .all()
+        .then_some((d0 as usize, f))
 }
 
 /// The lane kernel on the instruction set of `isa` (see [`block_rows_fixed_on`]).
@@ -363,7 +382,7 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
     isa: F,
     img: &Image<D>,
     lod: &LodParams,
-    half_log2_rho: Option<[f32; 4]>,
+    derivatives: Option<(&[Vec2; 4], &[Vec2; 4])>,
     s: &[f32; 16],
     t: &[f32; 16],
     mask: u16,
@@ -371,17 +390,20 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
 ) -> bool {
     let (base, l0) = img.base();
     let (data, la, lb, f): (&[D], LevelInfo, Option<LevelInfo>, f32x4);
-    let lambda = half_log2_rho.map(|h| apply_lod4(glam::Vec4::from_array(h), lod));
+    // λ of the four quads (computed here, so that it is compiled for `isa` too).
+    let lambda = derivatives.map(|(dx, dy)| {
+        let h = lod::half_log2_rho4(dx, dy, l0.wf, l0.hf);
+        apply_lod4(glam::Vec4::from_array(h), lod)
+    });
     match lambda {
         Some(lambda) if !lambda.cmple(glam::Vec4::ZERO).all() => {
             let (block, info) = img.chain().parts();
-            let (d, fl) = linear_levels4(lambda, (info.len() - 1) as u32);
-            if d.iter().any(|&x| x != d[0]) {
+            let Some((d, fl)) = one_level4(lambda, (info.len() - 1) as u32) else {
                 return false;
-            }
-            (data, la, f) = (block, info[d[0] as usize], f32x4::new(fl.to_array()));
-            lb = if fl.cmpne(glam::Vec4::ZERO).any() {
-                Some(info[d[0] as usize + 1])
+            };
+            (data, la, f) = (block, info[d], fl);
+            lb = if fl.simd_ne(f32x4::ZERO).any() {
+                Some(info[d + 1])
             } else {
                 None
             };
@@ -416,10 +438,10 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
             0
         }
     };
-    let keep = [
-        u32x4::new([live(0), live(0), live(1), live(1)]),
-        u32x4::new([live(2), live(2), live(3), live(3)]),
-    ];
+    let keep = |r: usize| {
+        let q = r / 2 * 2;
+        u32x4::new([live(q), live(q), live(q + 1), live(q + 1)])
+    };
     let lanes =
         |v: &[f32; 16], r: usize| f32x4::new([v[4 * r], v[4 * r + 1], v[4 * r + 2], v[4 * r + 3]]);
     for r in 0..4 {
@@ -441,7 +463,7 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
         let words = if mask == u16::MAX {
             words
         } else {
-            words & keep[r / 2]
+            words & keep(r)
         };
         out[4 * r..4 * r + 4].copy_from_slice(&words.to_array());
     }
@@ -453,7 +475,7 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
 /// same 128-bit operations, VEX-encoded). Integer operations only, so the same integers.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Filter8, Image, LodParams, Wrap, cast, i32x4, u32x4};
+    use super::{Filter8, Image, LodParams, Vec2, Wrap, cast, i32x4, u32x4};
     use crate::fast::FastTexel;
     use std::arch::x86_64::{
         __m256i, _mm_packus_epi16, _mm_set_epi64x, _mm256_add_epi16, _mm256_broadcastsi128_si256,
@@ -482,7 +504,7 @@ mod avx2 {
             self,
             img: &Image<D>,
             lod: &LodParams,
-            half_log2_rho: Option<[f32; 4]>,
+            derivatives: Option<(&[Vec2; 4], &[Vec2; 4])>,
             s: &[f32; 16],
             t: &[f32; 16],
             mask: u16,
@@ -492,7 +514,7 @@ mod avx2 {
             // SAFETY: `kernel_avx2` only needs AVX2, which holding a `Proof` guarantees
             // (`Isa::detect` makes one only after `is_x86_feature_detected!("avx2")`).
             unsafe {
-                kernel_avx2::<S, T, D>(self, img, lod, half_log2_rho, s, t, mask, out)
+                kernel_avx2::<S, T, D>(self, img, lod, derivatives, s, t, mask, out)
             }
         }
     }
@@ -503,13 +525,13 @@ mod avx2 {
         proof: Proof,
         img: &Image<D>,
         lod: &LodParams,
-        half_log2_rho: Option<[f32; 4]>,
+        derivatives: Option<(&[Vec2; 4], &[Vec2; 4])>,
         s: &[f32; 16],
         t: &[f32; 16],
         mask: u16,
         out: &mut [u32; 16],
     ) -> bool {
-        super::kernel::<S, T, D, Proof>(proof, img, lod, half_log2_rho, s, t, mask, out)
+        super::kernel::<S, T, D, Proof>(proof, img, lod, derivatives, s, t, mask, out)
     }
 
     impl Filter8 for Proof {
