@@ -228,6 +228,23 @@ trait Filter8: Copy {
     type Codes: Copy;
     /// The level weights of a block row pair: `(256 − w, w)` per pixel pair.
     type Weights: Copy;
+    /// [`row`] of a block row on the first level `ka` and, if there is one, the second `kb`;
+    /// whether some coordinate is out of range (on `ka`, which decides for both).
+    #[inline(always)]
+    fn rows<S: Wrap, T: Wrap>(
+        self,
+        ka: &Lanes,
+        kb: Option<&Lanes>,
+        s: f32x4,
+        t: f32x4,
+    ) -> (Row, Option<Row>, bool) {
+        let (ra, big) = row::<S, T>(ka, s, t);
+        let rb = match kb {
+            None => None,
+            Some(kb) => Some(row::<S, T>(kb, s, t).0),
+        };
+        (ra, rb, big.to_bitmask() != 0)
+    }
     /// [`filter`] (weights the low bytes of `u`, `v`).
     fn filter(self, words: [[u64; 4]; 2], u: i32x4, v: i32x4) -> Self::Codes;
     /// The weights of quads `q`, `q + 1` (pixel pairs (0, 1) and (2, 3) of their rows).
@@ -444,18 +461,21 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
     };
     let lanes =
         |v: &[f32; 16], r: usize| f32x4::new([v[4 * r], v[4 * r + 1], v[4 * r + 2], v[4 * r + 3]]);
+    let kbr = match &second {
+        Some((kb, ..)) => Some(kb),
+        None => None,
+    };
     for r in 0..4 {
         let (sr, tr) = (lanes(s, r), lanes(t, r));
-        let (ra, big) = row::<S, T>(&ka, sr, tr);
+        let (ra, rb, big) = isa.rows::<S, T>(&ka, kbr, sr, tr);
         // The larger level's range decides for both: the smaller one's coordinates are at
         // most as large (the same `s` times a smaller size, rounded monotonically). Rows
         // already written are rewritten by the caller's per-quad path.
-        if big.to_bitmask() != 0 {
+        if big {
             return false;
         }
         let mut codes = isa.filter(row_words::<S, T, D>(da, wa, ha, &ra), ra.u, ra.v);
-        if let Some((kb, db, wb, hb)) = &second {
-            let rb = row::<S, T>(kb, sr, tr).0;
+        if let (Some(rb), Some((_, db, wb, hb))) = (rb, &second) {
             let cb = isa.filter(row_words::<S, T, D>(db, *wb, *hb, &rb), rb.u, rb.v);
             codes = isa.blend(codes, cb, lw[r / 2]);
         }
@@ -476,13 +496,18 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::{Filter8, Image, LodParams, Vec2, Wrap, cast, i32x4, u32x4};
+    use super::{Lanes, Row, f32x4, row};
     use crate::fast::FastTexel;
     use std::arch::x86_64::{
-        __m256i, _mm_packus_epi16, _mm_set_epi64x, _mm256_add_epi16, _mm256_broadcastsi128_si256,
-        _mm256_castsi128_si256, _mm256_castsi256_si128, _mm256_extracti128_si256,
-        _mm256_inserti128_si256, _mm256_mullo_epi16, _mm256_set_m128i, _mm256_set1_epi16,
-        _mm256_setr_epi8, _mm256_setzero_si256, _mm256_shuffle_epi8, _mm256_shuffle_epi32,
-        _mm256_srli_epi16, _mm256_sub_epi16, _mm256_unpackhi_epi8, _mm256_unpacklo_epi8,
+        __m256i, _mm_packus_epi16, _mm_set_epi64x, _mm256_add_epi16, _mm256_add_epi32,
+        _mm256_and_si256, _mm256_broadcastsi128_si256, _mm256_castsi128_si256, _mm256_castsi256_ps,
+        _mm256_castsi256_si128, _mm256_cmpeq_epi32, _mm256_cmpgt_epi32, _mm256_cvtps_epi32,
+        _mm256_extracti128_si256, _mm256_inserti128_si256, _mm256_madd_epi16, _mm256_movemask_ps,
+        _mm256_mul_ps, _mm256_mullo_epi16, _mm256_or_si256, _mm256_set_m128, _mm256_set_m128i,
+        _mm256_set1_epi16, _mm256_set1_epi32, _mm256_setr_epi8, _mm256_setzero_si256,
+        _mm256_shuffle_epi8, _mm256_shuffle_epi32, _mm256_slli_epi32, _mm256_sllv_epi32,
+        _mm256_srai_epi32, _mm256_srli_epi16, _mm256_sub_epi16, _mm256_sub_epi32,
+        _mm256_unpackhi_epi8, _mm256_unpacklo_epi8, _mm256_xor_si256,
     };
 
     /// Proof that the CPU has AVX2: only [`Proof::new`], called by `Isa::detect` after
@@ -537,6 +562,27 @@ mod avx2 {
     impl Filter8 for Proof {
         type Codes = __m256i;
         type Weights = (__m256i, __m256i);
+        #[inline(always)]
+        fn rows<S: Wrap, T: Wrap>(
+            self,
+            ka: &Lanes,
+            kb: Option<&Lanes>,
+            s: f32x4,
+            t: f32x4,
+        ) -> (Row, Option<Row>, bool) {
+            match kb {
+                None => {
+                    let (ra, big) = row::<S, T>(ka, s, t);
+                    (ra, None, big.to_bitmask() != 0)
+                }
+                Some(kb) => {
+                    #[allow(unsafe_code)]
+                    // SAFETY: as in `Proof::kernel`.
+                    let (ra, rb, big) = unsafe { rows2::<S, T>(ka, kb, s, t) };
+                    (ra, Some(rb), big)
+                }
+            }
+        }
         #[inline(always)]
         fn filter(self, words: [[u64; 4]; 2], u: i32x4, v: i32x4) -> __m256i {
             #[allow(unsafe_code)]
@@ -618,6 +664,75 @@ mod avx2 {
         };
         let (ht, hb) = (h(t), h(bt));
         lerp(ht, _mm256_sub_epi16(k256, wb), wb, hb)
+    }
+
+    /// [`super::row`] on both levels at once, level `ka` in the low half of each register,
+    /// `kb` in the high half: the same integer operations lane for lane.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn rows2<S: Wrap, T: Wrap>(ka: &Lanes, kb: &Lanes, s: f32x4, t: f32x4) -> (Row, Row, bool) {
+        let ps = |a: f32x4, b: f32x4| _mm256_set_m128(cast(b), cast(a));
+        let pi = |a: i32, b: i32| _mm256_set_m128i(cast(i32x4::splat(b)), cast(i32x4::splat(a)));
+        let ru = _mm256_cvtps_epi32(_mm256_mul_ps(ps(s, s), ps(ka.su, kb.su)));
+        let rv = _mm256_cvtps_epi32(_mm256_mul_ps(ps(t, t), ps(ka.sv, kb.sv)));
+        let lim = _mm256_set1_epi32(1 << 30);
+        let big = _mm256_or_si256(_mm256_add_epi32(ru, lim), _mm256_add_epi32(rv, lim));
+        let big = _mm256_movemask_ps(_mm256_castsi256_ps(big)) != 0;
+        let k128 = _mm256_set1_epi32(128);
+        let (u, v) = (_mm256_sub_epi32(ru, k128), _mm256_sub_epi32(rv, k128));
+        let (iu, iv) = (_mm256_srai_epi32::<8>(u), _mm256_srai_epi32::<8>(v));
+        let (la, lb) = (ka.info, kb.info);
+        let last_w = pi(la.w - 1, lb.w - 1);
+        let last_h = pi(la.h - 1, lb.h - 1);
+        let x = if S::REPEAT {
+            _mm256_and_si256(iu, last_w)
+        } else {
+            iu
+        };
+        let y = if T::REPEAT {
+            _mm256_and_si256(iv, last_h)
+        } else {
+            iv
+        };
+        // As `on_edge`: repeat, the last texel; clamp, not unsigned `x < n − 1`.
+        let edge = |x: __m256i, last: __m256i, repeat: bool| {
+            if repeat {
+                _mm256_cmpeq_epi32(x, last)
+            } else {
+                let flip = _mm256_set1_epi32(i32::MIN);
+                let inside =
+                    _mm256_cmpgt_epi32(_mm256_xor_si256(last, flip), _mm256_xor_si256(x, flip));
+                _mm256_xor_si256(inside, _mm256_set1_epi32(-1))
+            }
+        };
+        let e = _mm256_or_si256(edge(x, last_w, S::REPEAT), edge(y, last_h, T::REPEAT));
+        let e = _mm256_movemask_ps(_mm256_castsi256_ps(e));
+        let idx = if S::REPEAT {
+            let shift = pi(ka.shift as i32, kb.shift as i32);
+            _mm256_or_si256(_mm256_sllv_epi32(y, shift), x)
+        } else {
+            let pairs = _mm256_set_m128i(cast(kb.pairs), cast(ka.pairs));
+            _mm256_madd_epi16(_mm256_or_si256(x, _mm256_slli_epi32::<16>(y)), pairs)
+        };
+        let lo = |v: __m256i| -> i32x4 { cast(_mm256_castsi256_si128(v)) };
+        let hi = |v: __m256i| -> i32x4 { cast(_mm256_extracti128_si256::<1>(v)) };
+        let ra = Row {
+            idx: cast(lo(idx)),
+            iu: lo(iu),
+            iv: lo(iv),
+            u: lo(u),
+            v: lo(v),
+            edge: e & 0xf != 0,
+        };
+        let rb = Row {
+            idx: cast(hi(idx)),
+            iu: hi(iu),
+            iv: hi(iv),
+            u: hi(u),
+            v: hi(v),
+            edge: e >> 4 != 0,
+        };
+        (ra, rb, big)
     }
 
     /// [`Filter8::weights`]: quad `q`'s weight over the first half, `q + 1`'s over the second.
