@@ -239,6 +239,8 @@ trait Filter8: Copy {
         t: f32x4,
     ) -> (Row, Option<Row>, bool) {
         let (ra, big) = row::<S, T>(ka, s, t);
+        // Not `Option::map`: a closure there stayed an out-of-line call (seen in callgrind).
+        #[allow(clippy::manual_map)]
         let rb = match kb {
             None => None,
             Some(kb) => Some(row::<S, T>(kb, s, t).0),
@@ -461,10 +463,7 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
     };
     let lanes =
         |v: &[f32; 16], r: usize| f32x4::new([v[4 * r], v[4 * r + 1], v[4 * r + 2], v[4 * r + 3]]);
-    let kbr = match &second {
-        Some((kb, ..)) => Some(kb),
-        None => None,
-    };
+    let kbr = second.as_ref().map(|(kb, ..)| kb);
     for r in 0..4 {
         let (sr, tr) = (lanes(s, r), lanes(t, r));
         let (ra, rb, big) = isa.rows::<S, T>(&ka, kbr, sr, tr);
