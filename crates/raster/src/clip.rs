@@ -64,15 +64,18 @@ impl ClipPlanes {
     /// Bit `k` set when `p` is outside plane `k`.
     #[inline]
     pub fn outcode(&self, p: Vec4) -> u32 {
-        let d = self.distances(p);
-        let mut c = 0;
-        for (k, dk) in d.iter().enumerate() {
-            // NaN counts as outside.
-            if dk.is_nan() || *dk < 0.0 {
-                c |= 1 << k;
-            }
-        }
-        c
+        // `distances` in two vectors (the same operations on the same operands, so the same
+        // values), tested four planes at a time: outside is "not ≥ 0", which counts NaN as
+        // outside. (Plane by plane this was ~145 instructions per triangle and outcode kind.)
+        let near = match self.depth {
+            ClipDepth::NegOneToOne => p.z + p.w,
+            ClipDepth::ZeroToOne => p.z,
+        };
+        let (gx, gy) = (self.gx * p.w, self.gy * p.w);
+        let a = Vec4::new(near, p.w - p.z, p.x + gx, gx - p.x);
+        let b = Vec4::new(p.y + gy, gy - p.y, 0.0, 0.0);
+        let out = |v: Vec4| (!v.cmpge(Vec4::ZERO)).bitmask();
+        out(a) | (out(b) & 3) << 4
     }
 }
 
@@ -185,6 +188,47 @@ pub fn clip_triangle(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn outcode_equals_per_plane_distances() {
+        // The four-lane outcode against its definition, bit k set when distance k is NaN or
+        // negative, over values mixing signs, zeros of both signs, infinities and NaN, for
+        // both depth conventions and a guard band.
+        let vals = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            -2.5,
+            3.0,
+            1e30,
+            -1e30,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+        ];
+        let mut seed = 5u64;
+        for depth in [ClipDepth::NegOneToOne, ClipDepth::ZeroToOne] {
+            for (gx, gy) in [(1.0, 1.0), (2.5, 7.0)] {
+                let planes = ClipPlanes { depth, gx, gy };
+                for _ in 0..20000 {
+                    let mut pick = || {
+                        seed = crate::sample::splitmix64(seed);
+                        vals[(seed % vals.len() as u64) as usize]
+                    };
+                    let p = Vec4::new(pick(), pick(), pick(), pick());
+                    let want = planes
+                        .distances(p)
+                        .iter()
+                        .enumerate()
+                        .map(|(k, d)| u32::from(d.is_nan() || *d < 0.0) << k)
+                        .sum::<u32>();
+                    assert_eq!(planes.outcode(p), want, "{p:?} {planes:?}");
+                }
+            }
+        }
+    }
 
     fn cv(x: f32, y: f32, z: f32, w: f32, s: f32) -> ClipVertex {
         let mut v = [0.0; MAX_VARYINGS];

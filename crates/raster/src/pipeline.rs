@@ -411,13 +411,14 @@ fn assemble(
             }
         }
     }
-    let fo = [0, 1, 2].map(|k| frustum_outcode(ctx.depth_mode, cv[k].p));
-    if fo[0] & fo[1] & fo[2] != 0 {
+    // Written out: `[0, 1, 2].map(..)` was left as a call (~145 instructions per triangle).
+    let fo = |k: usize| frustum_outcode(ctx.depth_mode, cv[k].p);
+    if fo(0) & fo(1) & fo(2) != 0 {
         st.trivially_rejected += 1;
         return;
     }
-    let oc = [0, 1, 2].map(|k| ctx.planes.outcode(cv[k].p));
-    let mask = oc[0] | oc[1] | oc[2];
+    let oc = |k: usize| ctx.planes.outcode(cv[k].p);
+    let mask = oc(0) | oc(1) | oc(2);
     if mask == 0 {
         emit(ctx, [cv[0], cv[1], cv[2]], id, prims, arena, st);
         return;
@@ -507,8 +508,8 @@ fn emit(
     st.rasterized += 1;
     prims.push(Prim {
         setup,
-        depth: DepthPlane::new(&setup, order.map(|k| z[k as usize])),
-        q: order.map(|k| q[k as usize]),
+        depth: DepthPlane::new(&setup, [z[0], z[order[1] as usize], z[order[2] as usize]]),
+        q: [q[0], q[order[1] as usize], q[order[2] as usize]],
         var,
         order,
         front,
@@ -951,8 +952,12 @@ fn shade_block_single<FS: FragmentShader>(
         i64::from(bx) * SUBPIXEL_ONE + SUBPIXEL_HALF,
         i64::from(by) * SUBPIXEL_ONE + SUBPIXEL_HALF,
     );
-    let stepx = s.edges.map(|e| i64::from(e.a) * SUBPIXEL_ONE);
-    let stepy = s.edges.map(|e| i64::from(e.b) * SUBPIXEL_ONE);
+    let step = |k: usize| {
+        let e = &s.edges[k];
+        (i64::from(e.a) * SUBPIXEL_ONE, i64::from(e.b) * SUBPIXEL_ONE)
+    };
+    let (s0, s1, s2) = (step(0), step(1), step(2));
+    let (stepx, stepy) = ([s0.0, s1.0, s2.0], [s0.1, s1.1, s2.1]);
     let depth = ctx.state.depth;
     // The depth plane's column and row terms of the block, [`DepthPlane::at`] term for term
     // (8 evaluations instead of one per covered pixel).
