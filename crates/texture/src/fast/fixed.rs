@@ -228,8 +228,11 @@ trait Filter8: Copy {
     type Codes: Copy;
     /// The level weights of a block row pair: `(256 − w, w)` per pixel pair.
     type Weights: Copy;
-    /// [`row`] of a block row on the first level `ka` and, if there is one, the second `kb`;
-    /// whether some coordinate is out of range (on `ka`, which decides for both).
+    /// Whether [`Filter8::rows`] computes both levels' lanes at once.
+    const BOTH_LEVELS: bool;
+    /// [`row`] of a block row on the first level `ka` and, if the instruction set does both
+    /// at once, the second `kb` (else `None`: the kernel computes it after the first level's
+    /// filter); whether some coordinate is out of range (on `ka`, which decides for both).
     #[inline(always)]
     fn rows<S: Wrap, T: Wrap>(
         self,
@@ -238,14 +241,9 @@ trait Filter8: Copy {
         s: f32x4,
         t: f32x4,
     ) -> (Row, Option<Row>, bool) {
+        let _ = kb;
         let (ra, big) = row::<S, T>(ka, s, t);
-        // Not `Option::map`: a closure there stayed an out-of-line call (seen in callgrind).
-        #[allow(clippy::manual_map)]
-        let rb = match kb {
-            None => None,
-            Some(kb) => Some(row::<S, T>(kb, s, t).0),
-        };
-        (ra, rb, big.to_bitmask() != 0)
+        (ra, None, big.to_bitmask() != 0)
     }
     /// [`filter`] (weights the low bytes of `u`, `v`).
     fn filter(self, words: [[u64; 4]; 2], u: i32x4, v: i32x4) -> Self::Codes;
@@ -265,6 +263,7 @@ struct Sse2;
 impl Filter8 for Sse2 {
     type Codes = [u16x8; 2];
     type Weights = [(u16x8, u16x8); 2];
+    const BOTH_LEVELS: bool = false;
     #[inline(always)]
     fn filter(self, words: [[u64; 4]; 2], u: i32x4, v: i32x4) -> Self::Codes {
         filter(words, u, v)
@@ -474,7 +473,16 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
             return false;
         }
         let mut codes = isa.filter(row_words::<S, T, D>(da, wa, ha, &ra), ra.u, ra.v);
-        if let (Some(rb), Some((_, db, wb, hb))) = (rb, &second) {
+        if F::BOTH_LEVELS {
+            if let (Some(rb), Some((_, db, wb, hb))) = (rb, &second) {
+                let cb = isa.filter(row_words::<S, T, D>(db, *wb, *hb, &rb), rb.u, rb.v);
+                codes = isa.blend(codes, cb, lw[r / 2]);
+            }
+        } else if let Some((kb, db, wb, hb)) = &second {
+            // The baseline's second level here, after the first one's filter (computed with
+            // it, the sixteen SSE registers spilled: 108 instead of 104 instructions per
+            // pixel).
+            let rb = row::<S, T>(kb, sr, tr).0;
             let cb = isa.filter(row_words::<S, T, D>(db, *wb, *hb, &rb), rb.u, rb.v);
             codes = isa.blend(codes, cb, lw[r / 2]);
         }
@@ -561,6 +569,7 @@ mod avx2 {
     impl Filter8 for Proof {
         type Codes = __m256i;
         type Weights = (__m256i, __m256i);
+        const BOTH_LEVELS: bool = true;
         #[inline(always)]
         fn rows<S: Wrap, T: Wrap>(
             self,
