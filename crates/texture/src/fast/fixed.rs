@@ -3,22 +3,37 @@
 //! 8-bit fixed point, computing exactly the integers of the per-point definition
 //! (`super::fixed_level`, `super::fixed_codes`) in SIMD lanes.
 //!
-//! Per block: λ and the level choice once for the four quads (as `super::block_rows`);
-//! then, per block row and level, the fixed-point coordinates `round(256·s·w) − 128` of the
-//! four pixels by one `cvtps2dq` (`s·(256·w)` is `(s·w)·256` exactly: a power-of-two
-//! scaling), their integer parts, weights and wrapped top-left texel indices in 32-bit lanes
-//! (repeat on a power of two: a mask and a shift; clamp-to-edge: the identity away from the
-//! edges and one `pmaddwd` for `x + y·w`), and one range check for the whole block (the
-//! coordinates on the larger level below 2^30 in magnitude, which also rejects NaN and
-//! infinities; the smaller level's are smaller still). Rows whose footprints all lie away
-//! from the level's edges read each footprint row as one 64-bit pair of texels; a row where
-//! some footprint straddles an edge (wrapping around, or clamped) reads its four texels
-//! through the scalar wraps instead, so that such blocks stay on this kernel. The filter is
-//! the definition's three lerps, two pixels' four channels per 16-bit register.
+//! Per block: λ and the level choice once for the four quads (as `super::block_rows`,
+//! the four first levels compared in integer lanes); then, per block row and level, the
+//! fixed-point coordinates `round(256·s·w) − 128` of the four pixels by one `cvtps2dq`
+//! (`s·(256·w)` is `(s·w)·256` exactly: a power-of-two scaling), their integer parts,
+//! weights and wrapped top-left texel indices in 32-bit lanes (repeat on a power of two: a
+//! mask and a shift; clamp-to-edge: the identity away from the edges and one `pmaddwd` for
+//! `x + y·w`), and a range check on the larger level (`|round(256·s·w)| < 2^30`, which also
+//! rejects NaN and infinities; the smaller level's coordinates are smaller still). Rows whose
+//! footprints all lie away from the level's edges read each footprint row as one 64-bit pair
+//! of texels; a row where some footprint straddles an edge (wrapping around, or clamped)
+//! reads its four texels through the scalar wraps instead, so that such blocks stay on this
+//! kernel (before, they went to the per-quad path: 1.6% of the bench's blocks at ~490
+//! instructions per pixel). The filter is the definition's three lerps, two pixels' four
+//! channels per 16-bit register (`pmullw`, two adds and a shift per lerp).
 //!
 //! [`block_rows_fixed`] runs it in SSE2 (the baseline), or with AVX2 where the CPU has it
-//! ([`Isa`], detected once): the same integer operations on the same values, so the same
-//! bits (a test compares both on this machine).
+//! ([`Isa`], `is_x86_feature_detected!` per block, which caches its answer): both pixel
+//! pairs of a row in one 256-bit register for the lerps and the level blend, the weights
+//! spread by one byte shuffle, both levels' coordinates in one 256-bit pass, the rest
+//! VEX-encoded. Integer operations on the same values, so the same codes (a test compares
+//! every instruction set the CPU has).
+//!
+//! Measured (callgrind, the textured Fixed8 bench quad of `infographe-raster`'s
+//! `raster_profile`: 1920×1080, 1024² checkerboard, λ ≈ 0.09, levels 0 and 1; instructions
+//! per pixel in the lookup `run_block_codes`, inclusive): 118.7 before this module (SSE2,
+//! edge blocks per quad), 101.5 with the row-streamed SSE2 kernel and the edge rows, 79.9 with
+//! the AVX2 filter, 77.1 with λ and the level choice inside the kernel, 75.3 with both
+//! levels' coordinates in one AVX2 pass; the SSE2 build of the same code: 104.4. Tried and
+//! dropped: a second slice for the footprint's lower row (two bounds checks instead of one:
+//! +1.6), an index clamp `min(i, len − w − 2)` to drop the window's bounds check (the check
+//! goes, a `cmov` comes, and the limit has to be re-derived per row: +1.7 to +5).
 
 use super::{FastTexel, QUAD_SHIFT, Wrap, apply_lod4};
 use crate::lod;
