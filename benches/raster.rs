@@ -22,27 +22,28 @@
 //! the exact filter).
 //!
 //! Side by side (`crates/raster/reference/side_by_side.sh`: llvmpipe 22.3.6 through OSMesa,
-//! RGBA8 + 24-bit depth, then this bench; 2-core VM, quiet, 2026-12-15 02:51 UTC at `64b2cf3`;
-//! criterion medians), 1 thread / 2 threads:
+//! RGBA8 + 24-bit depth, then this bench; 2-core VM, quiet, 2026-12-15 05:32 UTC at `a214ed7`;
+//! criterion medians), 1 thread / 2 threads; the f32 column from the run before (05:26), whose
+//! RGBA8 ratios are in the last column:
 //!
-//! | workload | llvmpipe | ours, RGBA8 | ratio | ours, f32 | ratio |
-//! | --- | --- | --- | --- | --- | --- |
-//! | small_tris (M tri/s) | 1.98 / 2.94 | 2.06 / 3.22 | 1.04 / 1.10 | 1.89 / 2.84 | 0.95 / 0.97 |
-//! | fill_depth (Gpx/s) | 0.389 / 0.670 | 0.759 / 1.49 | 1.95 / 2.23 | 0.620 / 1.34 | 1.59 / 2.01 |
-//! | fill_over (Gpx/s) | 0.992 / 1.93 | 1.03 / 2.02 | 1.04 / 1.05 | 0.902 / 1.43 | 0.91 / 0.74 |
-//! | textured_trilinear (Mpx/s) | 86.3 / 184 | 59.8 / 117 | 0.69 / 0.63 | 53.1 / 93.9 | 0.62 / 0.51 |
-//! | textured, fixed8 (Mpx/s) | | 63.3 / 132 | 0.73 / 0.72 | 54.6 / 88.3 | 0.63 / 0.48 |
-//! | textured, RGBA8 texels (Mpx/s) | | 45.3 / 90.6 | 0.52 / 0.49 | 43.7 / 70.2 | 0.51 / 0.38 |
-//! | textured, per quad (Mpx/s) | | 30.2 / 54.3 | 0.35 / 0.29 | 26.2 / 43.8 | 0.30 / 0.24 |
-//! | textured, per pixel (Mpx/s) | | 16.5 / 32.4 | 0.19 / 0.18 | 15.5 / 28.9 | 0.18 / 0.16 |
+//! | workload | llvmpipe | ours, RGBA8 | ratio | ours, f32 | ratio | RGBA8 ratio, 05:26 |
+//! | --- | --- | --- | --- | --- | --- | --- |
+//! | small_tris (M tri/s) | 1.87 / 2.80 | 2.24 / 3.52 | 1.19 / 1.26 | 1.84 / 3.43 | 0.93 / 1.43 | 0.97 / 1.33 |
+//! | fill_depth (Gpx/s) | 0.380 / 0.673 | 0.793 / 1.52 | 2.09 / 2.26 | 0.720 / 1.37 | 1.86 / 2.41 | 1.97 / 2.32 |
+//! | fill_over (Gpx/s) | 0.959 / 1.92 | 1.28 / 2.41 | 1.34 / 1.26 | 0.778 / 1.42 | 0.79 / 0.74 | 1.27 / 1.04 |
+//! | textured, fixed8 (Mpx/s) | 81.6 / 150 | 82.0 / 172 | 1.00 / 1.15 | 51.6 / 90.8 | 0.65 / 0.61 | 0.89 / 0.99 |
+//! | textured_trilinear (Mpx/s) | | 57.4 / 116 | 0.70 / 0.78 | 48.3 / 98.8 | 0.60 / 0.66 | 0.70 / 0.59 |
+//! | textured, RGBA8 texels (Mpx/s) | | 45.8 / 76.7 | 0.56 / 0.51 | 41.5 / 63.5 | 0.52 / 0.43 | 0.53 / 0.47 |
+//! | textured, per quad (Mpx/s) | | 28.0 / 56.7 | 0.34 / 0.38 | 25.7 / 42.1 | 0.32 / 0.28 | 0.33 / 0.30 |
+//! | textured, per pixel (Mpx/s) | | 16.4 / 31.2 | 0.20 / 0.21 | 15.4 / 29.5 | 0.19 / 0.20 | 0.19 / 0.21 |
 //!
-//! Two runs earlier that day (02:24 and 02:36, before the last over change) gave RGBA8 ratios
-//! 1.03 / 1.13 and 1.09 / 1.09, 1.92 / 2.14 and 1.96 / 2.10, 0.81 / 0.80 and 0.76 / 0.67,
-//! 0.70 / 0.58 and 0.60 / 0.54, 0.72 / 0.53 and 0.73 / 0.65 for the first five rows: the
-//! machine's run-to-run spread is ±10–20%. Where the time goes (callgrind through
+//! (llvmpipe at 05:26: 1.99 / 2.41 M tri/s, 0.388 / 0.571 and 0.983 / 1.92 Gpx/s, 79.9 / 149
+//! Mpx/s; the machine's run-to-run spread is ±10–20%.) Where the time goes (callgrind through
 //! `crates/raster/reference/callgrind_draw.sh`, instructions per pixel inside `draw`): RGBA8
-//! fill + depth 20.1, over 18.7, f32 fill 20.0, over 21.4, textured 224 of which ~140 in the
-//! texture lookup; 10-px triangles 4579 instructions each.
+//! fill + depth 16.7, over 13.4, f32 fill 19.8, over 21.4; the fixed8 textured quad 128 of
+//! which 75 in the texture lookup; 10-px triangles 4038 instructions each. `ConstantColor`
+//! declares its colour (`FragmentShader::constant_color`), so the flat workloads store it
+//! without a shader call, as llvmpipe's JIT folds its uniform.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::Vec4;
