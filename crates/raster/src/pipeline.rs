@@ -584,6 +584,23 @@ fn blend_packed_unorm8(ctx: &Ctx<'_>, b: &crate::blend::BlendState, s: u32, d: u
     }
 }
 
+/// [`blend_packed_unorm8`] of a block's 16 source codes onto its destination codes, the over
+/// operator's formula for the whole block when the draw's state is over (its opaque skip
+/// would give the same bytes: `S.α = 255 ⇒ S`).
+#[inline(always)]
+fn blend_codes8(
+    ctx: &Ctx<'_>,
+    b: &crate::blend::BlendState,
+    src: &[u32; 16],
+    dst: &[u32; 16],
+) -> [u32; 16] {
+    if ctx.over {
+        crate::blend::over_unorm8_16(src, dst)
+    } else {
+        std::array::from_fn(|t| blend_packed_unorm8(ctx, b, src[t], dst[t]))
+    }
+}
+
 /// Blends a source colour into a stored sample, with the over operator's formula when the
 /// draw's state is over.
 #[inline(always)]
@@ -1307,10 +1324,19 @@ fn constant_full_block(
     if ctx.state.depth.is_some_and(|d| d.write) {
         store_rows(&mut tile.depth, base, mask, &code);
     }
-    // Each case its own loop, unrolled over the four rows.
+    store_constant8(tile, base, mask, k);
+    block_count(mask)
+}
+
+/// Stores the prepared constant `k` into the pixels `m` of the RGBA8 block at `base` (its
+/// top-left pixel in the tile), or blends it over them: each case its own loop, unrolled over
+/// the four rows, full blocks in place (a `match` inside one loop cost ~1.3 instructions per
+/// pixel more, measured).
+#[inline(always)]
+fn store_constant8(tile: &mut Tile, base: usize, m: u16, k: &Constant8) {
     let span = &mut tile.color8[base..base + 3 * TILE as usize + 4];
     let row = |j: usize| j * TILE as usize..j * TILE as usize + 4;
-    match (k, mask == u16::MAX) {
+    match (k, m == u16::MAX) {
         (Constant8::Store(c), true) => {
             for j in 0..4 {
                 span[row(j)].fill(*c);
@@ -1332,9 +1358,15 @@ fn constant_full_block(
                     Constant8::Over(src) => src.apply([r[0], r[1], r[2], r[3]]),
                 });
             }
-            store_rows(&mut tile.color8, base, mask, &new);
+            store_rows(&mut tile.color8, base, m, &new);
         }
     }
+}
+
+/// The number of pixels of a block mask (baseline x86-64 has no popcnt: counting a full
+/// block's bits cost ~18 instructions).
+#[inline(always)]
+fn block_count(mask: u16) -> u64 {
     if mask == u16::MAX {
         16
     } else {
@@ -1403,12 +1435,7 @@ fn shade_full_block<FS: FragmentShader, const NV: usize>(
     out.clear();
     fs.shade_block(&input, out);
     store_block(ctx, tile, base, &code, out.mask() & mask, out);
-    // Baseline x86-64 has no popcnt: counting a full block's bits cost ~18 instructions.
-    if mask == u16::MAX {
-        16
-    } else {
-        u64::from(mask.count_ones())
-    }
+    block_count(mask)
 }
 
 /// Depth write and colour store (blended as the draw says) of the pixels `m` of a block whose
@@ -1439,14 +1466,7 @@ fn store_block(
         // or blended as they are, as the per-pixel branch below does with encoded colours.
         let res = match &ctx.state.blend {
             None => *src,
-            Some(b) => {
-                let dst = load_rows(&tile.color8, base);
-                if ctx.over {
-                    crate::blend::over_unorm8_16(src, &dst)
-                } else {
-                    std::array::from_fn(|t| blend_packed_unorm8(ctx, b, src[t], dst[t]))
-                }
-            }
+            Some(b) => blend_codes8(ctx, b, src, &load_rows(&tile.color8, base)),
         };
         store_rows(&mut tile.color8, base, m, &res);
         return;
@@ -1507,15 +1527,11 @@ fn store_block(
         }
     });
     let res = match (&ctx.state.blend, uniform) {
-        (None, Some(c)) if m == u16::MAX => {
+        (None, Some(c)) => {
             // Straight from the register into the rows (not through a 16-word array).
-            let span = &mut tile.color8[base..base + 3 * TILE as usize + 4];
-            for j in 0..4 {
-                span[j * TILE as usize..j * TILE as usize + 4].fill(c);
-            }
+            store_constant8(tile, base, m, &Constant8::Store(c));
             return;
         }
-        (None, Some(c)) => [c; 16],
         (None, None) => crate::lanes::encode_unorm8(out.colors()),
         (Some(b), _) => {
             // Loaded where used: the in-place over below reads the rows itself.
@@ -1526,37 +1542,20 @@ fn store_block(
                         Some(o) if o.source() == c => o,
                         _ => *out.over8.insert(crate::lanes::OverSource::new(c)),
                     };
-                    if m == u16::MAX {
-                        // In place, row by row: no copy of the block through the stack.
-                        let span = &mut tile.color8[base..base + 3 * TILE as usize + 4];
-                        for j in 0..4 {
-                            let row = &mut span[j * TILE as usize..j * TILE as usize + 4];
-                            let d = [row[0], row[1], row[2], row[3]];
-                            row.copy_from_slice(&src.apply(d));
-                        }
-                        return;
-                    }
-                    let (dst, mut res) = (dst(tile), [0u32; 16]);
-                    for j in 0..4 {
-                        let d = [dst[4 * j], dst[4 * j + 1], dst[4 * j + 2], dst[4 * j + 3]];
-                        res[4 * j..4 * j + 4].copy_from_slice(&src.apply(d));
-                    }
-                    res
+                    // In place, row by row: no copy of the block through the stack.
+                    store_constant8(tile, base, m, &Constant8::Over(src));
+                    return;
                 }
                 Some(c) => {
                     let dst = dst(tile);
                     std::array::from_fn(|t| blend_packed_unorm8(ctx, b, c, dst[t]))
                 }
-                None => {
-                    let dst = dst(tile);
-                    let src = crate::lanes::encode_unorm8(out.colors());
-                    if ctx.over {
-                        // The opaque skip would give the same bytes (S.α = 255 ⇒ S).
-                        crate::blend::over_unorm8_16(&src, &dst)
-                    } else {
-                        std::array::from_fn(|t| blend_packed_unorm8(ctx, b, src[t], dst[t]))
-                    }
-                }
+                None => blend_codes8(
+                    ctx,
+                    b,
+                    &crate::lanes::encode_unorm8(out.colors()),
+                    &dst(tile),
+                ),
             }
         }
     };
