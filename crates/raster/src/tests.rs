@@ -1493,6 +1493,44 @@ fn block_shader_equals_per_fragment_shading() {
     }
 }
 
+/// Two triangles for the block-path equality tests: one covering the whole target (full
+/// blocks) and one across it (partial blocks, overlapping the first).
+fn block_path_triangles() -> [Vec4; 6] {
+    [
+        Vec4::new(-1.0, -1.0, 0.5, 1.0),
+        Vec4::new(3.0, -1.0, 0.5, 1.0),
+        Vec4::new(-1.0, 3.0, 0.5, 1.0),
+        Vec4::new(-0.7, -0.9, 0.1, 1.0),
+        Vec4::new(0.9, -0.2, 0.3, 1.0),
+        Vec4::new(-0.1, 0.8, 0.2, 1.0),
+    ]
+}
+
+/// A non-over blend state: `D − S·S.α` for colour.
+fn reverse_subtract() -> BlendState {
+    BlendState {
+        color_equation: BlendEquation::ReverseSubtract,
+        src_color: BlendFactor::SrcAlpha,
+        dst_color: BlendFactor::One,
+        ..BlendState::over()
+    }
+}
+
+/// The bits (colour, depth and RGBA8 resolve) of a 53×41 target of `format` and `pattern`,
+/// cleared to a translucent colour, after `draws`.
+fn block_path_bits(
+    format: ColorFormat,
+    pattern: SamplePattern,
+    draws: impl FnOnce(&mut RenderTarget),
+) -> Vec<u32> {
+    let mut t = RenderTarget::with_format(53, 41, DepthFormat::Unorm24, pattern, format).unwrap();
+    t.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
+    draws(&mut t);
+    let mut bits = target_bits(&t);
+    bits.extend(t.resolve_rgba8().iter().map(|b| u32::from_le_bytes(*b)));
+    bits
+}
+
 #[test]
 fn constant_color_equals_per_fragment_closure() {
     // The constant-colour path (`ConstantColor`: on RGBA8 one quantisation and one blend
@@ -1500,17 +1538,10 @@ fn constant_color_equals_per_fragment_closure() {
     // blocks) and the same colour from a closure (per-pixel colours, uniformity detected by
     // the pipeline), both against the general per-sample path: identical bytes in every
     // colour format, without depth and with a depth test that writes or not over a tilted
-    // depth buffer, for no blending, over and a non-over equation, opaque and translucent, on a draw with
-    // full and partial blocks and overlapping triangles of different colours (so the memo
-    // must change colour between primitives).
-    let tris = [
-        Vec4::new(-1.0, -1.0, 0.5, 1.0),
-        Vec4::new(3.0, -1.0, 0.5, 1.0),
-        Vec4::new(-1.0, 3.0, 0.5, 1.0),
-        Vec4::new(-0.7, -0.9, 0.1, 1.0),
-        Vec4::new(0.9, -0.2, 0.3, 1.0),
-        Vec4::new(-0.1, 0.8, 0.2, 1.0),
-    ];
+    // depth buffer, for no blending, over and a non-over equation, opaque and translucent,
+    // on a draw with full and partial blocks and overlapping triangles of different colours
+    // (so the memo must change colour between primitives).
+    let tris = block_path_triangles();
     let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
     // Depth from -0.2 at the left to 0.8 at the right (the triangles above lie at 0.1–0.5).
     let bumps = [
@@ -1532,12 +1563,7 @@ fn constant_color_equals_per_fragment_closure() {
             write: false,
         }),
     ];
-    let add = BlendState {
-        color_equation: BlendEquation::ReverseSubtract,
-        src_color: BlendFactor::SrcAlpha,
-        dst_color: BlendFactor::One,
-        ..BlendState::over()
-    };
+    let add = reverse_subtract();
     for format in [
         ColorFormat::Rgba32F,
         ColorFormat::Rgba8Unorm,
@@ -1553,39 +1579,34 @@ fn constant_color_equals_per_fragment_closure() {
                     Vec4::new(0.9, 0.1, 0.3, alpha),
                 ];
                 let render = |closure: bool, pattern: SamplePattern| {
-                    let mut t =
-                        RenderTarget::with_format(53, 41, DepthFormat::Unorm24, pattern, format)
-                            .unwrap();
-                    t.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
-                    // A tilted plane's depth across the target, so that the depth-tested
-                    // draws below meet blocks that pass, fail and split.
-                    let grey = FragmentFn::new(|_| Some(Vec4::splat(0.5)));
-                    let write = PipelineState {
-                        depth: Some(DepthState {
-                            func: CompareFunc::Always,
-                            write: true,
-                        }),
-                        ..PipelineState::default()
-                    };
-                    draw(&mut t, &write, &vs, &grey, &bumps, &[0, 1, 2, 3, 4, 5]).unwrap();
-                    let st = PipelineState {
-                        blend,
-                        depth,
-                        ..PipelineState::default()
-                    };
-                    for (k, c) in colours.into_iter().enumerate() {
-                        let tri = &tris[3 * k..3 * k + 3];
-                        let idx = [0, 1, 2];
-                        if closure {
-                            let fs = FragmentFn::new(move |_| Some(c));
-                            draw(&mut t, &st, &vs, &fs, tri, &idx).unwrap();
-                        } else {
-                            draw(&mut t, &st, &vs, &ConstantColor(c), tri, &idx).unwrap();
+                    block_path_bits(format, pattern, |t| {
+                        // A tilted plane's depth across the target, so that the depth-tested
+                        // draws below meet blocks that pass, fail and split.
+                        let grey = FragmentFn::new(|_| Some(Vec4::splat(0.5)));
+                        let write = PipelineState {
+                            depth: Some(DepthState {
+                                func: CompareFunc::Always,
+                                write: true,
+                            }),
+                            ..PipelineState::default()
+                        };
+                        draw(t, &write, &vs, &grey, &bumps, &[0, 1, 2, 3, 4, 5]).unwrap();
+                        let st = PipelineState {
+                            blend,
+                            depth,
+                            ..PipelineState::default()
+                        };
+                        for (k, c) in colours.into_iter().enumerate() {
+                            let tri = &tris[3 * k..3 * k + 3];
+                            let idx = [0, 1, 2];
+                            if closure {
+                                let fs = FragmentFn::new(move |_| Some(c));
+                                draw(t, &st, &vs, &fs, tri, &idx).unwrap();
+                            } else {
+                                draw(t, &st, &vs, &ConstantColor(c), tri, &idx).unwrap();
+                            }
                         }
-                    }
-                    let mut bits = target_bits(&t);
-                    bits.extend(t.resolve_rgba8().iter().map(|b| u32::from_le_bytes(*b)));
-                    bits
+                    })
                 };
                 // `Grid(1)`: the same single sample through the general per-sample path,
                 // which stores pixel by pixel.
@@ -1648,21 +1669,9 @@ fn rgba8_codes_equal_decoded_colours() {
     // `set_rgba8` against the decoded colours through the general per-sample path
     // (`Grid(1)`): identical bytes in every colour format, for no blending, over and a
     // non-over equation, on full and partial blocks, alone and followed by a `set`.
-    let tris = [
-        Vec4::new(-1.0, -1.0, 0.5, 1.0),
-        Vec4::new(3.0, -1.0, 0.5, 1.0),
-        Vec4::new(-1.0, 3.0, 0.5, 1.0),
-        Vec4::new(-0.7, -0.9, 0.1, 1.0),
-        Vec4::new(0.9, -0.2, 0.3, 1.0),
-        Vec4::new(-0.1, 0.8, 0.2, 1.0),
-    ];
+    let tris = block_path_triangles();
     let vs = VertexFn::new(&[], |p: &Vec4, _: &mut [f32]| *p);
-    let sub = BlendState {
-        color_equation: BlendEquation::ReverseSubtract,
-        src_color: BlendFactor::SrcAlpha,
-        dst_color: BlendFactor::One,
-        ..BlendState::over()
-    };
+    let sub = reverse_subtract();
     for format in [
         ColorFormat::Rgba32F,
         ColorFormat::Rgba8Unorm,
@@ -1670,18 +1679,11 @@ fn rgba8_codes_equal_decoded_colours() {
     ] {
         for blend in [None, Some(BlendState::over()), Some(sub)] {
             let render = |fs: &dyn Fn(&mut RenderTarget, &PipelineState), pattern| {
-                let mut t =
-                    RenderTarget::with_format(53, 41, DepthFormat::Unorm24, pattern, format)
-                        .unwrap();
-                t.clear_color(Vec4::new(0.1, 0.2, 0.3, 0.4));
                 let st = PipelineState {
                     blend,
                     ..PipelineState::default()
                 };
-                fs(&mut t, &st);
-                let mut bits = target_bits(&t);
-                bits.extend(t.resolve_rgba8().iter().map(|b| u32::from_le_bytes(*b)));
-                bits
+                block_path_bits(format, pattern, |t| fs(t, &st))
             };
             let vs = &vs;
             let with = |mixed: bool| {
