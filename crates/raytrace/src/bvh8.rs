@@ -3,16 +3,19 @@
 //! compiled twice from one source: once for the baseline target (SSE2) and once with
 //! `avx2,fma` enabled, chosen at run time ([`Isa::detect`]).
 //!
-//! Why it is exact: the slab test is the conservative one of [`crate::bvh`] (near/far planes
-//! picked by the sign of the direction, exit widened by `2γ₄`, culling at
+//! Why it is exact: the slab test is conservative (the portable one is that of [`crate::bvh`]:
+//! near/far planes picked by the sign of the direction, exit widened by `2γ₄`; the AVX2 one is
+//! Embree's fused form with a per-ray slack, `FMA_SLACK_REL`; both cull at
 //! `t_max·(1 + TIE_SLACK)`), evaluated eight lanes at a time; a merged leaf's box is the union
 //! of the boxes it replaces, so every triangle whose binary leaf a ray reaches is still
 //! offered to the triangle test; the batched triangle test is lane-for-lane the scalar
-//! watertight test ([`intersect_triangle4`]); and ties are broken by [`closer`]. Both compiled
-//! versions execute the same IEEE operations in the same order (Rust never fuses or
-//! reassociates floating-point operations), so they return the same bits; the tests check both
-//! against brute force anyway. Only rays whose `1/d` is finite take this path (callers use the
-//! binary traversal otherwise).
+//! watertight test ([`intersect_triangle4`]); and ties are broken by [`closer`]. The two
+//! compiled versions' slab tests may visit slightly different boxes (a few ulps apart at a
+//! box's boundary), but their triangle tests execute the same IEEE operations in the same order
+//! (Rust never fuses or reassociates floating-point operations), so by the order argument
+//! below they return the same bits; the tests check both against brute force anyway. Only rays
+//! whose `1/d` (and `o/d`) is finite take this path (callers use the binary traversal
+//! otherwise).
 //!
 //! The order in which children are visited never changes the answer: a box is skipped only
 //! when its entry lies beyond the current reach, which never drops below the final closest
@@ -72,6 +75,22 @@
 //! (~0.9 simulated mispredictions per random ray fewer). Tried and not kept in this round:
 //! calling the out-of-line per-ray traversal per ray from the slice API (random rays the same,
 //! camera rays −7%), interleaving camera rays on the 940k mesh with 4 or 8 walks (−12%, −11%).
+//!
+//! **Fused, integer-reduced slab test** (2026-12-15, third round): the AVX2 slab test evaluates
+//! each plane as one `fma(b, 1/d, −o/d ∓ s)` (Embree's form: 4 cycles where `(b − o)·(1/d)` took
+//! 8) and reduces and compares the eight lanes' `t` on their bits as `i32` (`vpmaxsd`,
+//! `vpminsd`, `vpcmpgtd`: 1 cycle each where `vmaxps`, `vminps`, `vcmpps` take 4; valid because
+//! the entry includes `+0` and a negative exit misses either way), widening the exit by
+//! `FMA_EXIT_ULPS` ulps with an integer add instead of a second reciprocal. A node visit's
+//! link of the chain goes from ~23 to ~11 cycles of arithmetic. The per-ray slack `s = 4u·|o/d|`
+//! (`FMA_SLACK_REL`, derived there; a box grown by ~4 ulps of the origin's coordinates) keeps
+//! it conservative where `b/d` and `o/d` cancel: a test moved to `2¹⁷` fails without it, as do
+//! the bunny's and the watertight tests at 10⁵. Measured (rayprofile, alternating, medians):
+//! bunny random closest hit 7.02 → 7.25 Mrays/s (slice API), 7.26 → 7.73 (per ray), occlusion
+//! 9.22 → 9.4; 940k camera closest per ray 10.75 → 11.56; 940k random per ray 1.48 → 1.57.
+//! Callgrind counts more instructions (bunny random closest, slice: 705 → 738 per ray; the ray's
+//! nine constants no longer fit the sixteen registers with the node's) and ~0.2 fewer simulated
+//! mispredictions (7.9 → 7.7).
 
 use std::cell::RefCell;
 
@@ -96,6 +115,36 @@ const EXIT_WIDEN: f32 = 2.0 * 4.0 * (f32::EPSILON * 0.5) / (1.0 - 4.0 * (f32::EP
 /// `u` short of this bound; [`crate::bvh`], the 4-wide tree, the quantised slab test and the
 /// kd-tree now widen by `2γ₄` too.)
 const FAR_WIDEN: f32 = 2.0 * 4.0 * (f32::EPSILON * 0.5) / (1.0 - 4.0 * (f32::EPSILON * 0.5));
+
+/// The relative slack `s = 4u·|P|` (`u = ε/2`, `P = round(o·inv)`) of the AVX2 slab test, which
+/// evaluates each plane as one `fma(b, inv, c)` with a per-ray addend (`c = −round(P + s)` for
+/// the near planes, `round(s − P)` for the far ones) instead of `(b − o)·inv`: Embree's form,
+/// one rounding and 4 cycles where the subtraction and product were two and 8, on the chain of
+/// dependent loads a ray walks (see the module doc).
+///
+/// Why it stays conservative: `b·inv − o·inv = (b − o)·inv = t·(1+ε₁)` exactly (`t` the exact
+/// plane distance, `inv = (1/d)(1+ε₁)`), and the addend differs from `−o·inv` by `∓s` plus the
+/// roundings of `P` and of `P ± s`, at most `u|o·inv| + u(|P| + s) + 2η` (`η = 2⁻¹⁵⁰`, gradual
+/// underflow); `s ≥ 2u|P|(1 + 2u) + 2η` covers both, so the fused sum is at most `t·(1+ε₁)` on a
+/// near plane and at least that on a far plane, and the `fma` rounds it once, monotonically. If
+/// the exact ray meets the box at some `t* ∈ (0, reach]`, every near plane's exact `t` is at
+/// most `t*` and every far plane's at least `t*`, so each computed near `t` is at most
+/// `T₁ = round(t*(1+u))` (a negative exact `t` stays `≤ 0`), and each far `t`, and the reach, at
+/// least `T₀ = round(t*(1−u))`. `T₁ ≤ T₀·(1+u)²/(1−u)²`, at most 5 ulps above `T₀` (an ulp of
+/// `x` exceeds `u·x`; below `2⁻¹²⁶`, 2 subnormal ulps), so the test "entry ≤ exit +
+/// [`FMA_EXIT_ULPS`] on the bits" reports the lane. (`s = 4u|P|` is exact unless it is below
+/// [`FMA_SLACK_ABS`], which then takes over and also covers the subnormal roundings.)
+const FMA_SLACK_REL: f32 = 4.0 * (f32::EPSILON * 0.5);
+
+/// The least slack of [`FMA_SLACK_REL`]: `2⁻¹⁰⁰`, far above the `2⁻¹⁴⁹` of a subnormal rounding
+/// and far below any distance a box test resolves.
+const FMA_SLACK_ABS: f32 = 1.0 / (1u128 << 100) as f32;
+
+/// The exit widening of the AVX2 slab test, in ulps added to the exit's bits ([`FMA_SLACK_REL`]
+/// derives 5; 8 for margin). An integer add after the reduction instead of a second reciprocal
+/// `inv·(1 + 2γ₄)` for the far planes: three fewer vector registers held per ray (with them the
+/// loop spilled the ray's constants to the stack).
+const FMA_EXIT_ULPS: i32 = 8;
 
 /// Leaves hold at most this many triangles (one [`Triangle4`] batch).
 const LEAF_MAX: u32 = 4;
@@ -506,6 +555,10 @@ pub struct Ray8 {
     inv: [Vec4; 3],
     /// `inv·(1 + FAR_WIDEN)`, for the far planes of the exact slab test.
     inv_far: [Vec4; 3],
+    /// `−(o·inv) − s`, the near planes' addend of the fused slab test ([`FMA_SLACK_REL`]).
+    c_near: [Vec4; 3],
+    /// `s − o·inv`, the far planes' addend of the fused slab test ([`FMA_SLACK_REL`]).
+    c_far: [Vec4; 3],
     /// Per axis, whether `d < 0` (then the near plane is the maximum): `Node8::b[a][neg]` is
     /// the near plane, `b[a][!neg]` the far one. A `bool` index needs no bounds check.
     neg: [bool; 3],
@@ -517,6 +570,8 @@ impl Ray8 {
         o: [Vec4::ZERO; 3],
         inv: [Vec4::ONE; 3],
         inv_far: [Vec4::ONE; 3],
+        c_near: [Vec4::ZERO; 3],
+        c_far: [Vec4::ZERO; 3],
         neg: [false; 3],
     };
 
@@ -529,13 +584,21 @@ impl Ray8 {
         // The widened reciprocal must be finite too (it overflows only for direction
         // components within a factor 1 + 2γ₄ of 1/f32::MAX).
         let inv_far = inv * (1.0 + FAR_WIDEN);
-        if !inv_far.is_finite() {
+        // The fused slab test's addends ([`FMA_SLACK_REL`]): `o·inv` and its slack, per axis.
+        let o4 = Vec4::new(origin.x, origin.y, origin.z, origin.z);
+        let p = o4 * inv;
+        let slack = (p.abs() * FMA_SLACK_REL).max(Vec4::splat(FMA_SLACK_ABS));
+        let c_near = -(p + slack);
+        let c_far = slack - p;
+        if !(inv_far.is_finite() && c_near.is_finite() && c_far.is_finite()) {
             return None;
         }
         Some(Self {
             o: [origin.x, origin.y, origin.z].map(Vec4::splat),
             inv: [inv.x, inv.y, inv.z].map(Vec4::splat),
             inv_far: [inv_far.x, inv_far.y, inv_far.z].map(Vec4::splat),
+            c_near: [c_near.x, c_near.y, c_near.z].map(Vec4::splat),
+            c_far: [c_far.x, c_far.y, c_far.z].map(Vec4::splat),
             neg: [direction.x < 0.0, direction.y < 0.0, direction.z < 0.0],
         })
     }
@@ -893,37 +956,56 @@ impl TriangleBvh8 {
         (mask, entries)
     }
 
-    /// [`Self::slab8`] with one AVX register per eight lanes: the same IEEE operations in the
-    /// same order and operand order (`vmaxps`/`vminps` are `maxps`/`minps` on eight lanes), so
-    /// the same mask and entries bit for bit. The loads go through glam's `Vec4` halves, which
-    /// the compiler fuses into one 256-bit load (no pointer, no `unsafe`).
+    /// [`Self::slab8`] with one AVX register per eight lanes, in Embree's form: each plane one
+    /// `fma(b, inv, c)` with the per-ray addends of [`Ray8`] (conservative by the argument of
+    /// [`FMA_SLACK_REL`]), the reductions and the comparison on the floats' bits. Not the same
+    /// bits as [`Self::slab8`] (its entries may differ by a few ulps and it may report a lane
+    /// the portable test misses, or the reverse, near a box's boundary): both are conservative,
+    /// which is all the hits depend on (the module doc), and the tests check both against the
+    /// exact interval and the traversals against brute force. The loads go through glam's
+    /// `Vec4` halves, which the compiler fuses into one 256-bit load (no pointer, no `unsafe`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     #[inline]
     fn slab8_avx(n: &Node8, r: &Ray8, reach: f32) -> (u32, [Vec4; 2]) {
         use std::arch::x86_64::{
-            _CMP_LE_OQ, _mm256_blendv_ps, _mm256_castps256_ps128, _mm256_cmp_ps,
-            _mm256_extractf128_ps, _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps,
-            _mm256_set_m128, _mm256_set1_ps, _mm256_sub_ps,
+            __m256i, _mm256_add_epi32, _mm256_blendv_ps, _mm256_castps_si256,
+            _mm256_castps256_ps128, _mm256_castsi256_ps, _mm256_cmpgt_epi32, _mm256_extractf128_ps,
+            _mm256_fmadd_ps, _mm256_max_epi32, _mm256_min_epi32, _mm256_movemask_ps,
+            _mm256_set_m128, _mm256_set1_epi32, _mm256_set1_ps, _mm256_setzero_si256,
         };
         let wide = |v: [Vec4; 2]| _mm256_set_m128(v[1].into(), v[0].into());
         let splat = |v: Vec4| _mm256_set_m128(v.into(), v.into());
-        let plane = |a: usize, near: bool| {
+        // One fused operation per plane ([`FMA_SLACK_REL`]), its result as integer bits.
+        let plane = |a: usize, near: bool| -> __m256i {
             let side = usize::from(r.neg[a] == near);
-            let inv = if near { r.inv[a] } else { r.inv_far[a] };
-            _mm256_mul_ps(_mm256_sub_ps(wide(n.b[a][side]), splat(r.o[a])), splat(inv))
+            let c = if near { r.c_near[a] } else { r.c_far[a] };
+            _mm256_castps_si256(_mm256_fmadd_ps(
+                wide(n.b[a][side]),
+                splat(r.inv[a]),
+                splat(c),
+            ))
         };
-        let tn = _mm256_max_ps(
-            _mm256_max_ps(plane(0, true), plane(1, true)),
-            _mm256_max_ps(plane(2, true), _mm256_set1_ps(0.0)),
+        // The reductions and the comparison on the floats' bits as `i32` (Embree's AVX2
+        // form: `vpmaxsd`/`vpminsd`/`vpcmpgtd` take 1 cycle, `vmaxps`/`vminps`/`vcmpps` 4).
+        // The near side includes `+0`, so its maximum is a non-negative float, ordered as its
+        // bits; the far side's minimum is the float minimum when every far `t` is `≥ +0`, and
+        // negative (as bits and as a float) otherwise, which misses either way. No NaN arises:
+        // `inv` and `c` are finite, the boxes finite or inverted-infinite.
+        let tn = _mm256_max_epi32(
+            _mm256_max_epi32(plane(0, true), plane(1, true)),
+            _mm256_max_epi32(plane(2, true), _mm256_setzero_si256()),
         );
-        let exit = _mm256_min_ps(
-            _mm256_min_ps(plane(0, false), plane(1, false)),
-            _mm256_min_ps(plane(2, false), _mm256_set1_ps(reach * (1.0 + FAR_WIDEN))),
+        let exit = _mm256_add_epi32(
+            _mm256_min_epi32(
+                _mm256_min_epi32(plane(0, false), plane(1, false)),
+                _mm256_min_epi32(plane(2, false), _mm256_set1_epi32(reach.to_bits() as i32)),
+            ),
+            _mm256_set1_epi32(FMA_EXIT_ULPS),
         );
-        let hit = _mm256_cmp_ps::<_CMP_LE_OQ>(tn, exit);
-        let mask = _mm256_movemask_ps(hit) as u32;
-        let tn = _mm256_blendv_ps(_mm256_set1_ps(f32::NAN), tn, hit);
+        let miss = _mm256_castsi256_ps(_mm256_cmpgt_epi32(tn, exit));
+        let mask = !(_mm256_movemask_ps(miss) as u32) & 0xFF;
+        let tn = _mm256_blendv_ps(_mm256_castsi256_ps(tn), _mm256_set1_ps(f32::NAN), miss);
         let lo = Vec4::from(_mm256_castps256_ps128(tn));
         let hi = Vec4::from(_mm256_extractf128_ps::<1>(tn));
         (mask, [lo, hi])
@@ -1948,17 +2030,25 @@ mod tests {
     }
 
     #[test]
-    fn bvh8_slab_is_conservative_and_equal_in_both_versions() {
-        // Boxes and rays on a dyadic grid (multiples of 1/8 in [-16, 16]), so that `d = p − o`
-        // is exact and the exact ray passes through the aim point `p` at t = 1. With `p` in
-        // a box's closed interior (corners, edges, faces, flat boxes included), the exact
-        // interval holds t = 1, so a conservative test must report the lane for reach 1.
-        // Both compiled versions must return the same mask and entry bits.
+    fn bvh8_slab_is_conservative_and_tight_in_both_versions() {
+        // Boxes and rays on a dyadic grid (multiples of 1/8 in [-16, 16], and the same grid
+        // moved to 2^17, where `o·inv` is ~10^4 times the `t` of the planes and the fused
+        // test's cancellation is at its worst), so that `d = p − o` is exact and the exact ray
+        // passes through the aim point `p` at t = 1. With `p` in a box's closed interior
+        // (corners, edges, faces, flat boxes included), the exact interval holds t = 1, so a
+        // conservative test must report the lane for reach 1, with an entry at most
+        // `1 + 4u` (the portable test's `(1+u)³`, the fused one's `round(1 + u)`).
+        // Tightness: a lane whose box, grown by `2⁻¹⁸·(|o| + |lo| + |hi|)` per axis, misses
+        // the segment `[0, 1 + 2⁻¹⁸]` (f64, exact for these dyadic values up to the division's
+        // rounding) must not be reported: the errors of both tests are a few `u` of these
+        // magnitudes (the fused test's slack is `4u·|o·inv|`, i.e. `4u·|o|` in coordinates).
         let mut rng = crate::testing::SplitMix::new(99);
-        let grid =
-            |rng: &mut crate::testing::SplitMix| ((rng.next_u64() % 257) as f32 - 128.0) / 8.0;
-        let mut checked = 0;
-        for _ in 0..3000 {
+        let (mut checked, mut culled) = (0, 0);
+        for round in 0..6000 {
+            let shift = if round % 2 == 0 { 0.0 } else { 131072.0 };
+            let grid = |rng: &mut crate::testing::SplitMix| {
+                shift + ((rng.next_u64() % 257) as f32 - 128.0) / 8.0
+            };
             let mut n = Node8 {
                 b: [[[Vec4::INFINITY; 2], [Vec4::NEG_INFINITY; 2]]; 3],
                 child: [0; 8],
@@ -1989,23 +2079,39 @@ mod tests {
             let Some(r) = Ray8::new(Vec3::from(o), d) else {
                 continue;
             };
-            let (mask, t) = TriangleBvh8::slab8(&n, &r, 1.0);
             for isa in [Isa::Portable, Isa::detect()] {
-                let (m, u) = slab8_isa(isa, &n, &r, 1.0);
-                assert_eq!(m, mask, "{isa:?}");
-                let bits = |t: [Vec4; 2]| flat8(t).map(f32::to_bits);
-                assert_eq!(bits(u), bits(t), "{isa:?}");
-            }
-            for (lane, &(l, h)) in boxes.iter().enumerate() {
-                if (0..3).all(|a| l[a] <= p[a] && p[a] <= h[a]) {
-                    assert!(mask >> lane & 1 == 1, "{l:?} {h:?} {o:?} {p:?}");
-                    checked += 1;
+                let (mask, t) = slab8_isa(isa, &n, &r, 1.0);
+                let t = flat8(t);
+                for (lane, &(l, h)) in boxes.iter().enumerate() {
+                    if (0..3).all(|a| l[a] <= p[a] && p[a] <= h[a]) {
+                        assert!(mask >> lane & 1 == 1, "{isa:?} {l:?} {h:?} {o:?} {p:?}");
+                        assert!(t[lane] <= 1.0 + 2.0 * f32::EPSILON, "{isa:?} {}", t[lane]);
+                        checked += 1;
+                    }
+                    let (mut t0, mut t1) = (0.0f64, 1.0 + 1.0 / f64::from(1u32 << 18));
+                    for a in 0..3 {
+                        let g =
+                            (f64::from(o[a].abs()) + f64::from(l[a].abs()) + f64::from(h[a].abs()))
+                                / f64::from(1u32 << 18);
+                        let (b0, b1) = (f64::from(l[a]) - g, f64::from(h[a]) + g);
+                        let (oa, da) = (f64::from(o[a]), f64::from(d[a]));
+                        let (ta, tb) = ((b0 - oa) / da, (b1 - oa) / da);
+                        t0 = t0.max(ta.min(tb));
+                        t1 = t1.min(ta.max(tb));
+                    }
+                    if t0 > t1 {
+                        assert!(mask >> lane & 1 == 0, "{isa:?} {l:?} {h:?} {o:?} {p:?}");
+                        culled += 1;
+                    }
+                }
+                // Empty lanes are never entered, and missed lanes hold NaN.
+                assert_eq!(mask >> lanes, 0);
+                for (lane, &x) in t.iter().enumerate() {
+                    assert_eq!(x.is_nan(), mask >> lane & 1 == 0, "{isa:?} {t:?}");
                 }
             }
-            // Empty lanes are never entered.
-            assert_eq!(mask >> lanes, 0);
         }
-        assert!(checked > 3000, "{checked}");
+        assert!(checked > 6000 && culled > 6000, "{checked} {culled}");
     }
 
     #[test]

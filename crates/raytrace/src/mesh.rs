@@ -576,12 +576,20 @@ mod tests {
     #[test]
     fn mesh_bvh_equals_brute_force_on_random_soup() {
         // 2000 random triangles in a cube, many overlapping; 5000 rays: identical t bits and
-        // triangle (ties broken by the smaller index in both).
+        // triangle (ties broken by the smaller index in both). Also moved to 3·10⁴, where the
+        // AVX2 slab test's fused `b·inv − o·inv` cancels most (its slack, `bvh8`'s
+        // `FMA_SLACK_REL`, is what keeps it conservative there).
+        for offset in [Vec3::ZERO, Vec3::new(3e4, -3e4, 3e4)] {
+            random_soup_equals_brute_force(offset);
+        }
+    }
+
+    fn random_soup_equals_brute_force(offset: Vec3) {
         let mut rng = SplitMix::new(9);
         let mut p = Vec::new();
         let mut t = Vec::new();
         for k in 0..2000u32 {
-            let c = rng.vector(10.0);
+            let c = offset + rng.vector(10.0);
             for _ in 0..3 {
                 p.push(c + rng.vector(1.0));
             }
@@ -599,7 +607,7 @@ mod tests {
             if rng.f32() < 0.25 {
                 d = Vec3::new(d.x, 0.0, 0.0);
             }
-            let ray = Ray::new(rng.vector(15.0), d);
+            let ray = Ray::new(offset + rng.vector(15.0), d);
             let t_max = if rng.f32() < 0.3 {
                 rng.f32() * 20.0
             } else {
@@ -607,12 +615,16 @@ mod tests {
             };
             let b = g.intersect_brute_force(&ray, t_max);
             for isa in isas() {
-                assert_eq!(g.intersect_fast_isa(&ray, t_max, isa), b, "{isa:?}");
+                assert_eq!(
+                    g.intersect_fast_isa(&ray, t_max, isa),
+                    b,
+                    "{isa:?} {offset}"
+                );
                 assert_eq!(g.occluded_isa(&ray, t_max, isa), b.is_some(), "{isa:?}");
             }
             hits += usize::from(b.is_some());
         }
-        assert!(hits > 700, "{hits}");
+        assert!(hits > 700, "{hits} {offset}");
     }
 
     #[test]
