@@ -996,16 +996,19 @@ impl TriangleBvh8 {
             _mm256_max_epi32(plane(0, true), plane(1, true)),
             _mm256_max_epi32(plane(2, true), _mm256_setzero_si256()),
         );
+        // `entry ≤ exit + FMA_EXIT_ULPS` as `exit + FMA_EXIT_ULPS + 1 > entry`: the mask comes
+        // out of `vmovmskps` as the hit lanes, with no inversion on the chain. (The add cannot
+        // wrap: a far `t` is finite, `±∞` or a negative float, never a negative NaN.)
         let exit = _mm256_add_epi32(
             _mm256_min_epi32(
                 _mm256_min_epi32(plane(0, false), plane(1, false)),
                 _mm256_min_epi32(plane(2, false), _mm256_set1_epi32(reach.to_bits() as i32)),
             ),
-            _mm256_set1_epi32(FMA_EXIT_ULPS),
+            _mm256_set1_epi32(FMA_EXIT_ULPS + 1),
         );
-        let miss = _mm256_castsi256_ps(_mm256_cmpgt_epi32(tn, exit));
-        let mask = !(_mm256_movemask_ps(miss) as u32) & 0xFF;
-        let tn = _mm256_blendv_ps(_mm256_castsi256_ps(tn), _mm256_set1_ps(f32::NAN), miss);
+        let hit = _mm256_castsi256_ps(_mm256_cmpgt_epi32(exit, tn));
+        let mask = _mm256_movemask_ps(hit) as u32;
+        let tn = _mm256_blendv_ps(_mm256_set1_ps(f32::NAN), _mm256_castsi256_ps(tn), hit);
         let lo = Vec4::from(_mm256_castps256_ps128(tn));
         let hi = Vec4::from(_mm256_extractf128_ps::<1>(tn));
         (mask, [lo, hi])
