@@ -11,7 +11,9 @@
 //! load does not count); it also checks that the block and quad results are the same bits.
 //! `screen_pass <variant> <passes>` runs one variant only (for `valgrind --tool=callgrind`):
 //! `f32_quad`, `u8_quad`, `srgb8_quad`, `u8fixed_quad`, `f32_block`, `u8_block`, `srgb8_block`,
-//! `u8fixed_block`, `none` (`u8fixed`: RGBA8 with [`FilterPrecision::Fixed8`]).
+//! `u8fixed_block`, `u8fixed_codes` ([`BoundTexture::sample_block_rgba8`]), `none` (`u8fixed`:
+//! RGBA8 with [`FilterPrecision::Fixed8`]). `SCREEN_PASS_ONLY=a,b` times only variants `a`
+//! and `b` (interleaved, as the full table), for A/B runs of two builds.
 #![allow(clippy::print_stdout)]
 
 use glam::{Vec2, Vec4};
@@ -81,6 +83,20 @@ fn pass_block(b: &BoundTexture<'_>) -> Vec4 {
         }
     }
     acc
+}
+
+/// One pass through [`BoundTexture::sample_block_rgba8`] (the codes a rasterizer's RGBA8
+/// target stores; `Fixed8` only), summed as codes.
+fn pass_codes(b: &BoundTexture<'_>) -> Vec4 {
+    let mut acc = 0u64;
+    for by in (0..H).step_by(4) {
+        for bx in (0..W).step_by(4) {
+            let (s, t, dx, dy) = block(bx, by);
+            let c = b.sample_block_rgba8(black_box(&s), &t, &dx, &dy, u16::MAX);
+            acc += c.map_or(0, |c| c.iter().map(|&w| u64::from(w)).sum());
+        }
+    }
+    Vec4::splat(acc as f32)
 }
 
 /// The loop and coordinate generation alone.
@@ -157,6 +173,8 @@ fn main() {
         let b = tex.bind(&sampler);
         if api == "block" {
             pass_block(&b)
+        } else if api == "codes" {
+            pass_codes(&b)
         } else {
             pass_quad(&b)
         }
@@ -178,15 +196,21 @@ fn main() {
         "srgb8_block",
         "u8fixed_quad",
         "u8fixed_block",
+        "u8fixed_codes",
     ];
     for (storage, _) in textures {
         let q = run(&format!("{storage}_quad"));
         let b = run(&format!("{storage}_block"));
         assert_eq!(q.to_array(), b.to_array(), "{storage}: block ≠ quad");
     }
-    let mut best = [(u64::MAX, u64::MAX); 9];
+    let only = std::env::var("SCREEN_PASS_ONLY").ok();
+    let timed = |v: &str| only.as_ref().is_none_or(|o| o.split(',').any(|x| x == v));
+    let mut best = [(u64::MAX, u64::MAX); 10];
     for _ in 0..7 {
         for (k, v) in variants.iter().enumerate() {
+            if !timed(v) {
+                continue;
+            }
             let (c0, t0) = (cpu_ns(), std::time::Instant::now());
             for _ in 0..PASSES {
                 black_box(run(v));
@@ -199,6 +223,9 @@ fn main() {
     println!("| variant | ns/pixel, CPU time | ns/pixel, wall | Mpx/s (CPU) |");
     println!("|---|---|---|---|");
     for (k, v) in variants.iter().enumerate() {
+        if !timed(v) {
+            continue;
+        }
         let (cpu, wall) = (best[k].0 as f64 / px, best[k].1 as f64 / px);
         println!("| {v} | {cpu:.2} | {wall:.2} | {:.1} |", 1e3 / cpu);
     }

@@ -95,7 +95,10 @@ impl StoredTexel for Vec4 {
 }
 
 /// An RGBA8 texel of linear unorm channels (GL `RGBA8`): channel `b` reads as `b/255`.
+/// Transparent, so that a texel's memory is its four bytes (the fixed-point kernel's gathers
+/// read texel pairs as 64-bit words).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[repr(transparent)]
 pub struct Unorm8(pub [u8; 4]);
 
 /// An RGBA8 texel of sRGB-encoded colour and linear alpha (GL `SRGB8_ALPHA8`): colour

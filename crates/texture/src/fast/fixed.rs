@@ -22,15 +22,24 @@
 //! ([`Isa`], `is_x86_feature_detected!` per block, which caches its answer): both pixel
 //! pairs of a row in one 256-bit register for the lerps and the level blend, the weights
 //! spread by one byte shuffle, both levels' coordinates in one 256-bit pass, the rest
-//! VEX-encoded. Integer operations on the same values, so the same codes (a test compares
-//! every instruction set the CPU has).
+//! VEX-encoded, and the interior rows' texel pairs read by two `vpgatherdq` per level (the
+//! top and the bottom footprint rows of the four pixels; the indices clamped once to the
+//! level's last interior footprint, [`Level`], so that every read lies in the level's slice
+//! whatever the lanes hold, instead of four bounds checks). Integer operations on the same
+//! values, so the same codes (a test compares every instruction set the CPU has; another
+//! checks that the clamp never acts on an interior row).
 //!
 //! Measured (callgrind, the textured Fixed8 bench quad of `infographe-raster`'s
 //! `raster_profile`: 1920×1080, 1024² checkerboard, λ ≈ 0.09, levels 0 and 1; instructions
 //! per pixel in the lookup `run_block_codes`, inclusive): 118.7 before this module (SSE2,
 //! edge blocks per quad), 101.5 with the row-streamed SSE2 kernel and the edge rows, 79.9 with
 //! the AVX2 filter, 77.1 with λ and the level choice inside the kernel, 75.3 with both
-//! levels' coordinates in one AVX2 pass; the SSE2 build of the same code: 104.4. Tried and
+//! levels' coordinates in one AVX2 pass, 62.9 with the gathers (the whole draw 127.6 ->
+//! 115.3); the SSE2 build of the same code: 104.4. The gathers' time (`examples/screen_pass`
+//! `u8fixed_codes`, the lookups alone, best CPU time of 7 runs of 5 passes, three
+//! alternations on the loaded 2-core machine): 8.87–9.56 -> 8.38–8.55 ns per pixel; the
+//! rasterizer's textured quad (`raster_profile tex`, medians of 8 alternations) 13.2 -> 13.5
+//! ns, within that machine's noise. Tried and
 //! dropped: a second slice for the footprint's lower row (two bounds checks instead of one:
 //! +1.6), an index clamp `min(i, len − w − 2)` to drop the window's bounds check (the check
 //! goes, a `cmov` comes, and the limit has to be re-derived per row: +1.7 to +5).
@@ -92,6 +101,44 @@ struct Row {
     v: i32x4,
     /// Whether some footprint straddles an edge of the level.
     edge: bool,
+}
+
+/// One level's texels as the fetches read them: the level's slice (from its first texel),
+/// its size, and `gather`, the largest top-left index whose footprint rows both lie inside
+/// the slice (`i + w + 2 ≤ len`: `w·h − w − 2` once `len ≥ w·h` has been checked), or
+/// `None` when the level is too small for any interior footprint (`w < 2` or `h < 2`: every
+/// row is then an edge row) or the texels are not 4-byte words.
+#[derive(Clone, Copy)]
+struct Level<'a, D> {
+    texels: &'a [D],
+    w: u32,
+    h: u32,
+    gather: Option<u32>,
+}
+
+impl<'a, D: FastTexel> Level<'a, D> {
+    /// Level `l` of `data` (the block holding it), or `None` when the slice is shorter
+    /// than the level (never for a consistent chain; the caller then takes the per-quad
+    /// path).
+    #[inline(always)]
+    fn new(data: &'a [D], l: LevelInfo) -> Option<Self> {
+        let texels = data.get(l.offset..)?;
+        let (w, h) = (l.w as u32, l.h as u32);
+        let n = u64::from(w) * u64::from(h);
+        if (texels.len() as u64) < n {
+            return None;
+        }
+        // `n ≤ 2^31` (`Lanes::new`), so the limit is below 2^31 and fits the gathers'
+        // signed 32-bit indices.
+        let words = size_of::<D>() == 4 && D::FIXED8;
+        let gather = (words && w >= 2 && h >= 2).then(|| (n - u64::from(w) - 2) as u32);
+        Some(Self {
+            texels,
+            w,
+            h,
+            gather,
+        })
+    }
 }
 
 /// Lanes whose footprint along one axis starts on the level's last texel or outside it
@@ -260,8 +307,12 @@ trait Filter8: Copy {
         let (ra, big) = row::<S, T>(ka, s, t);
         (ra, None, big.to_bitmask() != 0)
     }
+    /// A block row's footprint texels on one level, as [`Filter8::filter`] takes them.
+    type Words: Copy;
+    /// The texels of the footprints of `r` on `level` ([`row_words`]'s values).
+    fn fetch<S: Wrap, T: Wrap, D: FastTexel>(self, level: &Level<'_, D>, r: &Row) -> Self::Words;
     /// [`filter`] (weights the low bytes of `u`, `v`).
-    fn filter(self, words: [[u64; 4]; 2], u: i32x4, v: i32x4) -> Self::Codes;
+    fn filter(self, words: Self::Words, u: i32x4, v: i32x4) -> Self::Codes;
     /// The weights of quads `q`, `q + 1` (pixel pairs (0, 1) and (2, 3) of their rows).
     fn weights(self, wq: i32, wq1: i32) -> Self::Weights;
     /// The definition's level blend `(c·(256 − w) + d·w + 128) >> 8`.
@@ -278,7 +329,12 @@ struct Sse2;
 impl Filter8 for Sse2 {
     type Codes = [u16x8; 2];
     type Weights = [(u16x8, u16x8); 2];
+    type Words = [[u64; 4]; 2];
     const BOTH_LEVELS: bool = false;
+    #[inline(always)]
+    fn fetch<S: Wrap, T: Wrap, D: FastTexel>(self, level: &Level<'_, D>, r: &Row) -> Self::Words {
+        row_words::<S, T, D>(level.texels, level.w, level.h, r)
+    }
     #[inline(always)]
     fn filter(self, words: [[u64; 4]; 2], u: i32x4, v: i32x4) -> Self::Codes {
         filter(words, u, v)
@@ -453,13 +509,15 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
             some => some,
         },
     };
-    let (da, wa, ha) = (&data[la.offset..], la.w as u32, la.h as u32);
+    let Some(da) = Level::new(data, la) else {
+        return false;
+    };
     let second = match kb {
         None => None,
-        Some(kb) => {
-            let l = kb.info;
-            Some((kb, &data[l.offset..], l.w as u32, l.h as u32))
-        }
+        Some(kb) => match Level::new(data, kb.info) {
+            None => return false,
+            Some(db) => Some((kb, db)),
+        },
     };
     // The level weights per quad, `round(256·f)` by `cvtps2dq` (= `fixed_mip_weight`).
     let wf = (f * f32x4::splat(256.0)).fast_round_int().to_array();
@@ -487,18 +545,18 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
         if big {
             return false;
         }
-        let mut codes = isa.filter(row_words::<S, T, D>(da, wa, ha, &ra), ra.u, ra.v);
+        let mut codes = isa.filter(isa.fetch::<S, T, D>(&da, &ra), ra.u, ra.v);
         if F::BOTH_LEVELS {
-            if let (Some(rb), Some((_, db, wb, hb))) = (rb, &second) {
-                let cb = isa.filter(row_words::<S, T, D>(db, *wb, *hb, &rb), rb.u, rb.v);
+            if let (Some(rb), Some((_, db))) = (rb, &second) {
+                let cb = isa.filter(isa.fetch::<S, T, D>(db, &rb), rb.u, rb.v);
                 codes = isa.blend(codes, cb, lw[r / 2]);
             }
-        } else if let Some((kb, db, wb, hb)) = &second {
+        } else if let Some((kb, db)) = &second {
             // The baseline's second level here, after the first one's filter (computed with
             // it, the sixteen SSE registers spilled: 108 instead of 104 instructions per
             // pixel).
             let rb = row::<S, T>(kb, sr, tr).0;
-            let cb = isa.filter(row_words::<S, T, D>(db, *wb, *hb, &rb), rb.u, rb.v);
+            let cb = isa.filter(isa.fetch::<S, T, D>(db, &rb), rb.u, rb.v);
             codes = isa.blend(codes, cb, lw[r / 2]);
         }
         let words = isa.words(codes);
@@ -518,18 +576,19 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::{Filter8, Image, LodParams, Vec2, Wrap, cast, i32x4, u32x4};
-    use super::{Lanes, Row, f32x4, row};
+    use super::{Lanes, Level, Row, f32x4, row};
     use crate::fast::FastTexel;
     use std::arch::x86_64::{
-        __m256i, _mm_packus_epi16, _mm_set_epi64x, _mm256_add_epi16, _mm256_add_epi32,
-        _mm256_and_si256, _mm256_broadcastsi128_si256, _mm256_castsi128_si256, _mm256_castsi256_ps,
-        _mm256_castsi256_si128, _mm256_cmpeq_epi32, _mm256_cmpgt_epi32, _mm256_cvtps_epi32,
-        _mm256_extracti128_si256, _mm256_inserti128_si256, _mm256_madd_epi16, _mm256_movemask_ps,
-        _mm256_mul_ps, _mm256_mullo_epi16, _mm256_or_si256, _mm256_set_m128, _mm256_set_m128i,
-        _mm256_set1_epi16, _mm256_set1_epi32, _mm256_setr_epi8, _mm256_setzero_si256,
-        _mm256_shuffle_epi8, _mm256_shuffle_epi32, _mm256_slli_epi32, _mm256_sllv_epi32,
-        _mm256_srai_epi32, _mm256_srli_epi16, _mm256_sub_epi16, _mm256_sub_epi32,
-        _mm256_unpackhi_epi8, _mm256_unpacklo_epi8, _mm256_xor_si256,
+        __m256i, _mm_add_epi32, _mm_min_epu32, _mm_packus_epi16, _mm_set_epi64x, _mm_set1_epi32,
+        _mm256_add_epi16, _mm256_add_epi32, _mm256_and_si256, _mm256_broadcastsi128_si256,
+        _mm256_castsi128_si256, _mm256_castsi256_ps, _mm256_castsi256_si128, _mm256_cmpeq_epi32,
+        _mm256_cmpgt_epi32, _mm256_cvtps_epi32, _mm256_extracti128_si256, _mm256_i32gather_epi64,
+        _mm256_inserti128_si256, _mm256_madd_epi16, _mm256_movemask_ps, _mm256_mul_ps,
+        _mm256_mullo_epi16, _mm256_or_si256, _mm256_set_m128, _mm256_set_m128i, _mm256_set1_epi16,
+        _mm256_set1_epi32, _mm256_setr_epi8, _mm256_setzero_si256, _mm256_shuffle_epi8,
+        _mm256_shuffle_epi32, _mm256_slli_epi32, _mm256_sllv_epi32, _mm256_srai_epi32,
+        _mm256_srli_epi16, _mm256_sub_epi16, _mm256_sub_epi32, _mm256_unpackhi_epi8,
+        _mm256_unpacklo_epi8, _mm256_xor_si256,
     };
 
     /// Proof that the CPU has AVX2: only [`Proof::new`], called by `Isa::detect` after
@@ -584,7 +643,33 @@ mod avx2 {
     impl Filter8 for Proof {
         type Codes = __m256i;
         type Weights = (__m256i, __m256i);
+        type Words = [__m256i; 2];
         const BOTH_LEVELS: bool = true;
+        #[inline(always)]
+        fn fetch<S: Wrap, T: Wrap, D: FastTexel>(
+            self,
+            level: &Level<'_, D>,
+            r: &Row,
+        ) -> [__m256i; 2] {
+            // Away from the edges two gathers (`Level::gather`: the level has interior
+            // footprints and 4-byte texels); edge rows through the definition's wraps.
+            match level.gather {
+                #[allow(unsafe_code)]
+                // SAFETY: as in `Proof::kernel`; `gather` keeps its reads inside the level's
+                // slice for any indices (see there).
+                Some(lim) if !r.edge => unsafe { gather(level, lim, r.idx) },
+                #[allow(unsafe_code)]
+                // SAFETY: as in `Proof::kernel`.
+                _ => unsafe {
+                    registers(super::row_words::<S, T, D>(
+                        level.texels,
+                        level.w,
+                        level.h,
+                        r,
+                    ))
+                },
+            }
+        }
         #[inline(always)]
         fn rows<S: Wrap, T: Wrap>(
             self,
@@ -607,7 +692,7 @@ mod avx2 {
             }
         }
         #[inline(always)]
-        fn filter(self, words: [[u64; 4]; 2], u: i32x4, v: i32x4) -> __m256i {
+        fn filter(self, words: [__m256i; 2], u: i32x4, v: i32x4) -> __m256i {
             #[allow(unsafe_code)]
             // SAFETY: as in `Proof::kernel` (a `Proof` exists only on an AVX2 CPU).
             unsafe {
@@ -656,16 +741,53 @@ mod avx2 {
         _mm256_shuffle_epi8(x, pick)
     }
 
+    /// Two gathers of four 64-bit texel pairs: at `i` and at `i + w` for each lane's index
+    /// `i` of `idx`, first clamped (unsigned) to `lim`, on the texels of `level`: pixel `k`'s
+    /// pair in 64-bit lane `k` of each (top and bottom footprint rows).
+    ///
+    /// With `lim = level.gather` (`w·h − w − 2`, `Level::new` having checked `w·h ≤ len`
+    /// for texels of 4 bytes), each read of 8 bytes at `4·i` or `4·(i + w)` bytes ends at
+    /// most at texel `i + w + 2 ≤ w·h`: inside the slice, whatever the lanes hold. (Away
+    /// from the edges the clamp does nothing: the top-left texel is at most
+    /// `(h − 2)·w + w − 2`.)
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn gather<D: FastTexel>(level: &Level<'_, D>, lim: u32, idx: [u32; 4]) -> [__m256i; 2] {
+        let i = _mm_min_epu32(cast(idx), _mm_set1_epi32(lim as i32));
+        let j = _mm_add_epi32(i, _mm_set1_epi32(level.w as i32));
+        let base = level.texels.as_ptr().cast::<i64>();
+        #[allow(unsafe_code)]
+        // SAFETY: every lane reads 8 bytes at `4·i` or `4·(i + w)` bytes from `base` with
+        // `i ≤ lim = w·h − w − 2` (the clamp above) and `w·h ≤ len` texels of 4 bytes
+        // (`Level::new`), so inside the slice (see the function doc); the texels are plain
+        // bytes (no padding), the gathers need no alignment, and AVX2 is there
+        // (`#[target_feature]`, called only with a `Proof`).
+        unsafe {
+            [
+                _mm256_i32gather_epi64::<4>(base, i),
+                _mm256_i32gather_epi64::<4>(base, j),
+            ]
+        }
+    }
+
+    /// `row_words`' pairs in the registers of [`gather`].
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn registers([t, b]: [[u64; 4]; 2]) -> [__m256i; 2] {
+        let reg = |w: [u64; 4]| {
+            let lo = _mm_set_epi64x(w[1] as i64, w[0] as i64);
+            let hi = _mm_set_epi64x(w[3] as i64, w[2] as i64);
+            _mm256_set_m128i(hi, lo)
+        };
+        [reg(t), reg(b)]
+    }
+
     /// [`super::filter`] with both pixel pairs in one register: the same lerps, lane for lane.
     #[target_feature(enable = "avx2")]
     #[inline]
-    fn filter([top, bottom]: [[u64; 4]; 2], u: i32x4, v: i32x4) -> __m256i {
+    fn filter([top, bottom]: [__m256i; 2], u: i32x4, v: i32x4) -> __m256i {
         // Per half: [left p, left q, right p, right q] (dwords 0, 2, 1, 3 of the two pairs).
-        let rows = |w: [u64; 4]| {
-            let lo = _mm_set_epi64x(w[1] as i64, w[0] as i64);
-            let hi = _mm_set_epi64x(w[3] as i64, w[2] as i64);
-            _mm256_shuffle_epi32::<0b11_01_10_00>(_mm256_set_m128i(hi, lo))
-        };
+        let rows = |w: __m256i| _mm256_shuffle_epi32::<0b11_01_10_00>(w);
         let (t, bt) = (rows(top), rows(bottom));
         let (wa, wb) = (spread(u), spread(v));
         let (k256, k128) = (_mm256_set1_epi16(256), _mm256_set1_epi16(128));
@@ -787,5 +909,100 @@ mod avx2 {
             _mm256_castsi256_si128(c),
             _mm256_extracti128_si256::<1>(c),
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fast::{ClampEdge, RepeatPow2};
+    use crate::texel::Unorm8;
+    use infographe_math::random::SplitMix64;
+
+    /// `row` on random coordinates of level `l` (most near or past its edges, some huge or
+    /// NaN): every row it calls interior has its footprints' top-left texels at most
+    /// `Level::gather` (so that the gathers' clamp never acts on the texels the definition
+    /// reads); returns how many interior rows it saw.
+    fn interior_rows_within_limit<S: Wrap, T: Wrap>(l: LevelInfo, rng: &mut SplitMix64) -> usize {
+        let texels = vec![Unorm8([0; 4]); l.w as usize * l.h as usize];
+        let level = Level::new(&texels, l).expect("a consistent level");
+        let Some(k) = Lanes::new::<S>(l) else {
+            return 0;
+        };
+        let mut interior = 0;
+        for _ in 0..2000 {
+            // A block row: four pixels a small step apart, from anywhere, within a texel of
+            // an edge, or with one lane NaN or huge.
+            let mut lanes = |size: f32| {
+                let x = rng.uniform_f32(-1.5, 2.5);
+                let o = if rng.next_u64() % 2 == 0 {
+                    x
+                } else {
+                    (rng.next_u64() % 2) as f32 + (x - 0.5) / size
+                };
+                let d = rng.uniform_f32(0.0, 1.5) / size;
+                let mut v = [o, o + d, o + 2.0 * d, o + 3.0 * d];
+                match rng.next_u64() % 8 {
+                    0 => v[(rng.next_u64() % 4) as usize] = f32::NAN,
+                    1 => v[(rng.next_u64() % 4) as usize] = 3e9,
+                    _ => {}
+                }
+                f32x4::new(v)
+            };
+            let (s, t) = (lanes(l.wf), lanes(l.hf));
+            let (r, big) = row::<S, T>(&k, s, t);
+            if r.edge || big.to_bitmask() != 0 {
+                continue;
+            }
+            interior += 1;
+            let lim = level
+                .gather
+                .expect("an interior row on a level without interior");
+            for (i, iu, iv) in
+                [0, 1, 2, 3].map(|p| (r.idx[p], r.iu.to_array()[p], r.iv.to_array()[p]))
+            {
+                assert!(i <= lim, "{l:?}: index {i} past {lim} ({iu}, {iv})");
+                // And it is the definition's texel: the wrapped integer parts, row-major.
+                let (x, y) = (S::wrap(iu, l.w), T::wrap(iv, l.h));
+                assert_eq!(i, (y * l.w + x) as u32);
+            }
+        }
+        interior
+    }
+
+    #[test]
+    fn fixed_gather_limit_covers_interior_rows() {
+        let mut rng = SplitMix64::new(7);
+        let mut interior = 0;
+        for (w, h) in [
+            (2, 2),
+            (4, 2),
+            (2, 8),
+            (1024, 512),
+            (1, 16),
+            (16, 1),
+            (37, 20),
+            (3, 3),
+        ] {
+            let l = LevelInfo::new(w, h, 0);
+            let pow2 = w.is_power_of_two() && h.is_power_of_two();
+            interior += interior_rows_within_limit::<ClampEdge, ClampEdge>(l, &mut rng);
+            if pow2 {
+                interior += interior_rows_within_limit::<RepeatPow2, RepeatPow2>(l, &mut rng);
+                interior += interior_rows_within_limit::<RepeatPow2, ClampEdge>(l, &mut rng);
+                interior += interior_rows_within_limit::<ClampEdge, RepeatPow2>(l, &mut rng);
+            }
+            // Levels without interior footprints have no gather limit; the others have
+            // exactly `w·h − w − 2`.
+            let texels = vec![Unorm8([0; 4]); w * h];
+            let level = Level::new(&texels, l).expect("a consistent level");
+            let want = (w >= 2 && h >= 2).then(|| (w * h - w - 2) as u32);
+            assert_eq!(level.gather, want, "{w}×{h}");
+            // A slice shorter than the level is refused.
+            assert!(Level::new(&texels[1..], l).is_none());
+        }
+        // Measured: 1165 interior rows (most rows are aimed at the edges, and the tiny
+        // levels have few interior texels), so that the limit is checked on many.
+        assert!(interior > 800, "{interior}");
     }
 }
