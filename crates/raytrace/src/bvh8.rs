@@ -619,6 +619,22 @@ pub struct Closest {
 /// Rays the slice API traces at once on large trees ([`TriangleBvh8::closest_many`]).
 const INTERLEAVE: usize = 8;
 
+/// What the closest-hit slice API ([`TriangleBvh8::closest_many`]) writes per ray.
+pub(crate) trait ClosestOut: Copy {
+    /// The answer for a ray this tree traced: a hit, or a miss as [`NO_HIT`].
+    fn traced(c: Closest) -> Self;
+    /// A ray this tree does not trace (some `1/d` infinite): the caller traces it otherwise.
+    const UNTRACED: Self;
+}
+
+impl ClosestOut for Option<Closest> {
+    #[inline(always)]
+    fn traced(c: Closest) -> Self {
+        Some(c)
+    }
+    const UNTRACED: Self = None;
+}
+
 /// One ray's closest-hit traversal in progress, so that the slice API can advance several
 /// rays in turn ([`TriangleBvh8::closest_step`]).
 #[derive(Clone, Copy)]
@@ -1372,20 +1388,23 @@ impl TriangleBvh8 {
         Some(self.occluded_impl(&tr, &r8, t_max, stack, k))
     }
 
-    /// [`Self::closest`] over many rays in one call: `out[i]` is `None` when ray `i` is not
-    /// this tree's to trace (some `1/d` infinite: the caller uses the binary traversal),
-    /// `Some(NO_HIT)` for an invalid ray or a miss (see [`Self::closest_raw`]), else
-    /// `Some(hit)`, bit-identical to [`Self::closest`]. One dispatch, one stack and one setup
-    /// for the whole slice: on the bunny's camera rays that is ~100 of ~600 instructions per
+    /// [`Self::closest`] over many rays in one call: `out[i]` is [`ClosestOut::UNTRACED`] when
+    /// ray `i` is not this tree's to trace (some `1/d` infinite: the caller uses the binary
+    /// traversal; the count of such rays is returned), `traced(NO_HIT)` for an invalid ray or a
+    /// miss (see [`Self::closest_raw`]), else `traced(hit)`, bit-identical to
+    /// [`Self::closest`]. The output type is the caller's, so that the mesh writes its own
+    /// results in place (through an intermediate buffer of `Option<Closest>` and a conversion
+    /// loop, the slice API ran ~6% behind the per-ray one on the bunny's random rays). One
+    /// dispatch, one stack and one setup for the whole slice: on the bunny's camera rays that is ~100 of ~600 instructions per
     /// ray (callgrind). (Calling the out-of-line per-ray traversal per ray instead measured
     /// the same on random rays and 7% slower on camera rays.)
-    pub(crate) fn closest_many(
+    pub(crate) fn closest_many<O: ClosestOut>(
         &self,
         isa: Isa,
         rays: &[Ray],
         t_max: f32,
-        out: &mut [Option<Closest>],
-    ) {
+        out: &mut [O],
+    ) -> usize {
         let mut stack = [(0u32, 0.0f32); STACK];
         let interleave = self.interleave_for(rays);
         match isa {
@@ -1397,16 +1416,16 @@ impl TriangleBvh8 {
                 unsafe {
                     match (self.qnodes.is_empty(), interleave) {
                         (true, false) => {
-                            self.closest_many_avx2::<false, false>(rays, t_max, out, &mut stack)
+                            self.closest_many_avx2::<false, false, _>(rays, t_max, out, &mut stack)
                         }
                         (true, true) => {
-                            self.closest_many_avx2::<false, true>(rays, t_max, out, &mut stack)
+                            self.closest_many_avx2::<false, true, _>(rays, t_max, out, &mut stack)
                         }
                         (false, false) => {
-                            self.closest_many_avx2::<true, false>(rays, t_max, out, &mut stack)
+                            self.closest_many_avx2::<true, false, _>(rays, t_max, out, &mut stack)
                         }
                         (false, true) => {
-                            self.closest_many_avx2::<true, true>(rays, t_max, out, &mut stack)
+                            self.closest_many_avx2::<true, true, _>(rays, t_max, out, &mut stack)
                         }
                     }
                 }
@@ -1460,13 +1479,13 @@ impl TriangleBvh8 {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn closest_many_avx2<const Q: bool, const I: bool>(
+    fn closest_many_avx2<const Q: bool, const I: bool, O: ClosestOut>(
         &self,
         rays: &[Ray],
         t_max: f32,
-        out: &mut [Option<Closest>],
+        out: &mut [O],
         stack: &mut [(u32, f32); STACK],
-    ) {
+    ) -> usize {
         with_avx2!(Q, self, |k| if I {
             self.closest_many_interleaved(rays, t_max, out, k)
         } else {
@@ -1514,13 +1533,13 @@ impl TriangleBvh8 {
     /// rays' steps fill that wait. Each ray's walk is exactly the one `closest_loop` makes, so
     /// the results are the same bits.
     #[inline(always)]
-    fn closest_many_interleaved<N: WideNode>(
+    fn closest_many_interleaved<N: WideNode, O: ClosestOut>(
         &self,
         rays: &[Ray],
         t_max: f32,
-        out: &mut [Option<Closest>],
+        out: &mut [O],
         k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
-    ) {
+    ) -> usize {
         let idle = ClosestWalk {
             tr: TriangleRay::new(&Ray::new(Vec3::ZERO, Vec3::X)),
             r: Ray8::IDLE,
@@ -1533,7 +1552,7 @@ impl TriangleBvh8 {
         };
         let mut walks = [idle; INTERLEAVE];
         let mut lane_ray = [usize::MAX; INTERLEAVE];
-        let mut next = 0usize;
+        let (mut next, mut untraced) = (0usize, 0usize);
         loop {
             let mut active = false;
             for (w, lane) in walks.iter_mut().zip(lane_ray.iter_mut()) {
@@ -1541,7 +1560,7 @@ impl TriangleBvh8 {
                     let (i, ray) = (next, &rays[next]);
                     next += 1;
                     if !ray.is_valid() {
-                        out[i] = Some(NO_HIT);
+                        out[i] = O::traced(NO_HIT);
                     } else if let Some(r8) = Ray8::new(ray.origin, ray.direction) {
                         w.tr = TriangleRay::new(ray);
                         w.r = r8;
@@ -1552,7 +1571,8 @@ impl TriangleBvh8 {
                         w.sp = 0;
                         *lane = i;
                     } else {
-                        out[i] = None;
+                        out[i] = O::UNTRACED;
+                        untraced += 1;
                     }
                 }
                 if *lane == usize::MAX {
@@ -1560,12 +1580,12 @@ impl TriangleBvh8 {
                 }
                 active = true;
                 if !self.closest_step(w, k) {
-                    out[*lane] = Some(w.best);
+                    out[*lane] = O::traced(w.best);
                     *lane = usize::MAX;
                 }
             }
             if !active {
-                return;
+                return untraced;
             }
         }
     }
@@ -1730,21 +1750,26 @@ impl TriangleBvh8 {
     }
 
     #[inline(always)]
-    fn closest_many_impl<N: WideNode>(
+    fn closest_many_impl<N: WideNode, O: ClosestOut>(
         &self,
         rays: &[Ray],
         t_max: f32,
-        out: &mut [Option<Closest>],
+        out: &mut [O],
         stack: &mut [(u32, f32); STACK],
         k: &Kernels<'_, N, impl Slab<N>, impl Rank, impl Prefetch, impl Tri>,
-    ) {
+    ) -> usize {
+        let mut untraced = 0;
         for (ray, o) in rays.iter().zip(out.iter_mut()) {
             *o = if !ray.is_valid() {
-                Some(NO_HIT)
+                O::traced(NO_HIT)
+            } else if let Some(c) = self.closest_one(ray, t_max, stack, k) {
+                O::traced(c)
             } else {
-                self.closest_one(ray, t_max, stack, k)
+                untraced += 1;
+                O::UNTRACED
             };
         }
+        untraced
     }
 
     #[inline(always)]
@@ -2333,7 +2358,9 @@ mod tests {
                 let mut hits = 0;
                 for isa in [Isa::Portable, Isa::detect()] {
                     let mut many = vec![None; rays.len()];
-                    tree.closest_many(isa, &rays, f32::INFINITY, &mut many);
+                    let untraced = tree.closest_many(isa, &rays, f32::INFINITY, &mut many);
+                    assert_eq!(untraced, many.iter().filter(|m| m.is_none()).count());
+                    assert!(untraced >= 4, "{untraced}");
                     let mut occ = vec![None; rays.len()];
                     tree.occluded_many(isa, &rays, f32::INFINITY, &mut occ);
                     for (i, ray) in rays.iter().enumerate() {
@@ -2342,7 +2369,7 @@ mod tests {
                         } else {
                             Some(None)
                         };
-                        let raw = many[i].map(|c| (c.prim != u32::MAX).then_some(c));
+                        let raw = many[i].map(|c: Closest| (c.prim != u32::MAX).then_some(c));
                         assert_eq!(bits(raw), bits(one), "{i}");
                         let one = if ray.is_valid() {
                             tree.occluded(isa, ray, f32::INFINITY)

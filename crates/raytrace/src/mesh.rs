@@ -15,14 +15,19 @@ use glam::{Vec2, Vec3};
 use infographe_math::geometry::cross;
 
 use crate::bvh::{BuildQuality, Bvh, SlabRay, closer};
-use crate::bvh8::{Closest, Isa, NodeFormat, TriangleBvh8};
+use crate::bvh8::{Closest, ClosestOut, Isa, NodeFormat, TriangleBvh8};
 use crate::error::RaytraceError;
 use crate::ray::{Ray, SurfaceHit};
 use crate::triangle::{TriangleHit, TriangleRay, intersect_triangle_arrays, triangle_hit_point};
 
-/// Rays per call of the 8-wide traversal in [`MeshGeometry::intersect_many`] (a small buffer
+/// Rays per call of the 8-wide traversal in [`MeshGeometry::occluded_many`] (a small buffer
 /// on the stack; the per-slice setup is already negligible at this size).
 const CHUNK: usize = 64;
+
+/// Rays per call of the closest-hit slice traversal, which writes its results in place: the
+/// chunk's output (24 bytes a ray) stays in the first-level cache between its filling and its
+/// overwriting, and the interleaved walks of large trees drain once per chunk.
+const CHUNK_DIRECT: usize = 1024;
 
 /// An indexed triangle mesh; triangles wound counter-clockwise seen from the front, so
 /// that `(p1 − p0) × (p2 − p0)` is the outward normal.
@@ -179,6 +184,25 @@ impl From<Closest> for MeshHit {
     }
 }
 
+/// The slice API's results written in place: the traversal's closest hit as a mesh hit, a
+/// miss (`prim == u32::MAX`) as `None`, and an untraced ray as the impossible hit
+/// `triangle == u32::MAX` (the tree's miss index, never a triangle's).
+impl ClosestOut for Option<MeshHit> {
+    #[inline(always)]
+    fn traced(c: Closest) -> Self {
+        (c.prim != u32::MAX).then(|| MeshHit::from(c))
+    }
+    const UNTRACED: Self = Some(MeshHit {
+        hit: TriangleHit {
+            t: 0.0,
+            b0: 0.0,
+            b1: 0.0,
+            b2: 0.0,
+        },
+        triangle: u32::MAX,
+    });
+}
+
 impl MeshGeometry {
     /// Validates the mesh and builds its BVH with the default quality.
     pub fn new(mesh: TriangleMesh) -> Result<Self, RaytraceError> {
@@ -312,17 +336,20 @@ impl MeshGeometry {
             out.extend(rays.iter().map(|r| self.intersect_fast(r, t_max)));
             return;
         }
-        let mut buf = [None; CHUNK];
-        for (k, chunk) in rays.chunks(CHUNK).enumerate() {
-            let buf = &mut buf[..chunk.len()];
-            self.bvh8.closest_many(self.isa, chunk, t_max, buf);
-            for (i, r) in buf.iter().enumerate() {
-                out.push(match *r {
-                    // A miss is `prim == u32::MAX` (see `TriangleBvh8::closest_raw`).
-                    Some(c) => (c.prim != u32::MAX).then_some(MeshHit::from(c)),
-                    // Infinite 1/d: the binary traversal, as `intersect_fast` does.
-                    None => self.intersect_fast(&rays[k * CHUNK + i], t_max),
-                });
+        // The traversal writes the results in place, a chunk at a time (so that the slots it
+        // overwrites were just filled and are in the cache); the rays it does not trace
+        // (infinite 1/d) are marked and traced by the binary traversal afterwards, as
+        // `intersect_fast` does.
+        for chunk in rays.chunks(CHUNK_DIRECT) {
+            let start = out.len();
+            out.resize(start + chunk.len(), None);
+            let dst = &mut out[start..];
+            if self.bvh8.closest_many(self.isa, chunk, t_max, dst) > 0 {
+                for (o, r) in dst.iter_mut().zip(chunk) {
+                    if matches!(o, Some(h) if h.triangle == u32::MAX) {
+                        *o = self.intersect_fast(r, t_max);
+                    }
+                }
             }
         }
     }
