@@ -22,7 +22,9 @@
 //! ([`Isa`], `is_x86_feature_detected!` per block, which caches its answer): both pixel
 //! pairs of a row in one 256-bit register for the lerps and the level blend, the weights
 //! spread by one byte shuffle, both levels' coordinates in one 256-bit pass, the rest
-//! VEX-encoded, and the interior rows' texel pairs read by two `vpgatherdq` per level (the
+//! VEX-encoded, each lerp `x + pmulhrsw(y − x, w·2^7)` (three operations instead of five:
+//! the same floor, see `avx2::lerp`; the level blend with `2·(d − c)` and `w·2^6`, its weight
+//! reaching 256; a test runs every `(x, y, w)`), and the interior rows' texel pairs read by two `vpgatherdq` per level (the
 //! top and the bottom footprint rows of the four pixels; the indices clamped once to the
 //! level's last interior footprint, [`Level`], so that every read lies in the level's slice
 //! whatever the lanes hold, instead of four bounds checks). Integer operations on the same
@@ -35,11 +37,13 @@
 //! edge blocks per quad), 101.5 with the row-streamed SSE2 kernel and the edge rows, 79.9 with
 //! the AVX2 filter, 77.1 with λ and the level choice inside the kernel, 75.3 with both
 //! levels' coordinates in one AVX2 pass, 62.9 with the gathers (the whole draw 127.6 ->
-//! 115.3); the SSE2 build of the same code: 104.4. The gathers' time (`examples/screen_pass`
+//! 115.3), 59.0 with the `pmulhrsw` lerps (draw 111.3); the SSE2 build of the same code: 104.4. The gathers' time (`examples/screen_pass`
 //! `u8fixed_codes`, the lookups alone, best CPU time of 7 runs of 5 passes, three
 //! alternations on the loaded 2-core machine): 8.87–9.56 -> 8.38–8.55 ns per pixel; the
 //! rasterizer's textured quad (`raster_profile tex`, medians of 8 alternations) 13.2 -> 13.5
-//! ns, within that machine's noise. Tried and
+//! ns, within that machine's noise. The `pmulhrsw` lerps, in the same way (three
+//! alternations of the three builds): before the gathers 8.38–8.58, gathers 8.05–8.48,
+//! lerps 7.65–8.00 ns per pixel. Tried and
 //! dropped: a second slice for the footprint's lower row (two bounds checks instead of one:
 //! +1.6), an index clamp `min(i, len − w − 2)` to drop the window's bounds check (the check
 //! goes, a `cmov` comes, and the limit has to be re-derived per row: +1.7 to +5).
@@ -584,9 +588,9 @@ mod avx2 {
         _mm256_castsi128_si256, _mm256_castsi256_ps, _mm256_castsi256_si128, _mm256_cmpeq_epi32,
         _mm256_cmpgt_epi32, _mm256_cvtps_epi32, _mm256_extracti128_si256, _mm256_i32gather_epi64,
         _mm256_inserti128_si256, _mm256_madd_epi16, _mm256_movemask_ps, _mm256_mul_ps,
-        _mm256_mullo_epi16, _mm256_or_si256, _mm256_set_m128, _mm256_set_m128i, _mm256_set1_epi16,
-        _mm256_set1_epi32, _mm256_setr_epi8, _mm256_setzero_si256, _mm256_shuffle_epi8,
-        _mm256_shuffle_epi32, _mm256_slli_epi32, _mm256_sllv_epi32, _mm256_srai_epi32,
+        _mm256_mulhrs_epi16, _mm256_or_si256, _mm256_set_m128, _mm256_set_m128i, _mm256_set1_epi32,
+        _mm256_setr_epi8, _mm256_setzero_si256, _mm256_shuffle_epi8, _mm256_shuffle_epi32,
+        _mm256_slli_epi16, _mm256_slli_epi32, _mm256_sllv_epi32, _mm256_srai_epi32,
         _mm256_srli_epi16, _mm256_sub_epi16, _mm256_sub_epi32, _mm256_unpackhi_epi8,
         _mm256_unpacklo_epi8, _mm256_xor_si256,
     };
@@ -642,7 +646,7 @@ mod avx2 {
 
     impl Filter8 for Proof {
         type Codes = __m256i;
-        type Weights = (__m256i, __m256i);
+        type Weights = __m256i;
         type Words = [__m256i; 2];
         const BOTH_LEVELS: bool = true;
         #[inline(always)]
@@ -725,9 +729,10 @@ mod avx2 {
         }
     }
 
-    /// `[w₀ ×4, w₁ ×4 | w₂ ×4, w₃ ×4]` in 16-bit lanes, `w_k` the low byte of lane `k` of
-    /// `x` (`U & 255`): each pixel's weight over its four channels, pixel pairs in the
-    /// halves, by one byte shuffle of `x` in both halves.
+    /// `[w₀ ×4, w₁ ×4 | w₂ ×4, w₃ ×4]·2^7` in 16-bit lanes, `w_k` the low byte of lane `k`
+    /// of `x` (`U & 255`): each pixel's weight over its four channels, pixel pairs in the
+    /// halves, scaled for [`lerp`], by one byte shuffle of `x` in both halves (the byte into
+    /// the high half of its 16-bit lane: `w·2^8`) and a shift.
     #[target_feature(enable = "avx2")]
     #[inline]
     fn spread(x: i32x4) -> __m256i {
@@ -735,10 +740,22 @@ mod avx2 {
         const Z: i8 = -128;
         #[rustfmt::skip]
         let pick = _mm256_setr_epi8(
-            0, Z, 0, Z, 0, Z, 0, Z, 4, Z, 4, Z, 4, Z, 4, Z,
-            8, Z, 8, Z, 8, Z, 8, Z, 12, Z, 12, Z, 12, Z, 12, Z,
+            Z, 0, Z, 0, Z, 0, Z, 0, Z, 4, Z, 4, Z, 4, Z, 4,
+            Z, 8, Z, 8, Z, 8, Z, 8, Z, 12, Z, 12, Z, 12, Z, 12,
         );
-        _mm256_shuffle_epi8(x, pick)
+        _mm256_srli_epi16::<1>(_mm256_shuffle_epi8(x, pick))
+    }
+
+    /// The definition's lerp `(x·(256 − w) + y·w + 128) >> 8` of 16-bit lanes `x`, `y` in
+    /// `[0, 255]` with `w7 = w·2^7`, `w ∈ [0, 255]`: `x + pmulhrsw(y − x, w7)`. Exactly: the
+    /// numerator is `256·x + (y − x)·w + 128`, and `256·x` leaves the floor division by 256
+    /// as `x + ⌊((y − x)·w + 128)/256⌋`; `pmulhrsw` computes `⌊(a·b + 2^14)/2^15⌋`, which for
+    /// `a = y − x`, `b = w·2^7` is that floor (`|y − x| ≤ 255` and `w·2^7 ≤ 32640` are 16-bit
+    /// values, the product fits 32 bits, and the result lies in `[0, 255]`).
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn lerp(x: __m256i, y: __m256i, w7: __m256i) -> __m256i {
+        _mm256_add_epi16(x, _mm256_mulhrs_epi16(_mm256_sub_epi16(y, x), w7))
     }
 
     /// Two gathers of four 64-bit texel pairs: at `i` and at `i + w` for each lane's index
@@ -790,25 +807,15 @@ mod avx2 {
         let rows = |w: __m256i| _mm256_shuffle_epi32::<0b11_01_10_00>(w);
         let (t, bt) = (rows(top), rows(bottom));
         let (wa, wb) = (spread(u), spread(v));
-        let (k256, k128) = (_mm256_set1_epi16(256), _mm256_set1_epi16(128));
         let zero = _mm256_setzero_si256();
-        let swa = _mm256_sub_epi16(k256, wa);
-        let lerp = |x: __m256i, ws: __m256i, w: __m256i, y: __m256i| {
-            _mm256_srli_epi16::<8>(_mm256_add_epi16(
-                _mm256_add_epi16(_mm256_mullo_epi16(x, ws), _mm256_mullo_epi16(y, w)),
-                k128,
-            ))
-        };
         let h = |x: __m256i| {
             lerp(
                 _mm256_unpacklo_epi8(x, zero),
-                swa,
-                wa,
                 _mm256_unpackhi_epi8(x, zero),
+                wa,
             )
         };
-        let (ht, hb) = (h(t), h(bt));
-        lerp(ht, _mm256_sub_epi16(k256, wb), wb, hb)
+        lerp(h(t), h(bt), wb)
     }
 
     /// [`super::row`] on both levels at once, level `ka` in the low half of each register,
@@ -880,25 +887,27 @@ mod avx2 {
         (ra, rb, big)
     }
 
-    /// [`Filter8::weights`]: quad `q`'s weight over the first half, `q + 1`'s over the second.
+    /// [`Filter8::weights`]: quad `q`'s weight over the first half, `q + 1`'s over the second,
+    /// times `2^6` (for [`blend`]: the level weight reaches 256).
     #[target_feature(enable = "avx2")]
     #[inline]
-    fn weights(wq: i32, wq1: i32) -> (__m256i, __m256i) {
-        let w = _mm256_inserti128_si256::<1>(
-            _mm256_castsi128_si256(cast(wide::u16x8::splat(wq as u16))),
-            cast(wide::u16x8::splat(wq1 as u16)),
-        );
-        (_mm256_sub_epi16(_mm256_set1_epi16(256), w), w)
+    fn weights(wq: i32, wq1: i32) -> __m256i {
+        _mm256_inserti128_si256::<1>(
+            _mm256_castsi128_si256(cast(wide::u16x8::splat((wq << 6) as u16))),
+            cast(wide::u16x8::splat((wq1 << 6) as u16)),
+        )
     }
 
-    /// [`Filter8::blend`].
+    /// [`Filter8::blend`]: [`lerp`] for a weight `w ∈ [0, 256]` (so that `w·2^7` would not
+    /// be a 16-bit value): `pmulhrsw(2·(d − c), w·2^6)` is the same
+    /// `⌊((d − c)·w + 128)/256⌋` (`|2·(d − c)| ≤ 510`, `w·2^6 ≤ 16384`).
     #[target_feature(enable = "avx2")]
     #[inline]
-    fn blend(c: __m256i, d: __m256i, (omw, w): (__m256i, __m256i)) -> __m256i {
-        _mm256_srli_epi16::<8>(_mm256_add_epi16(
-            _mm256_add_epi16(_mm256_mullo_epi16(c, omw), _mm256_mullo_epi16(d, w)),
-            _mm256_set1_epi16(128),
-        ))
+    fn blend(c: __m256i, d: __m256i, w6: __m256i) -> __m256i {
+        _mm256_add_epi16(
+            c,
+            _mm256_mulhrs_epi16(_mm256_slli_epi16::<1>(_mm256_sub_epi16(d, c)), w6),
+        )
     }
 
     /// [`Filter8::words`].
@@ -909,6 +918,49 @@ mod avx2 {
             _mm256_castsi256_si128(c),
             _mm256_extracti128_si256::<1>(c),
         ))
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+
+        /// Every `(x, y, w)` of [`lerp`] (`w < 256`) and [`blend`] (`w ≤ 256`) against the
+        /// definition's `(x·(256 − w) + y·w + 128) >> 8`: the first mismatch, if any.
+        #[target_feature(enable = "avx2")]
+        fn lerps_mismatch() -> Option<(i32, i32, i32)> {
+            let lanes = |v: __m256i| -> [u16; 16] { cast(v) };
+            for w in 0..=256 {
+                let w7 = _mm256_set1_epi32(((w << 7) | (w << 23)) & 0x7fff_7fff);
+                let w6 = _mm256_set1_epi32((w << 6) | (w << 22));
+                for x in 0..=255 {
+                    let xv = _mm256_set1_epi32(x | (x << 16));
+                    for y0 in (0..256).step_by(16) {
+                        let ys: [u16; 16] = std::array::from_fn(|k| (y0 + k) as u16);
+                        let yv: __m256i = cast(ys);
+                        let (l, b) = (lanes(lerp(xv, yv, w7)), lanes(blend(xv, yv, w6)));
+                        for (k, &y) in ys.iter().enumerate() {
+                            let want = super::super::super::lerp8(x, i32::from(y), w);
+                            let lerp_ok = w == 256 || i32::from(l[k]) == want;
+                            if !lerp_ok || i32::from(b[k]) != want {
+                                return Some((x, i32::from(y), w));
+                            }
+                        }
+                    }
+                }
+            }
+            None
+        }
+
+        #[test]
+        fn fixed_avx2_lerps_equal_definition() {
+            if !std::arch::is_x86_feature_detected!("avx2") {
+                return;
+            }
+            #[allow(unsafe_code)]
+            // SAFETY: the CPU has AVX2 (checked just above).
+            let bad = unsafe { lerps_mismatch() };
+            assert_eq!(bad, None);
+        }
     }
 }
 
