@@ -20,6 +20,21 @@ fn load4(v: &[u32]) -> u32x4 {
     u32x4::new([v[0], v[1], v[2], v[3]])
 }
 
+/// `new[t]` where bit `t` of `m` is set, `old[t]` elsewhere: the masked store of a partial
+/// block as four lane selects (the per-pixel conditional moves it replaces cost ~7
+/// instructions a pixel, callgrind).
+#[inline(always)]
+pub fn select16(m: u16, new: &[u32; 16], old: &[u32; 16]) -> [u32; 16] {
+    let bit = u32x4::new([1, 2, 4, 8]);
+    let mut out = [0u32; 16];
+    for r in 0..4 {
+        let sel = (u32x4::splat(u32::from(m) >> (4 * r)) & bit).simd_eq(bit);
+        let v = (load4(&new[4 * r..]) & sel) | (load4(&old[4 * r..]) & !sel);
+        out[4 * r..4 * r + 4].copy_from_slice(&v.to_array());
+    }
+    out
+}
+
 /// The depth test of a 4×4 block: bit `t` set when `new[t]` passes against `stored[t]`.
 /// Depth codes are below 2^31 for every format (unorm codes, and the bits of floats in
 /// [0, 1]), so signed lane comparisons order them correctly.

@@ -832,6 +832,22 @@ fn raster_prim<FS: FragmentShader>(
             offsets[0],
             EdgeWidth::Auto,
             &mut |bx, by, m, run| {
+                let at = |k: i32| (bx + 4 * k, by);
+                if let Some(kc) = &ctx.constant8 {
+                    // A constant colour needs neither the full-block setup nor per-pixel
+                    // work: partial blocks take the same vector depth test, masked.
+                    // (Two call sites, so that a run's loop is compiled for full masks.)
+                    let dr = &p.depth.rows4(by);
+                    let range = run_depth_range(ctx, p, format, bx, run, dr);
+                    if m == u16::MAX {
+                        for k in 0..run as i32 {
+                            count += constant_block(ctx, tile, p, format, at(k), dr, range, m, kc);
+                        }
+                    } else {
+                        count += constant_block(ctx, tile, p, format, at(0), dr, range, m, kc);
+                    }
+                    return;
+                }
                 let full = if m == u16::MAX {
                     fset.get_or_insert_with(|| FullSetup::new(p, &rect))
                         .as_ref()
@@ -841,72 +857,55 @@ fn raster_prim<FS: FragmentShader>(
                 let o = &mut out;
                 // The loops over a run's blocks are inside each branch so that the
                 // compiler hoists the per-draw loads out of them; the depth rows are shared.
-                let at = |k: i32| (bx + 4 * k, by);
                 count += match full {
                     Some(f) => {
                         let dr = &p.depth.rows4(by);
-                        // The run's depth-code range for the per-block verdict (only used,
-                        // so only formed, when depth is tested but not written).
-                        let range = match ctx.state.depth {
-                            Some(ds) if !ds.write => {
-                                let last = bx + 4 * (run as i32 - 1);
-                                let cols = (p.depth.cols4(bx)[0], p.depth.cols4(last)[3]);
-                                block_depth_range(format, cols, dr)
-                            }
-                            _ => (0, 0),
-                        };
+                        let range = run_depth_range(ctx, p, format, bx, run, dr);
                         let mut c = 0;
-                        if let Some(kc) = &ctx.constant8 {
-                            for k in 0..run as i32 {
-                                c +=
-                                    constant_full_block(ctx, tile, p, format, at(k), dr, range, kc);
-                            }
-                        } else {
-                            for k in 0..run as i32 {
-                                c += if ctx.n == 0 {
-                                    shade_full_block::<FS, 0>(
-                                        ctx,
-                                        fs,
-                                        tile,
-                                        p,
-                                        arena,
-                                        format,
-                                        f,
-                                        o,
-                                        at(k),
-                                        dr,
-                                        range,
-                                    )
-                                } else if ctx.n <= 4 {
-                                    shade_full_block::<FS, 4>(
-                                        ctx,
-                                        fs,
-                                        tile,
-                                        p,
-                                        arena,
-                                        format,
-                                        f,
-                                        o,
-                                        at(k),
-                                        dr,
-                                        range,
-                                    )
-                                } else {
-                                    shade_full_block::<FS, MAX_VARYINGS>(
-                                        ctx,
-                                        fs,
-                                        tile,
-                                        p,
-                                        arena,
-                                        format,
-                                        f,
-                                        o,
-                                        at(k),
-                                        dr,
-                                        range,
-                                    )
-                                };
-                            }
+                        for k in 0..run as i32 {
+                            c += if ctx.n == 0 {
+                                shade_full_block::<FS, 0>(
+                                    ctx,
+                                    fs,
+                                    tile,
+                                    p,
+                                    arena,
+                                    format,
+                                    f,
+                                    o,
+                                    at(k),
+                                    dr,
+                                    range,
+                                )
+                            } else if ctx.n <= 4 {
+                                shade_full_block::<FS, 4>(
+                                    ctx,
+                                    fs,
+                                    tile,
+                                    p,
+                                    arena,
+                                    format,
+                                    f,
+                                    o,
+                                    at(k),
+                                    dr,
+                                    range,
+                                )
+                            } else {
+                                shade_full_block::<FS, MAX_VARYINGS>(
+                                    ctx,
+                                    fs,
+                                    tile,
+                                    p,
+                                    arena,
+                                    format,
+                                    f,
+                                    o,
+                                    at(k),
+                                    dr,
+                                    range,
+                                )
+                            };
                         }
                         c
                     }
@@ -987,29 +986,6 @@ fn shade_block_single<FS: FragmentShader>(
     let mut count = 0u64;
     let lx0 = (bx as u32 - tile.x0) as usize;
     let ly0 = (by as u32 - tile.y0) as usize;
-    if let Some(k) = &ctx.constant8 {
-        // A constant colour: the depth test and the prepared colour, pixel by pixel (the
-        // same bytes as shading each fragment and writing its colour).
-        let mut bits = m;
-        while bits != 0 {
-            let t = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            let (i, j) = (t & 3, t >> 2);
-            let code = format.encode((zcols[i] + zrows[j]) as f32);
-            let idx = (ly0 + j) * TILE as usize + lx0 + i;
-            if let Some(ds) = depth {
-                if !ds.func.passes(code, tile.depth[idx]) {
-                    continue;
-                }
-                if ds.write {
-                    tile.depth[idx] = code;
-                }
-            }
-            count += 1;
-            tile.color8[idx] = k.apply(tile.color8[idx]);
-        }
-        return count;
-    }
     if !derivs {
         // Pixel by pixel over the set bits; λ₁ and λ₂ (for z) first, the rest after the
         // depth test. The same expressions as below, so the same bits.
@@ -1210,6 +1186,28 @@ fn block_depth_range(
     )
 }
 
+/// The depth-code range of a run of `run` blocks from `bx` in the row whose plane terms are
+/// `drows`, for the per-block verdict of [`full_block_depth`]; only used, so only formed,
+/// when depth is tested but not written.
+#[inline(always)]
+fn run_depth_range(
+    ctx: &Ctx<'_>,
+    p: &Prim,
+    format: crate::target::DepthFormat,
+    bx: i32,
+    run: u32,
+    drows: &[f64; 4],
+) -> (u32, u32) {
+    match ctx.state.depth {
+        Some(ds) if !ds.write => {
+            let last = bx + 4 * (run as i32 - 1);
+            let cols = (p.depth.cols4(bx)[0], p.depth.cols4(last)[3]);
+            block_depth_range(format, cols, drows)
+        }
+        _ => (0, 0),
+    }
+}
+
 /// The early depth test of a fully covered block at `(bx, by)` (`drows`: the depth plane's
 /// row terms, `range`: the run's depth-code range, see [`block_depth_range`]): the pixels that
 /// pass and the index of the block's top-left pixel in the tile; the pixels' depth codes go
@@ -1289,24 +1287,21 @@ impl Constant8 {
             Some(_) => None,
         }
     }
-
-    /// The colour's code written onto a destination code `d`.
-    #[inline(always)]
-    fn apply(&self, d: u32) -> u32 {
-        match self {
-            Constant8::Store(c) => *c,
-            Constant8::Over(src) => crate::blend::over_unorm8(src.source(), d),
-        }
-    }
 }
 
-/// A fully covered block of a shader with a constant colour (`k`, see [`Constant8`]): the
-/// depth test of [`shade_full_block`], then the colour stored or blended over the block's
-/// rows, with no shader call and no [`BlockOutput`]. The same bytes as [`store_block`] with
-/// that colour as a uniform block.
+/// A block of a shader with a constant colour (`k`, see [`Constant8`]) whose pixels `cover`
+/// are covered: the depth test of [`shade_full_block`] on all 16 pixels, masked by the
+/// coverage, then the colour stored or blended over the covered pixels that pass, with no
+/// shader call and no [`BlockOutput`]. The same bytes as shading each fragment and storing
+/// its colour (the depth codes of [`DepthPlane::at`], the store of [`store_block`] with that
+/// colour as a uniform block).
+///
+/// Partial blocks take this path too: for the ~10-pixel triangles of a dense mesh the
+/// masked vector test costs less than the test of each covered pixel with its per-pixel
+/// dispatch on the compare function (callgrind, see `callgrind_draw.sh`).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn constant_full_block(
+fn constant_block(
     ctx: &Ctx<'_>,
     tile: &mut Tile,
     p: &Prim,
@@ -1314,10 +1309,12 @@ fn constant_full_block(
     (bx, by): (i32, i32),
     drows: &[f64; 4],
     range: (u32, u32),
+    cover: u16,
     k: &Constant8,
 ) -> u64 {
     let mut code = [0u32; 16];
     let (mask, base) = full_block_depth(ctx, tile, p, format, (bx, by), drows, range, &mut code);
+    let mask = mask & cover;
     if mask == 0 {
         return 0;
     }
@@ -1567,18 +1564,16 @@ fn store_block(
 #[inline(always)]
 fn store_rows(buf: &mut [u32], base: usize, m: u16, v: &[u32; 16]) {
     // One bounds check for the block's span; the rows are then sub-slices of it.
+    let merged;
+    let v = if m == u16::MAX {
+        v
+    } else {
+        merged = crate::lanes::select16(m, v, &load_rows(buf, base));
+        &merged
+    };
     let span = &mut buf[base..base + 3 * TILE as usize + 4];
     for j in 0..4 {
-        let row = &mut span[j * TILE as usize..j * TILE as usize + 4];
-        let src = &v[4 * j..4 * j + 4];
-        if m == u16::MAX {
-            row.copy_from_slice(src);
-        } else {
-            for i in 0..4 {
-                let keep = (u32::from(m) >> (4 * j + i)) & 1 == 0;
-                row[i] = if keep { row[i] } else { src[i] };
-            }
-        }
+        span[j * TILE as usize..j * TILE as usize + 4].copy_from_slice(&v[4 * j..4 * j + 4]);
     }
 }
 

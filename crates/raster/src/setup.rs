@@ -342,7 +342,11 @@ pub fn for_each_block_run(
         n: 0,
     };
     if tri.small && width == EdgeWidth::Auto && offset_in_pixel(offset) {
-        walk::<i32>(tri, rect, offset, &mut runs);
+        if rect.x1 - rect.x0 < 16 && rect.y1 - rect.y0 < 16 {
+            walk_small(tri, rect, offset, &mut runs);
+        } else {
+            walk::<i32>(tri, rect, offset, &mut runs);
+        }
     } else {
         walk::<i64>(tri, rect, offset, &mut runs);
     }
@@ -483,6 +487,98 @@ fn walk<T: EdgeInt>(tri: &TriangleSetup, rect: PixelRect, offset: [i64; 2], runs
             bx16 += 16;
         }
         by16 += 16;
+    }
+}
+
+/// The walk of a region smaller than 16×16 pixels in the i32 range (most triangles of a
+/// dense mesh): its 4×4 blocks are classified directly, with the three edges in the lanes of
+/// one vector (lane 3 is a zero that passes every test).
+///
+/// The generic walk keeps each edge in its own scalar; for the few blocks of a small
+/// triangle the compiler then hoists some fifteen per-edge constants and induction variables
+/// out of the block loop and spills them, which cost more than the blocks themselves
+/// (callgrind: ~1430 instructions per call of [`for_each_block_run`] on the bench's ~10-pixel
+/// triangles). Here a block step is one vector add, its classification two adds and two sign
+/// masks, and its pixel mask twelve adds from per-triangle offset rows. The values are the
+/// same exact sums as the generic walk's (no overflow: the i32 range guarantee), so the masks
+/// are equal bit for bit, which the tests check against the i64 walk and brute force.
+fn walk_small(tri: &TriangleSetup, rect: PixelRect, offset: [i64; 2], runs: &mut Runs<'_>) {
+    use wide::i32x4;
+    let (bx0, by0) = (rect.x0 & !3, rect.y0 & !3);
+    let [e0, e1, e2] = tri.edges;
+    let [v0, v1, v2] = tri.v;
+    let lanes = |f: fn(&Edge) -> i32| i32x4::new([f(&e0), f(&e1), f(&e2), 0]);
+    let (a, b) = (lanes(|e| e.a), lanes(|e| e.b));
+    // The biased edge values at the first block's first sample, `E = a·(x − p.x) + b·(y − p.y)`
+    // with `p` the edge's first vertex, in i32: the walk's samples are less than 2^15
+    // sub-pixels from every vertex and |a|, |b| < 2^15, so each product and the sum stay below
+    // 2^31 (the bound of `SMALL_SPAN`; `offset_in_pixel` was checked by the caller).
+    let sx = i32x4::splat((i64::from(bx0) * SUBPIXEL_ONE + offset[0]) as i32);
+    let sy = i32x4::splat((i64::from(by0) * SUBPIXEL_ONE + offset[1]) as i32);
+    let px = i32x4::new([v1[0], v2[0], v0[0], 0]);
+    let py = i32x4::new([v1[1], v2[1], v0[1], 0]);
+    let e = a * (sx - px) + b * (sy - py) - lanes(|e| e.bias);
+    // Steps per pixel; a block's extreme samples are three steps from its first one.
+    let (a, b) = (a << SUBPIXEL_BITS as i32, b << SUBPIXEL_BITS as i32);
+    let zero = i32x4::splat(0);
+    let (a3, b3) = (a + a + a, b + b + b);
+    let hi = a3.max(zero) + b3.max(zero);
+    let lo = a3.min(zero) + b3.min(zero);
+    // Per edge, the offsets of a block row's four samples from its first, and the row step.
+    let (aa, bb) = (a.to_array(), b.to_array());
+    let ramp = [0, 1, 2].map(|k| {
+        let s = aa[k];
+        i32x4::new([0, s, s + s, s + s + s])
+    });
+    let down = [0, 1, 2].map(|k| i32x4::splat(bb[k]));
+    // The rect's columns in the first and last block of a row (whole nibbles elsewhere).
+    let first_cols = (0xFu32 << (rect.x0 & 3)) & 0xF;
+    let last_cols = 0xFu32 >> (3 - (rect.x1 & 3));
+    let (step_x, step_y) = (a << 2, b << 2);
+    let mut row = e;
+    let mut by = by0;
+    while by <= rect.y1 {
+        // The rect's rows in this block row, as whole nibbles.
+        let r0 = (rect.y0 - by).max(0) as u32;
+        let r1 = (rect.y1 - by + 1).min(4) as u32;
+        let rows = ((1u32 << (4 * r1)) - 1) & !((1u32 << (4 * r0)) - 1);
+        let mut w = row;
+        let mut bx = bx0;
+        while bx <= rect.x1 {
+            // Unless some edge is negative on all samples of the block.
+            if (w + hi).to_bitmask() & 7 == 0 {
+                let mut cols = 0xF;
+                if bx == bx0 {
+                    cols &= first_cols;
+                }
+                if bx + 3 > rect.x1 {
+                    cols &= last_cols;
+                }
+                let rm = (cols * 0x1111) & rows;
+                let m = if (w + lo).to_bitmask() & 7 == 0 {
+                    rm
+                } else {
+                    let we = w.to_array();
+                    let mut r = [0, 1, 2].map(|k| i32x4::splat(we[k]) + ramp[k]);
+                    let mut m = 0u32;
+                    for j in 0..4 {
+                        let out = r[0] | r[1] | r[2];
+                        m |= (!out.to_bitmask() & 0xF) << (4 * j);
+                        for k in 0..3 {
+                            r[k] += down[k];
+                        }
+                    }
+                    m & rm
+                };
+                if m != 0 {
+                    runs.push(bx, by, m as u16);
+                }
+            }
+            w += step_x;
+            bx += 4;
+        }
+        row += step_y;
+        by += 4;
     }
 }
 
@@ -683,6 +779,22 @@ mod tests {
                 );
                 assert_eq!(auto, wide, "i32 vs i64 path, {v:?}");
                 small_seen += usize::from(t.small);
+                // A random window of the box, as a tile boundary cuts a triangle: the walk
+                // must clip its blocks to the window's columns and rows exactly.
+                let (w, h) = (rect.x1 - rect.x0, rect.y1 - rect.y0);
+                let x0 = rect.x0 + r.int(0, i64::from(w)) as i32;
+                let y0 = rect.y0 + r.int(0, i64::from(h)) as i32;
+                let cut = PixelRect {
+                    x0,
+                    y0,
+                    x1: x0 + r.int(0, i64::from(rect.x1 - x0)) as i32,
+                    y1: y0 + r.int(0, i64::from(rect.y1 - y0)) as i32,
+                };
+                let brute = coverage_brute_force(&t, cut, [SUBPIXEL_HALF; 2]);
+                for width in [EdgeWidth::Auto, EdgeWidth::ForceI64] {
+                    let walked = coverage_hierarchical(&t, cut, [SUBPIXEL_HALF; 2], width);
+                    assert_eq!(brute, walked, "{width:?} walk of {cut:?}, {v:?}");
+                }
             }
         }
         // The i32 path must actually have been exercised.
