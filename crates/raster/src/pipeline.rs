@@ -328,6 +328,11 @@ pub fn draw<VS: VertexShader, FS: FragmentShader>(
                 if in_tile as usize >= WARM_TILE_PRIMS {
                     warm_tile(tile);
                 }
+                // One output buffer for the full blocks of all the tile's primitives: its
+                // colours outside the written mask are never read, and its memos compare
+                // the colour, so it is neither cleared between blocks nor between
+                // primitives (zeroing it per primitive cost ~80 instructions, callgrind).
+                let mut out = BlockOutput::default();
                 for part in &parts {
                     let range = part.start[ti] as usize..part.start[ti + 1] as usize;
                     for &pi in &part.list[range] {
@@ -341,6 +346,7 @@ pub fn draw<VS: VertexShader, FS: FragmentShader>(
                             &offsets,
                             format,
                             single,
+                            &mut out,
                         );
                     }
                 }
@@ -391,7 +397,10 @@ fn assemble(
     for k in 0..3 {
         let i = idx[k] as usize;
         cv[k].p = pos[i];
-        cv[k].v[..n].copy_from_slice(&var[i * n..(i + 1) * n]);
+        // (Guarded: an empty copy was still a call to `memcpy`.)
+        if n > 0 {
+            cv[k].v[..n].copy_from_slice(&var[i * n..(i + 1) * n]);
+        }
     }
     if cv.iter().any(|c| !c.p.is_finite()) {
         st.degenerate += 1;
@@ -420,7 +429,7 @@ fn assemble(
     let oc = |k: usize| ctx.planes.outcode(cv[k].p);
     let mask = oc(0) | oc(1) | oc(2);
     if mask == 0 {
-        emit(ctx, [cv[0], cv[1], cv[2]], id, prims, arena, st);
+        emit(ctx, &cv, id, prims, arena, st);
         return;
     }
     st.clipped += 1;
@@ -431,14 +440,14 @@ fn assemble(
         return;
     }
     for k in 1..len - 1 {
-        emit(ctx, [poly[0], poly[k], poly[k + 1]], id, prims, arena, st);
+        emit(ctx, &[poly[0], poly[k], poly[k + 1]], id, prims, arena, st);
     }
 }
 
 /// Projects, culls and sets up one (clipped) triangle.
 fn emit(
     ctx: &Ctx<'_>,
-    t: [ClipVertex; 3],
+    t: &[ClipVertex; 3],
     id: u32,
     prims: &mut Vec<Prim>,
     arena: &mut Vec<f32>,
@@ -450,8 +459,11 @@ fn emit(
     let y_down = ctx.state.fill == FillConvention::TopLeftYDown;
     for k in 0..3 {
         let p = t[k].p;
-        // Perspective divide (by division, not by a reciprocal, for accuracy).
-        let (xn, yn, zn) = (p.x / p.w, p.y / p.w, p.z / p.w);
+        // Perspective divide (by division, not by a reciprocal, for accuracy), the four
+        // quotients x/w, y/w, z/w and 1/w in one vector division: each lane is the same
+        // correctly rounded quotient as a scalar division.
+        let d = Vec4::new(p.x, p.y, p.z, 1.0) / Vec4::splat(p.w);
+        let (xn, yn, zn) = (d.x, d.y, d.z);
         let yn = if y_down { -yn } else { yn };
         let (xw, yw) = match ctx.state.viewport_matrix {
             ViewportMatrix::Gl => (
@@ -470,7 +482,7 @@ fn emit(
             ClipDepth::ZeroToOne => zn,
         };
         z[k] = ctx.dmin + (ctx.dmax - ctx.dmin) * z01;
-        q[k] = 1.0 / p.w;
+        q[k] = d.w;
         match (snap(xw), snap(yw)) {
             (Some(x), Some(y)) if z[k].is_finite() && q[k].is_finite() => fixed[k] = [x, y],
             _ => {
@@ -818,14 +830,12 @@ fn raster_prim<FS: FragmentShader>(
     offsets: &[[i64; 2]],
     format: crate::target::DepthFormat,
     single: bool,
+    out: &mut BlockOutput,
 ) -> u64 {
     let mut count = 0u64;
     if single && !fs.writes_depth() {
         // Formed at the first full block: most small triangles have none.
         let mut fset: Option<Option<FullSetup>> = None;
-        // One output buffer for all the primitive's full blocks (its colours outside the
-        // written mask are never read, so it is not cleared between blocks).
-        let mut out = BlockOutput::default();
         for_each_block_run(
             &p.setup,
             rect,
@@ -854,7 +864,7 @@ fn raster_prim<FS: FragmentShader>(
                 } else {
                     None
                 };
-                let o = &mut out;
+                let o = &mut *out;
                 // The loops over a run's blocks are inside each branch so that the
                 // compiler hoists the per-draw loads out of them; the depth rows are shared.
                 count += match full {
@@ -1927,7 +1937,7 @@ mod tests {
                 }
             }
             let (mut prims, mut arena, mut st) = (Vec::new(), Vec::new(), DrawStats::default());
-            emit(&ctx, tri, 0, &mut prims, &mut arena, &mut st);
+            emit(&ctx, &tri, 0, &mut prims, &mut arena, &mut st);
             let Some(p) = prims.first() else { continue };
             // Window depths as `emit` forms them (depth range [0, 1]).
             let zs = tri.map(|c| 0.5 * (c.p.z / c.p.w) + 0.5);

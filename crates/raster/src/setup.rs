@@ -74,6 +74,7 @@ impl PixelRect {
     }
 
     /// The intersection of two rectangles (possibly empty).
+    #[inline]
     pub fn intersect(&self, o: &PixelRect) -> PixelRect {
         PixelRect {
             x0: self.x0.max(o.x0),

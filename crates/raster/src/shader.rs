@@ -348,8 +348,8 @@ pub struct BlockOutput {
     /// When `rgba8`, the colours are the unorm8 codes `codes` (then `color` is not read).
     codes: [u32; 16],
     rgba8: bool,
-    /// The last uniform colour's unorm8 encoding, kept across the blocks of a primitive
-    /// (quantising exactly costs ~45 instructions; comparing, 3).
+    /// The last uniform colour's unorm8 encoding, kept across blocks and primitives (keyed
+    /// by the colour: quantising exactly costs ~45 instructions; comparing, 3).
     pub(crate) memo8: Option<([u32; 4], u32)>,
     /// The last uniform source of the unorm8 over operator, prepared (likewise kept).
     pub(crate) over8: Option<crate::lanes::OverSource>,
