@@ -86,6 +86,7 @@ use glam::{Vec2, Vec4};
 
 mod fixed;
 use fixed::block_rows_fixed;
+pub(crate) use fixed::{LevelLanes, level_lanes};
 
 /// A stored RGBA texel type the fast kernels read, decoding in registers: exactly
 /// [`StoredTexel::decode`], a test compares the two on every code.

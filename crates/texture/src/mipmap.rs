@@ -85,6 +85,8 @@ pub struct MipChain<T> {
     levels: Vec<(usize, usize, usize)>,
     /// The same, for the fast lookups.
     info: Vec<LevelInfo>,
+    /// The `Fixed8` block kernel's constants of each level (made here once, not per block).
+    lanes: Vec<crate::fast::LevelLanes>,
 }
 
 /// The box-filter taps of output texel `i` when a row of `n` texels shrinks to `max(1, n/2)`.
@@ -161,17 +163,29 @@ impl<T: StoredTexel> MipChain<T> {
             let (lw, lh, _) = levels[d];
             T::downsample(&head[po..po + pw * ph], pw, ph, &mut tail[..lw * lh]);
         }
-        let info = levels
+        let info: Vec<LevelInfo> = levels
             .iter()
             .map(|&(w, h, o)| LevelInfo::new(w, h, o))
             .collect();
-        Self { data, levels, info }
+        let lanes = crate::fast::level_lanes(&info);
+        Self {
+            data,
+            levels,
+            info,
+            lanes,
+        }
     }
 
     /// The block and every level's [`LevelInfo`] (at least one level).
     #[inline]
     pub(crate) fn parts(&self) -> (&[T], &[LevelInfo]) {
         (&self.data, &self.info)
+    }
+
+    /// The `Fixed8` kernel's constants of each level (as many as [`MipChain::parts`]' infos).
+    #[inline]
+    pub(crate) fn lanes(&self) -> &[crate::fast::LevelLanes] {
+        &self.lanes
     }
 
     /// Number of levels (`q + 1`).
@@ -202,6 +216,7 @@ impl<T: StoredTexel> MipChain<T> {
             data: self.data.iter().map(|&t| f(t)).collect(),
             levels: self.levels.clone(),
             info: self.info.clone(),
+            lanes: self.lanes.clone(),
         }
     }
 

@@ -37,13 +37,17 @@
 //! edge blocks per quad), 101.5 with the row-streamed SSE2 kernel and the edge rows, 79.9 with
 //! the AVX2 filter, 77.1 with λ and the level choice inside the kernel, 75.3 with both
 //! levels' coordinates in one AVX2 pass, 62.9 with the gathers (the whole draw 127.6 ->
-//! 115.3), 59.0 with the `pmulhrsw` lerps (draw 111.3); the SSE2 build of the same code: 104.4. The gathers' time (`examples/screen_pass`
+//! 115.3), 59.0 with the `pmulhrsw` lerps (draw 111.3), 57.0 with the levels' lane
+//! constants made once per pyramid ([`LevelLanes`], about 320 bytes per level, 3.5 KiB for
+//! a 1024² pyramid: the two levels' 256-bit constants read from memory instead of built and
+//! spilled per block; draw 109.3); the SSE2 build of the same code: 104.4. The gathers' time (`examples/screen_pass`
 //! `u8fixed_codes`, the lookups alone, best CPU time of 7 runs of 5 passes, three
 //! alternations on the loaded 2-core machine): 8.87–9.56 -> 8.38–8.55 ns per pixel; the
 //! rasterizer's textured quad (`raster_profile tex`, medians of 8 alternations) 13.2 -> 13.5
 //! ns, within that machine's noise. The `pmulhrsw` lerps, in the same way (three
 //! alternations of the three builds): before the gathers 8.38–8.58, gathers 8.05–8.48,
-//! lerps 7.65–8.00 ns per pixel. Tried and
+//! lerps 7.65–8.00 ns per pixel; with the per-pyramid constants (three more alternations)
+//! 8.18–8.62 before the gathers, 7.79–8.67 with the lerps, 7.53–7.64. Tried and
 //! dropped: a second slice for the footprint's lower row (two bounds checks instead of one:
 //! +1.6), an index clamp `min(i, len − w − 2)` to drop the window's bounds check (the check
 //! goes, a `cmov` comes, and the limit has to be re-derived per row: +1.7 to +5).
@@ -59,7 +63,7 @@ use wide::{f32x4, i16x8, i32x4, u8x16, u16x8, u32x4, u64x2};
 
 /// The lane constants of one level: `256·w` and `256·h` (the fixed-point scaling), the wrap
 /// masks or clamp limits, and what the index arithmetic needs.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug)]
 struct Lanes {
     info: LevelInfo,
     su: f32x4,
@@ -75,9 +79,15 @@ impl Lanes {
     /// (clamp along s beyond 2^15 − 1 texels or along t beyond 2^15; more than 2^31 texels).
     #[inline(always)]
     fn new<S: Wrap>(l: LevelInfo) -> Option<Self> {
-        if !S::REPEAT && (l.w > 32_767 || l.h > 32_768) {
+        if !S::REPEAT && !clamp_fits(l) {
             return None;
         }
+        Self::any_wrap(l)
+    }
+
+    /// [`Lanes::new`] without the clamp's limits (`None` beyond 2^31 texels).
+    #[inline(always)]
+    fn any_wrap(l: LevelInfo) -> Option<Self> {
         if (l.w as i64) * (l.h as i64) > 1 << 31 {
             return None;
         }
@@ -89,6 +99,79 @@ impl Lanes {
             pairs: cast(i32x4::splat(1 | (l.w << 16))),
         })
     }
+}
+
+/// Whether clamp-to-edge indices of level `l` fit the lane arithmetic (`x + y·w` by
+/// `pmaddwd`: `x ≤ w − 1 < 2^15` and `y ≤ h − 1 < 2^15`).
+#[inline(always)]
+fn clamp_fits(l: LevelInfo) -> bool {
+    l.w <= 32_767 && l.h <= 32_768
+}
+
+/// The lane constants of two levels side by side, as [`Lanes`] holds them for one, for the
+/// AVX2 pass over both (`avx2::rows2`): the first level in the low four lanes, the second in
+/// the high four, each array one 256-bit register, so that a block reads them instead of
+/// building and spilling them.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(32))]
+struct Pair {
+    su: [f32; 8],
+    sv: [f32; 8],
+    last_w: [i32; 8],
+    last_h: [i32; 8],
+    shift: [i32; 8],
+    /// `1 | w << 16`: the `[1, w]` 16-bit pairs of `pmaddwd`.
+    pairs: [i32; 8],
+}
+
+impl Pair {
+    #[inline(always)]
+    fn new(a: LevelInfo, b: LevelInfo) -> Self {
+        let two = |x: i32, y: i32| [x, x, x, x, y, y, y, y];
+        let (sa, sb) = (a.wf * 256.0, b.wf * 256.0);
+        let (ta, tb) = (a.hf * 256.0, b.hf * 256.0);
+        Self {
+            su: [sa, sa, sa, sa, sb, sb, sb, sb],
+            sv: [ta, ta, ta, ta, tb, tb, tb, tb],
+            last_w: two(a.w - 1, b.w - 1),
+            last_h: two(a.h - 1, b.h - 1),
+            shift: two(a.w.trailing_zeros() as i32, b.w.trailing_zeros() as i32),
+            pairs: two(1 | (a.w << 16), 1 | (b.w << 16)),
+        }
+    }
+}
+
+/// The kernel's constants of one pyramid level `d`, made once per pyramid
+/// ([`level_lanes`], by `MipChain::build`) instead of once per block: its [`Lanes`] (`None`
+/// beyond 2^31 texels), whether clamp-to-edge fits them, and the [`Pair`] of `d` and `d + 1`
+/// (`d` twice at the last level).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LevelLanes {
+    one: Option<Lanes>,
+    clamp: bool,
+    pair: Pair,
+}
+
+impl LevelLanes {
+    /// [`Lanes::new`] from the table.
+    #[inline(always)]
+    fn lanes<S: Wrap>(&self) -> Option<&Lanes> {
+        if !S::REPEAT && !self.clamp {
+            return None;
+        }
+        self.one.as_ref()
+    }
+}
+
+/// The [`LevelLanes`] of every level of a pyramid.
+pub(crate) fn level_lanes(info: &[LevelInfo]) -> Vec<LevelLanes> {
+    (0..info.len())
+        .map(|d| LevelLanes {
+            one: Lanes::any_wrap(info[d]),
+            clamp: clamp_fits(info[d]),
+            pair: Pair::new(info[d], info[(d + 1).min(info.len() - 1)]),
+        })
+        .collect()
 }
 
 /// One block row (four pixels) on one level: what [`row_words`] and [`filter`] need.
@@ -297,13 +380,14 @@ trait Filter8: Copy {
     /// Whether [`Filter8::rows`] computes both levels' lanes at once.
     const BOTH_LEVELS: bool;
     /// [`row`] of a block row on the first level `ka` and, if the instruction set does both
-    /// at once, the second `kb` (else `None`: the kernel computes it after the first level's
-    /// filter); whether some coordinate is out of range (on `ka`, which decides for both).
+    /// at once, the second (`kb`: its lanes and the [`Pair`] of both; else `None`: the
+    /// kernel computes it after the first level's filter); whether some coordinate is out of
+    /// range (on `ka`, which decides for both).
     #[inline(always)]
     fn rows<S: Wrap, T: Wrap>(
         self,
         ka: &Lanes,
-        kb: Option<&Lanes>,
+        kb: Option<(&Lanes, &Pair)>,
         s: f32x4,
         t: f32x4,
     ) -> (Row, Option<Row>, bool) {
@@ -482,7 +566,9 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
     out: &mut [u32; 16],
 ) -> bool {
     let (base, l0) = img.base();
-    let (data, la, lb, f): (&[D], LevelInfo, Option<LevelInfo>, f32x4);
+    // The levels' data, lanes (from the pyramid's table, or made here for the base image)
+    // and the weights `f` of the second level per quad.
+    let (data, ka, kb, f): (&[D], Lanes, Option<(&Lanes, &Pair)>, f32x4);
     // λ of the four quads (computed here, so that it is compiled for `isa` too).
     let lambda = derivatives.map(|(dx, dy)| {
         let h = lod::half_log2_rho4(dx, dy, l0.wf, l0.hf);
@@ -490,37 +576,40 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
     });
     match lambda {
         Some(lambda) if !lambda.cmple(glam::Vec4::ZERO).all() => {
-            let (block, info) = img.chain().parts();
-            let Some((d, fl)) = one_level4(lambda, (info.len() - 1) as u32) else {
+            let chain = img.chain();
+            let (block, table) = (chain.parts().0, chain.lanes());
+            let Some((d, fl)) = one_level4(lambda, (table.len() - 1) as u32) else {
                 return false;
             };
-            (data, la, f) = (block, info[d], fl);
-            lb = if fl.simd_ne(f32x4::ZERO).any() {
-                Some(info[d + 1])
+            let Some(a) = table[d].lanes::<S>() else {
+                return false;
+            };
+            (data, ka, f) = (block, *a, fl);
+            kb = if fl.simd_ne(f32x4::ZERO).any() {
+                // `f ≠ 0` only below the last level, so `d + 1` is a level.
+                match table[d + 1].lanes::<S>() {
+                    None => return false,
+                    Some(b) => Some((b, &table[d].pair)),
+                }
             } else {
                 None
             };
         }
-        _ => (data, la, lb, f) = (base, l0, None, f32x4::ZERO),
+        _ => {
+            let Some(a) = Lanes::new::<S>(l0) else {
+                return false;
+            };
+            (data, ka, kb, f) = (base, a, None, f32x4::ZERO);
+        }
     }
-    let Some(ka) = Lanes::new::<S>(la) else {
-        return false;
-    };
-    let kb = match lb {
-        None => None,
-        Some(lb) => match Lanes::new::<S>(lb) {
-            None => return false,
-            some => some,
-        },
-    };
-    let Some(da) = Level::new(data, la) else {
+    let Some(da) = Level::new(data, ka.info) else {
         return false;
     };
     let second = match kb {
         None => None,
-        Some(kb) => match Level::new(data, kb.info) {
+        Some((b, _)) => match Level::new(data, b.info) {
             None => return false,
-            Some(db) => Some((kb, db)),
+            Some(db) => Some((b, db)),
         },
     };
     // The level weights per quad, `round(256·f)` by `cvtps2dq` (= `fixed_mip_weight`).
@@ -539,10 +628,9 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
     };
     let lanes =
         |v: &[f32; 16], r: usize| f32x4::new([v[4 * r], v[4 * r + 1], v[4 * r + 2], v[4 * r + 3]]);
-    let kbr = second.as_ref().map(|(kb, ..)| kb);
     for r in 0..4 {
         let (sr, tr) = (lanes(s, r), lanes(t, r));
-        let (ra, rb, big) = isa.rows::<S, T>(&ka, kbr, sr, tr);
+        let (ra, rb, big) = isa.rows::<S, T>(&ka, kb, sr, tr);
         // The larger level's range decides for both: the smaller one's coordinates are at
         // most as large (the same `s` times a smaller size, rounded monotonically). Rows
         // already written are rewritten by the caller's per-quad path.
@@ -580,19 +668,20 @@ fn kernel<S: Wrap, T: Wrap, D: FastTexel, F: Filter8>(
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::{Filter8, Image, LodParams, Vec2, Wrap, cast, i32x4, u32x4};
-    use super::{Lanes, Level, Row, f32x4, row};
+    use super::{Lanes, Level, Pair, Row, f32x4, row};
     use crate::fast::FastTexel;
     use std::arch::x86_64::{
-        __m256i, _mm_add_epi32, _mm_min_epu32, _mm_packus_epi16, _mm_set_epi64x, _mm_set1_epi32,
-        _mm256_add_epi16, _mm256_add_epi32, _mm256_and_si256, _mm256_broadcastsi128_si256,
-        _mm256_castsi128_si256, _mm256_castsi256_ps, _mm256_castsi256_si128, _mm256_cmpeq_epi32,
-        _mm256_cmpgt_epi32, _mm256_cvtps_epi32, _mm256_extracti128_si256, _mm256_i32gather_epi64,
-        _mm256_inserti128_si256, _mm256_madd_epi16, _mm256_movemask_ps, _mm256_mul_ps,
-        _mm256_mulhrs_epi16, _mm256_or_si256, _mm256_set_m128, _mm256_set_m128i, _mm256_set1_epi32,
-        _mm256_setr_epi8, _mm256_setzero_si256, _mm256_shuffle_epi8, _mm256_shuffle_epi32,
-        _mm256_slli_epi16, _mm256_slli_epi32, _mm256_sllv_epi32, _mm256_srai_epi32,
-        _mm256_srli_epi16, _mm256_sub_epi16, _mm256_sub_epi32, _mm256_unpackhi_epi8,
-        _mm256_unpacklo_epi8, _mm256_xor_si256,
+        __m256, __m256i, _mm_add_epi32, _mm_min_epu32, _mm_packus_epi16, _mm_set_epi64x,
+        _mm_set1_epi32, _mm256_add_epi16, _mm256_add_epi32, _mm256_and_si256,
+        _mm256_broadcastsi128_si256, _mm256_castsi128_si256, _mm256_castsi256_ps,
+        _mm256_castsi256_si128, _mm256_cmpeq_epi32, _mm256_cmpgt_epi32, _mm256_cvtps_epi32,
+        _mm256_extracti128_si256, _mm256_i32gather_epi64, _mm256_inserti128_si256,
+        _mm256_madd_epi16, _mm256_movemask_ps, _mm256_mul_ps, _mm256_mulhrs_epi16, _mm256_or_si256,
+        _mm256_set_m128, _mm256_set_m128i, _mm256_set1_epi32, _mm256_setr_epi8,
+        _mm256_setzero_si256, _mm256_shuffle_epi8, _mm256_shuffle_epi32, _mm256_slli_epi16,
+        _mm256_slli_epi32, _mm256_sllv_epi32, _mm256_srai_epi32, _mm256_srli_epi16,
+        _mm256_sub_epi16, _mm256_sub_epi32, _mm256_unpackhi_epi8, _mm256_unpacklo_epi8,
+        _mm256_xor_si256,
     };
 
     /// Proof that the CPU has AVX2: only [`Proof::new`], called by `Isa::detect` after
@@ -678,7 +767,7 @@ mod avx2 {
         fn rows<S: Wrap, T: Wrap>(
             self,
             ka: &Lanes,
-            kb: Option<&Lanes>,
+            kb: Option<(&Lanes, &Pair)>,
             s: f32x4,
             t: f32x4,
         ) -> (Row, Option<Row>, bool) {
@@ -687,10 +776,10 @@ mod avx2 {
                     let (ra, big) = row::<S, T>(ka, s, t);
                     (ra, None, big.to_bitmask() != 0)
                 }
-                Some(kb) => {
+                Some((_, pair)) => {
                     #[allow(unsafe_code)]
                     // SAFETY: as in `Proof::kernel`.
-                    let (ra, rb, big) = unsafe { rows2::<S, T>(ka, kb, s, t) };
+                    let (ra, rb, big) = unsafe { rows2::<S, T>(pair, s, t) };
                     (ra, Some(rb), big)
                 }
             }
@@ -818,24 +907,22 @@ mod avx2 {
         lerp(h(t), h(bt), wb)
     }
 
-    /// [`super::row`] on both levels at once, level `ka` in the low half of each register,
-    /// `kb` in the high half: the same integer operations lane for lane.
+    /// [`super::row`] on both levels of `pair` at once, the first in the low half of each
+    /// register, the second in the high half: the same integer operations lane for lane.
     #[target_feature(enable = "avx2")]
     #[inline]
-    fn rows2<S: Wrap, T: Wrap>(ka: &Lanes, kb: &Lanes, s: f32x4, t: f32x4) -> (Row, Row, bool) {
-        let ps = |a: f32x4, b: f32x4| _mm256_set_m128(cast(b), cast(a));
-        let pi = |a: i32, b: i32| _mm256_set_m128i(cast(i32x4::splat(b)), cast(i32x4::splat(a)));
-        let ru = _mm256_cvtps_epi32(_mm256_mul_ps(ps(s, s), ps(ka.su, kb.su)));
-        let rv = _mm256_cvtps_epi32(_mm256_mul_ps(ps(t, t), ps(ka.sv, kb.sv)));
+    fn rows2<S: Wrap, T: Wrap>(pair: &Pair, s: f32x4, t: f32x4) -> (Row, Row, bool) {
+        let twice = |a: f32x4| _mm256_set_m128(cast(a), cast(a));
+        let (su, sv): (__m256, __m256) = (cast(pair.su), cast(pair.sv));
+        let ru = _mm256_cvtps_epi32(_mm256_mul_ps(twice(s), su));
+        let rv = _mm256_cvtps_epi32(_mm256_mul_ps(twice(t), sv));
         let lim = _mm256_set1_epi32(1 << 30);
         let big = _mm256_or_si256(_mm256_add_epi32(ru, lim), _mm256_add_epi32(rv, lim));
         let big = _mm256_movemask_ps(_mm256_castsi256_ps(big)) != 0;
         let k128 = _mm256_set1_epi32(128);
         let (u, v) = (_mm256_sub_epi32(ru, k128), _mm256_sub_epi32(rv, k128));
         let (iu, iv) = (_mm256_srai_epi32::<8>(u), _mm256_srai_epi32::<8>(v));
-        let (la, lb) = (ka.info, kb.info);
-        let last_w = pi(la.w - 1, lb.w - 1);
-        let last_h = pi(la.h - 1, lb.h - 1);
+        let (last_w, last_h): (__m256i, __m256i) = (cast(pair.last_w), cast(pair.last_h));
         let x = if S::REPEAT {
             _mm256_and_si256(iu, last_w)
         } else {
@@ -860,11 +947,12 @@ mod avx2 {
         let e = _mm256_or_si256(edge(x, last_w, S::REPEAT), edge(y, last_h, T::REPEAT));
         let e = _mm256_movemask_ps(_mm256_castsi256_ps(e));
         let idx = if S::REPEAT {
-            let shift = pi(ka.shift as i32, kb.shift as i32);
-            _mm256_or_si256(_mm256_sllv_epi32(y, shift), x)
+            _mm256_or_si256(_mm256_sllv_epi32(y, cast(pair.shift)), x)
         } else {
-            let pairs = _mm256_set_m128i(cast(kb.pairs), cast(ka.pairs));
-            _mm256_madd_epi16(_mm256_or_si256(x, _mm256_slli_epi32::<16>(y)), pairs)
+            _mm256_madd_epi16(
+                _mm256_or_si256(x, _mm256_slli_epi32::<16>(y)),
+                cast(pair.pairs),
+            )
         };
         let lo = |v: __m256i| -> i32x4 { cast(_mm256_castsi256_si128(v)) };
         let hi = |v: __m256i| -> i32x4 { cast(_mm256_extracti128_si256::<1>(v)) };
