@@ -88,9 +88,23 @@
 //! the bunny's and the watertight tests at 10⁵. Measured (rayprofile, alternating, medians):
 //! bunny random closest hit 7.02 → 7.25 Mrays/s (slice API), 7.26 → 7.73 (per ray), occlusion
 //! 9.22 → 9.4; 940k camera closest per ray 10.75 → 11.56; 940k random per ray 1.48 → 1.57.
-//! Callgrind counts more instructions (bunny random closest, slice: 705 → 738 per ray; the ray's
+//! Callgrind counts more instructions (bunny random closest, slice: 705 → 732 per ray; the ray's
 //! nine constants no longer fit the sixteen registers with the node's) and ~0.2 fewer simulated
-//! mispredictions (7.9 → 7.7).
+//! mispredictions (7.9 → 7.7). The mask is `exit + 9 ulps > entry`, the hit lanes straight out
+//! of `vmovmskps` (no inversion on the chain). The closest-hit slice API writes its results in
+//! the caller's type (`ClosestOut`) and in place, 1024 rays a call: the intermediate buffer
+//! and its branchy conversion cost ~0.4 mispredictions per random ray, and the 64-ray calls
+//! drained the interleaved walks 16 times as often (rayprofile, medians of five: bunny random
+//! 7.02 → 7.13 Mrays/s, camera 17.55 → 18.23; 940k random 3.75 → 3.95, camera 10.50 → 11.29).
+//! Tried and not kept in this round (rayprofile, alternating, medians of 4–5): the zero-or-one
+//! child case as a bit selection between the child and the stack's top with a `DONE` sentinel
+//! at the stack's bottom (simulated mispredictions 7.68 → 7.42 per random ray, but 738 → 794
+//! instructions and slower: slice 7.12 → 6.93, per ray 7.39 → 6.49, camera 18.79 → 17.53);
+//! 256-byte nodes (a shift instead of the `imul` by 224 on the chain; 940k random per ray
+//! 1.54 → 1.38, camera 10.96 → 10.52); splitting one ray of the per-ray API into four walks
+//! over its pending subtrees on large trees (idle walks take another's nearest pending child,
+//! the reach shared per round; same bits, tested): 940k random 1.66 → 1.66, camera rays
+//! 11.5 → 4.6; 1024-ray chunks for the occlusion slice API (940k random 2.95 → 2.95).
 
 use std::cell::RefCell;
 
