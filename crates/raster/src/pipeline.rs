@@ -335,7 +335,11 @@ pub fn draw<VS: VertexShader, FS: FragmentShader>(
                 let mut out = BlockOutput::default();
                 for part in &parts {
                     let range = part.start[ti] as usize..part.start[ti + 1] as usize;
-                    for &pi in &part.list[range] {
+                    let list = &part.list[range];
+                    for (li, &pi) in list.iter().enumerate() {
+                        if let Some(&next) = list.get(li + PREFETCH_AHEAD) {
+                            prefetch(&part.prims[next as usize]);
+                        }
                         count += raster_prim(
                             &ctx,
                             fs,
@@ -356,6 +360,33 @@ pub fn draw<VS: VertexShader, FS: FragmentShader>(
         stats.fragments += frags;
     }
     Ok(stats)
+}
+
+/// How many primitives ahead of the one rasterized a tile prefetches (4 and 8 measured
+/// alike; 4 keeps the lines from being evicted again before use in a busy tile).
+const PREFETCH_AHEAD: usize = 4;
+
+/// Asks for the cache lines of a primitive that the tile will rasterize soon.
+///
+/// A tile reads its primitives in submission order from a batch of up to [`BATCH`] set-up
+/// primitives (~5 MB), so a dense mesh's small triangles are scattered reads: callgrind
+/// counts ~6 first-level misses per triangle in the tile stage, each a dependent wait of a
+/// few tens of cycles on a ~1000-cycle triangle. Prefetching a few primitives ahead overlaps
+/// them with the current one's work (1M ~10-pixel triangles, one thread, CPU time, medians
+/// of alternated runs on the shared machine: 608 → 510 and 624 → 595 ms per frame).
+#[inline(always)]
+#[allow(unsafe_code)]
+fn prefetch(p: &Prim) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        let base = (p as *const Prim).cast::<i8>();
+        for off in (0..size_of::<Prim>()).step_by(64) {
+            // SAFETY: a prefetch is a hint that never faults and has no visible effect
+            // (SSE, baseline on x86-64); the address is inside `p` or one line past it.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(base.wrapping_add(off)) };
+        }
+    }
 }
 
 /// Primitives in a tile (per batch) from which the tile's buffers are pre-loaded.
