@@ -383,7 +383,7 @@ fn prefetch(p: &Prim) {
         let base = (p as *const Prim).cast::<i8>();
         for off in (0..size_of::<Prim>()).step_by(64) {
             // SAFETY: a prefetch is a hint that never faults and has no visible effect
-            // (SSE, baseline on x86-64); the address is inside `p` or one line past it.
+            // (SSE, baseline on x86-64); every address lies inside `p` anyway.
             unsafe { _mm_prefetch::<_MM_HINT_T0>(base.wrapping_add(off)) };
         }
     }

@@ -500,7 +500,7 @@ fn walk<T: EdgeInt>(tri: &TriangleSetup, rect: PixelRect, offset: [i64; 2], runs
 /// out of the block loop and spills them, which cost more than the blocks themselves
 /// (callgrind: ~1430 instructions per call of [`for_each_block_run`] on the bench's ~10-pixel
 /// triangles). Here a block step is one vector add, its classification two adds and two sign
-/// masks, and its pixel mask twelve adds from per-triangle offset rows. The values are the
+/// masks, and its pixel mask twelve adds from per-triangle ramps and row steps. The values are the
 /// same exact sums as the generic walk's (no overflow: the i32 range guarantee), so the masks
 /// are equal bit for bit, which the tests check against the i64 walk and brute force.
 fn walk_small(tri: &TriangleSetup, rect: PixelRect, offset: [i64; 2], runs: &mut Runs<'_>) {
