@@ -36,6 +36,14 @@
 //!   window, f32 texels blended per pixel (channels in the lanes) and transposed once per
 //!   row, 8-bit texels decoded straight into pixel lanes and blended per channel. Otherwise
 //!   each quad is filtered with its own levels and per-lane wraps (`block_k`), the same bits.
+//!   Where the CPU has AVX2 the whole block lookup is compiled for it (`block_k_on`, behind
+//!   `fixed::Isa`'s detection token): the same IEEE operations VEX-encoded (no FMA: AVX2
+//!   alone has none and Rust never fuses), so the same bits (`fast_block_isas_agree`
+//!   compares the two builds). Callgrind, the raster bench's f32 textured quad: lookup 140.3
+//!   -> 117.4 instructions per pixel (draw 230.7 -> 207.4); its time did not move
+//!   (`screen_pass f32_block`, best of 7, three alternations on the loaded machine:
+//!   11.54–11.84 before, 11.57–11.95 after), so that pass is not bound by instruction count
+//!   (the f32 pyramid is 21 MiB).
 //!
 //! [`FilterPrecision::Fixed8`] (RGBA8 only) replaces the f32 filter by llvmpipe's 8-bit fixed
 //! point: `fixed_level` defines it per point; the block kernel (`block_rows_fixed`, module
@@ -1010,6 +1018,45 @@ fn block_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
     }
 }
 
+/// [`block_k`] on instruction set `isa`: compiled with AVX2 where `isa` says the CPU has it
+/// (the same IEEE operations, VEX-encoded: the same bits, `fast_block_isas_agree`), else the
+/// baseline.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn block_k_on<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
+    isa: fixed::Isa,
+    img: &Image<D>,
+    lod: &LodParams,
+    s: &[f32; 16],
+    t: &[f32; 16],
+    dx: &[Vec2; 4],
+    dy: &[Vec2; 4],
+    mask: u16,
+    out: &mut [[f32; 16]; 4],
+) {
+    match isa {
+        #[cfg(target_arch = "x86_64")]
+        fixed::Isa::Avx2(proof) => proof.block_k::<K, S, T, D>(img, lod, s, t, dx, dy, mask, out),
+        fixed::Isa::Sse2 => block_k::<K, S, T, D>(img, lod, s, t, dx, dy, mask, out),
+    }
+}
+
+/// [`block_k_on`] the best instruction set of this CPU.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn block_k_best<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
+    img: &Image<D>,
+    lod: &LodParams,
+    s: &[f32; 16],
+    t: &[f32; 16],
+    dx: &[Vec2; 4],
+    dy: &[Vec2; 4],
+    mask: u16,
+    out: &mut [[f32; 16]; 4],
+) {
+    block_k_on::<K, S, T, D>(fixed::Isa::detect(), img, lod, s, t, dx, dy, mask, out)
+}
+
 /// One quad of [`block_k`]: SoA colours of the points `sx`, `sy` (NaNs already zeroed), on
 /// the base level (`K` 0, 1) or the quad's trilinear `levels` in `data`.
 #[inline(always)]
@@ -1534,7 +1581,7 @@ pub(crate) fn run_block<D: FastTexel>(
     if p.fixed() {
         return dispatch_fixed!(p, fixed_block_k, img, &s.lod, st.0, st.1, dx, dy, mask, out);
     }
-    dispatch!(p, block_k, img, &s.lod, st.0, st.1, dx, dy, mask, out)
+    dispatch!(p, block_k_best, img, &s.lod, st.0, st.1, dx, dy, mask, out)
 }
 
 /// [`run_block`]'s codes on a fixed-point plan (the 8-bit filter of an RGBA8 image: every
@@ -1954,6 +2001,81 @@ mod tests {
         }
         // Most of these blocks qualify (the others straddle an edge or a level change).
         assert!(rows_taken * 4 > blocks * 3, "{rows_taken} of {blocks}");
+    }
+
+    /// [`block_k_on`] on every instruction set this CPU runs, for one image: the first
+    /// result, after checking that the others have the same bits.
+    #[allow(clippy::too_many_arguments)]
+    fn block_on_every_isa<D: FastTexel>(
+        img: &Image<D>,
+        s: &Sampler,
+        st: &[Vec2; 16],
+        dx: &[Vec2; 4],
+        dy: &[Vec2; 4],
+        mask: u16,
+    ) -> Option<[[f32; 16]; 4]> {
+        let p = plan(img, s)?;
+        let (ss, ts) = (st.map(|p| p.x), st.map(|p| p.y));
+        let mut first: Option<[[f32; 16]; 4]> = None;
+        for isa in fixed::Isa::available() {
+            let mut o = [[0.0f32; 16]; 4];
+            dispatch!(
+                p, block_k_on, isa, img, &s.lod, &ss, &ts, dx, dy, mask, &mut o
+            );
+            match first {
+                None => first = Some(o),
+                Some(f) => {
+                    let b = |o: [[f32; 16]; 4]| o.map(|c| c.map(f32::to_bits));
+                    assert_eq!(b(o), b(f), "{isa:?} {s:?} {st:?} {dx:?} {dy:?} {mask:#x}");
+                }
+            }
+        }
+        first
+    }
+
+    #[test]
+    fn fast_block_isas_agree() {
+        // The exact block lookup compiled for each instruction set (SSE2 and, where the CPU
+        // has it, AVX2) gives the same bits: every fast kind, wrap pair and LOD clamp, f32 and
+        // RGBA8 storage, power-of-two, odd, one-texel and one-column sizes, screen-like blocks
+        // (one-level, two-level and level-straddling, on and off the edges) and random ones
+        // (huge, infinite, NaN coordinates and derivatives), full and partial masks.
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            assert_eq!(fixed::Isa::available().len(), 2);
+        }
+        let mut rng = SplitMix64::new(57);
+        let mut compared = 0;
+        for (w, h) in [(256, 128), (37, 20), (1, 1), (1, 16)] {
+            let f = random_texture(w, h, rng.next_u64());
+            let u8 = random_texture8(w, h, rng.next_u64(), ColorSpace::Linear);
+            for s in &samplers() {
+                for n in 0..24 {
+                    let (st, dx, dy): ([Vec2; 16], [Vec2; 4], [Vec2; 4]) = if n % 3 == 2 {
+                        (
+                            std::array::from_fn(|_| Vec2::new(coord(&mut rng), coord(&mut rng))),
+                            std::array::from_fn(|_| derivative(&mut rng)),
+                            std::array::from_fn(|_| derivative(&mut rng)),
+                        )
+                    } else {
+                        let o = Vec2::new(rng.uniform_f32(-1.5, 2.5), rng.uniform_f32(-1.5, 2.5));
+                        let step = |rng: &mut SplitMix64| 2f32.powf(rng.uniform_f32(-11.0, -3.0));
+                        screen_block(o, Vec2::new(step(&mut rng), step(&mut rng)))
+                    };
+                    let mask = if n % 4 == 0 {
+                        rng.next_u64() as u16
+                    } else {
+                        u16::MAX
+                    };
+                    let a = block_on_every_isa(f.rgba_image().unwrap(), s, &st, &dx, &dy, mask);
+                    let b = block_on_every_isa(u8.unorm8_image().unwrap(), s, &st, &dx, &dy, mask);
+                    compared += usize::from(a.is_some()) + usize::from(b.is_some());
+                }
+            }
+        }
+        // Measured: 5616 blocks compared (two storages; the general-path samplers have no
+        // plan).
+        assert!(compared > 4000, "{compared}");
     }
 
     /// The fixed-point samplers: bilinear and trilinear, every fast wrap pair and LOD clamp.

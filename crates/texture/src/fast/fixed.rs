@@ -718,6 +718,47 @@ mod avx2 {
         }
     }
 
+    impl Proof {
+        /// The exact block lookup (`crate::fast::block_k`) compiled with AVX2: the same IEEE
+        /// operations on the same values, VEX-encoded (Rust never fuses a multiply and an
+        /// add, and AVX2 alone has no FMA), so the same bits (tested against the baseline).
+        #[inline(always)]
+        #[allow(clippy::too_many_arguments)]
+        pub(in crate::fast) fn block_k<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
+            self,
+            img: &Image<D>,
+            lod: &LodParams,
+            s: &[f32; 16],
+            t: &[f32; 16],
+            dx: &[Vec2; 4],
+            dy: &[Vec2; 4],
+            mask: u16,
+            out: &mut [[f32; 16]; 4],
+        ) {
+            #[allow(unsafe_code)]
+            // SAFETY: `block_k_avx2` only needs AVX2, which holding a `Proof` guarantees
+            // (`Isa::detect` makes one only after `is_x86_feature_detected!("avx2")`).
+            unsafe {
+                block_k_avx2::<K, S, T, D>(img, lod, s, t, dx, dy, mask, out)
+            }
+        }
+    }
+
+    #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
+    fn block_k_avx2<const K: u8, S: Wrap, T: Wrap, D: FastTexel>(
+        img: &Image<D>,
+        lod: &LodParams,
+        s: &[f32; 16],
+        t: &[f32; 16],
+        dx: &[Vec2; 4],
+        dy: &[Vec2; 4],
+        mask: u16,
+        out: &mut [[f32; 16]; 4],
+    ) {
+        crate::fast::block_k::<K, S, T, D>(img, lod, s, t, dx, dy, mask, out)
+    }
+
     #[target_feature(enable = "avx2")]
     #[allow(clippy::too_many_arguments)]
     fn kernel_avx2<S: Wrap, T: Wrap, D: FastTexel>(
