@@ -48,8 +48,11 @@
 //! [`FilterPrecision::Fixed8`] (RGBA8 only) replaces the f32 filter by llvmpipe's 8-bit fixed
 //! point: `fixed_level` defines it per point; the block kernel (`block_rows_fixed`, module
 //! `fixed`: SSE2, or AVX2 where the CPU has it) computes the same integers in 16-bit lanes,
-//! two pixels' four channels per 128 bits, each lerp two `pmullw`, two adds and a shift; the
-//! codes are handed over as they are (`run_block_codes`) or decoded exactly.
+//! two pixels' four channels per 128 bits, each lerp two `pmullw`, two adds and a shift (on
+//! AVX2 four pixels per register, each lerp a subtract, a `pmulhrsw` and an add, the interior
+//! footprints' texel pairs by `vpgatherdq`, the levels' lane constants made once per pyramid;
+//! see the module's doc for the numbers: 75.3 -> 57.0 instructions per pixel this session);
+//! the codes are handed over as they are (`run_block_codes`) or decoded exactly.
 //!
 //! 8-bit texels are read as bytes and decoded in registers, never level by level: unorm by
 //! the division-free exact `b/255` of `unorm8x4` (`y = b·65793·2^-24` exactly, then one ulp

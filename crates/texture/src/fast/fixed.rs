@@ -51,6 +51,18 @@
 //! dropped: a second slice for the footprint's lower row (two bounds checks instead of one:
 //! +1.6), an index clamp `min(i, len − w − 2)` to drop the window's bounds check (the check
 //! goes, a `cmov` comes, and the limit has to be re-derived per row: +1.7 to +5).
+//!
+//! Where the 57.0 go now (callgrind per instruction): about 314 instructions once per block
+//! (≈ 20 per pixel: λ, its clamps and the level choice ≈ 130, the levels' slice checks and
+//! the constants the compiler still hoists and broadcasts for the edge and one-level paths),
+//! about 131 per block row for both levels (coordinates ≈ 40, two gathers each, two filters
+//! ≈ 20 each, blend, pack, store). The whole-draw effect, `raster_profile tex` one thread,
+//! twelve alternations of the session's first and last builds on the loaded machine: medians
+//! 13.1 -> 12.05 ns per pixel (76 -> 83 Mpx/s). Tried and dropped this time: the same kernel
+//! compiled for AVX-512 (F, VL, BW, DQ: 32 registers, embedded broadcasts) instead of AVX2,
+//! lookup alone 7.55–10.48 against 7.67–8.43 ns per pixel, inside the noise, and valgrind
+//! cannot run AVX-512 to count it; the per-pyramid constants saved 2 of the ~6 instructions
+//! per pixel estimated, because the hoisted edge-path constants stay.
 
 use super::{FastTexel, QUAD_SHIFT, Wrap, apply_lod4};
 use crate::lod;
