@@ -101,8 +101,11 @@ struct Ctx<'a> {
     over: bool,
     /// The target's colour format.
     color: ColorFormat,
-    /// The shader's constant colour, prepared once for the draw's full blocks.
+    /// The shader's constant colour, prepared once for the draw's blocks on an RGBA8
+    /// target ...
     constant8: Option<Constant8>,
+    /// ... and on a linear f32 target.
+    constant32: Option<Constant32>,
 }
 
 /// Draws an indexed triangle list.
@@ -196,7 +199,8 @@ pub fn draw<VS: VertexShader, FS: FragmentShader>(
         opaque_skip: state.blend.is_some_and(|b| b.opaque_passes_source()),
         over: state.blend.is_some_and(|b| b.is_over()),
         color: target.color_format(),
-        constant8: Constant8::new(fs, state, target.color_format()),
+        constant8: Constant::new(fs, state, target.color_format()).and_then(Constant::rgba8),
+        constant32: Constant::new(fs, state, target.color_format()).and_then(Constant::f32),
     };
 
     // Vertex stage: each vertex once, results by index.
@@ -874,19 +878,15 @@ fn raster_prim<FS: FragmentShader>(
             EdgeWidth::Auto,
             &mut |bx, by, m, run| {
                 let at = |k: i32| (bx + 4 * k, by);
+                // A constant colour needs neither the full-block setup nor per-pixel work:
+                // partial blocks take the same vector depth test, masked. (One run loop per
+                // target kind, so that each is compiled for its store.)
                 if let Some(kc) = &ctx.constant8 {
-                    // A constant colour needs neither the full-block setup nor per-pixel
-                    // work: partial blocks take the same vector depth test, masked.
-                    // (Two call sites, so that a run's loop is compiled for full masks.)
-                    let dr = &p.depth.rows4(by);
-                    let range = run_depth_range(ctx, p, format, bx, run, dr);
-                    if m == u16::MAX {
-                        for k in 0..run as i32 {
-                            count += constant_block(ctx, tile, p, format, at(k), dr, range, m, kc);
-                        }
-                    } else {
-                        count += constant_block(ctx, tile, p, format, at(0), dr, range, m, kc);
-                    }
+                    count += constant_run(ctx, tile, p, format, (bx, by, m, run), kc);
+                    return;
+                }
+                if let Some(kc) = &ctx.constant32 {
+                    count += constant_run(ctx, tile, p, format, (bx, by, m, run), kc);
                     return;
                 }
                 let full = if m == u16::MAX {
@@ -1299,38 +1299,79 @@ fn full_block_depth(
     (mask, base)
 }
 
-/// A draw's constant colour prepared for an RGBA8 target (see
-/// [`FragmentShader::constant_color`]): stored as it is, or blended over the destination.
+/// A draw's constant colour (see [`FragmentShader::constant_color`]) prepared for its
+/// target, when the store needs no more than this holds: an RGBA8 or linear f32 target with
+/// no blending or the over operator (others, and shaders that write depth, take the general
+/// path).
+#[derive(Clone, Copy, Debug)]
+enum Constant {
+    Rgba8(Constant8),
+    F32(Constant32),
+}
+
+/// The constant colour on an RGBA8 target: its code stored as it is, or blended over the
+/// destination with its over operands prepared.
 #[derive(Clone, Copy, Debug)]
 enum Constant8 {
     Store(u32),
     Over(crate::lanes::OverSource),
 }
 
-impl Constant8 {
-    /// The preparation of `fs`'s constant colour for a draw of `state` into `color`, when
-    /// the shader has one and the store needs no more than [`Constant8`] holds: an RGBA8
-    /// target with no blending or the over operator (others take the general path).
+/// The constant colour on a linear f32 target: stored as it is, or blended over the
+/// destination by [`crate::blend::blend_over`], the general path's formula.
+#[derive(Clone, Copy, Debug)]
+enum Constant32 {
+    Store([f32; 4]),
+    Over(Vec4),
+}
+
+impl Constant {
+    /// The RGBA8 preparation, if this is one.
+    fn rgba8(self) -> Option<Constant8> {
+        match self {
+            Constant::Rgba8(k) => Some(k),
+            Constant::F32(_) => None,
+        }
+    }
+
+    /// The f32 preparation, if this is one.
+    fn f32(self) -> Option<Constant32> {
+        match self {
+            Constant::F32(k) => Some(k),
+            Constant::Rgba8(_) => None,
+        }
+    }
+
+    /// The preparation of `fs`'s constant colour for a draw of `state` into `color`.
     fn new<FS: FragmentShader>(fs: &FS, state: &PipelineState, color: ColorFormat) -> Option<Self> {
         let c = fs.constant_color().filter(|_| !fs.writes_depth())?;
-        if color != ColorFormat::Rgba8Unorm {
-            return None;
-        }
-        let code = crate::color::unorm8_encode4(c);
-        match state.blend {
-            None => Some(Constant8::Store(code)),
-            // An opaque source is its own over result (`round(255·S/255) = S`).
-            Some(b) if b.is_over() => Some(if code >> 24 == 255 {
-                Constant8::Store(code)
-            } else {
-                Constant8::Over(crate::lanes::OverSource::new(code))
-            }),
-            Some(_) => None,
+        match (color, state.blend) {
+            (ColorFormat::Rgba8Unorm, blend) => {
+                let code = crate::color::unorm8_encode4(c);
+                Some(Constant::Rgba8(match blend {
+                    None => Constant8::Store(code),
+                    // An opaque source is its own over result (`round(255·S/255) = S`).
+                    Some(b) if b.is_over() && code >> 24 == 255 => Constant8::Store(code),
+                    Some(b) if b.is_over() => Constant8::Over(crate::lanes::OverSource::new(code)),
+                    Some(_) => return None,
+                }))
+            }
+            (ColorFormat::Rgba32F, blend) => Some(Constant::F32(match blend {
+                None => Constant32::Store(c.to_array()),
+                // The general path's opaque skip (`blend_f32`): in f32 an opaque source is
+                // not its own over result when the destination is not finite (`d·0`).
+                Some(b) if b.is_over() && b.opaque_passes_source() && c.w == 1.0 => {
+                    Constant32::Store(c.to_array())
+                }
+                Some(b) if b.is_over() => Constant32::Over(c),
+                Some(_) => return None,
+            })),
+            _ => None,
         }
     }
 }
 
-/// A block of a shader with a constant colour (`k`, see [`Constant8`]) whose pixels `cover`
+/// A block of a shader with a constant colour (`k`, see [`Constant`]) whose pixels `cover`
 /// are covered: the depth test of [`shade_full_block`] on all 16 pixels, masked by the
 /// coverage, then the colour stored or blended over the covered pixels that pass, with no
 /// shader call and no [`BlockOutput`]. The same bytes as shading each fragment and storing
@@ -1351,7 +1392,7 @@ fn constant_block(
     drows: &[f64; 4],
     range: (u32, u32),
     cover: u16,
-    k: &Constant8,
+    k: &impl ConstantStore,
 ) -> u64 {
     let mut code = [0u32; 16];
     let (mask, base) = full_block_depth(ctx, tile, p, format, (bx, by), drows, range, &mut code);
@@ -1362,8 +1403,93 @@ fn constant_block(
     if ctx.state.depth.is_some_and(|d| d.write) {
         store_rows(&mut tile.depth, base, mask, &code);
     }
-    store_constant8(tile, base, mask, k);
+    k.store(tile, base, mask);
     block_count(mask)
+}
+
+/// [`constant_block`] over a run of `run` blocks from `(bx, by)` with mask `m` (full when
+/// `run > 1`); returns the fragments stored. Two call sites, so that a run's loop is
+/// compiled for full masks.
+#[inline(always)]
+fn constant_run(
+    ctx: &Ctx<'_>,
+    tile: &mut Tile,
+    p: &Prim,
+    format: crate::target::DepthFormat,
+    (bx, by, m, run): (i32, i32, u16, u32),
+    k: &impl ConstantStore,
+) -> u64 {
+    let dr = &p.depth.rows4(by);
+    let range = run_depth_range(ctx, p, format, bx, run, dr);
+    if m == u16::MAX {
+        let mut c = 0;
+        for i in 0..run as i32 {
+            c += constant_block(ctx, tile, p, format, (bx + 4 * i, by), dr, range, m, k);
+        }
+        c
+    } else {
+        constant_block(ctx, tile, p, format, (bx, by), dr, range, m, k)
+    }
+}
+
+/// A constant colour prepared for one target kind: how it lands on a block's pixels.
+trait ConstantStore {
+    /// Stores (or blends) the colour into the pixels `m` of the block at `base`.
+    fn store(&self, tile: &mut Tile, base: usize, m: u16);
+}
+
+impl ConstantStore for Constant8 {
+    #[inline(always)]
+    fn store(&self, tile: &mut Tile, base: usize, m: u16) {
+        store_constant8(tile, base, m, self);
+    }
+}
+
+impl ConstantStore for Constant32 {
+    #[inline(always)]
+    fn store(&self, tile: &mut Tile, base: usize, m: u16) {
+        store_constant32(tile, base, m, self);
+    }
+}
+
+/// [`store_constant8`] on a linear f32 target: full blocks row by row, others pixel by
+/// pixel, each case its own loop (the blend's operands are then hoisted out of it).
+#[inline(always)]
+fn store_constant32(tile: &mut Tile, base: usize, m: u16, k: &Constant32) {
+    let span = &mut tile.color[base..base + 3 * TILE as usize + 4];
+    let rows = span.chunks_mut(TILE as usize).take(4);
+    match (k, m == u16::MAX) {
+        (Constant32::Store(c), true) => {
+            for row in rows {
+                row[..4].fill(*c);
+            }
+        }
+        (Constant32::Over(s), true) => {
+            for row in rows {
+                for d in &mut row[..4] {
+                    *d = crate::blend::blend_over(*s, Vec4::from_array(*d)).to_array();
+                }
+            }
+        }
+        (Constant32::Store(c), false) => {
+            for (j, row) in rows.enumerate() {
+                for (i, d) in row[..4].iter_mut().enumerate() {
+                    if m >> (4 * j + i) & 1 != 0 {
+                        *d = *c;
+                    }
+                }
+            }
+        }
+        (Constant32::Over(s), false) => {
+            for (j, row) in rows.enumerate() {
+                for (i, d) in row[..4].iter_mut().enumerate() {
+                    if m >> (4 * j + i) & 1 != 0 {
+                        *d = crate::blend::blend_over(*s, Vec4::from_array(*d)).to_array();
+                    }
+                }
+            }
+        }
+    }
 }
 
 /// Stores the prepared constant `k` into the pixels `m` of the RGBA8 block at `base` (its
@@ -1945,6 +2071,7 @@ mod tests {
             over: false,
             color: ColorFormat::Rgba32F,
             constant8: None,
+            constant32: None,
         };
         let mut seed = 99u64;
         let mut rnd = || {
