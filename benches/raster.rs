@@ -22,26 +22,26 @@
 //! the exact filter).
 //!
 //! Side by side (`crates/raster/reference/side_by_side.sh`: llvmpipe 22.3.6 through OSMesa,
-//! RGBA8 + 24-bit depth, then this bench; 2-core VM, quiet, 2026-12-15 05:32 UTC at `a214ed7`;
-//! criterion medians), 1 thread / 2 threads; the f32 column from the run before (05:26), whose
-//! RGBA8 ratios are in the last column:
+//! RGBA8 + 24-bit depth, then this bench; 2-core VM, quiet, 2026-12-15 08:12 UTC at
+//! `32123f5`; criterion medians), 1 thread / 2 threads; the last column is the RGBA8 ratio of
+//! the run after (08:20), in which the VM ran slow for both sides:
 //!
-//! | workload | llvmpipe | ours, RGBA8 | ratio | ours, f32 | ratio | RGBA8 ratio, 05:26 |
+//! | workload | llvmpipe | ours, RGBA8 | ratio | ours, f32 | ratio | RGBA8 ratio, 08:20 |
 //! | --- | --- | --- | --- | --- | --- | --- |
-//! | small_tris (M tri/s) | 1.87 / 2.80 | 2.24 / 3.52 | 1.19 / 1.26 | 1.84 / 3.43 | 0.93 / 1.43 | 0.97 / 1.33 |
-//! | fill_depth (Gpx/s) | 0.380 / 0.673 | 0.793 / 1.52 | 2.09 / 2.26 | 0.720 / 1.37 | 1.86 / 2.41 | 1.97 / 2.32 |
-//! | fill_over (Gpx/s) | 0.959 / 1.92 | 1.28 / 2.41 | 1.34 / 1.26 | 0.778 / 1.42 | 0.79 / 0.74 | 1.27 / 1.04 |
-//! | textured, fixed8 (Mpx/s) | 81.6 / 150 | 82.0 / 172 | 1.00 / 1.15 | 51.6 / 90.8 | 0.65 / 0.61 | 0.89 / 0.99 |
-//! | textured_trilinear (Mpx/s) | | 57.4 / 116 | 0.70 / 0.78 | 48.3 / 98.8 | 0.60 / 0.66 | 0.70 / 0.59 |
-//! | textured, RGBA8 texels (Mpx/s) | | 45.8 / 76.7 | 0.56 / 0.51 | 41.5 / 63.5 | 0.52 / 0.43 | 0.53 / 0.47 |
-//! | textured, per quad (Mpx/s) | | 28.0 / 56.7 | 0.34 / 0.38 | 25.7 / 42.1 | 0.32 / 0.28 | 0.33 / 0.30 |
-//! | textured, per pixel (Mpx/s) | | 16.4 / 31.2 | 0.20 / 0.21 | 15.4 / 29.5 | 0.19 / 0.20 | 0.19 / 0.21 |
+//! | small_tris (M tri/s) | 1.84 / 2.67 | 2.57 / 3.81 | 1.40 / 1.43 | 1.97 / 3.79 | 1.07 / 1.42 | 1.17 / 1.39 |
+//! | fill_depth (Gpx/s) | 0.382 / 0.674 | 0.815 / 1.38 | 2.13 / 2.05 | 0.769 / 1.41 | 2.01 / 2.09 | 2.46 / 2.26 |
+//! | fill_over (Gpx/s) | 0.973 / 1.92 | 1.29 / 2.18 | 1.32 / 1.14 | 1.15 / 1.70 | 1.18 / 0.89 | 1.27 / 1.16 |
+//! | textured, fixed8 (Mpx/s) | 84.3 / 165 | 87.0 / 172 | 1.03 / 1.04 | 54.1 / 83.5 | 0.64 / 0.51 | 1.17 / 0.93 |
+//! | textured_trilinear (Mpx/s) | | 54.9 / 114 | 0.65 / 0.69 | 44.4 / 71.7 | 0.53 / 0.43 | 0.59 / 0.58 |
+//! | textured, RGBA8 texels (Mpx/s) | | 46.0 / 91.2 | 0.55 / 0.55 | 31.9 / 65.4 | 0.38 / 0.40 | 0.60 / 0.48 |
+//! | textured, per quad (Mpx/s) | | 29.8 / 57.7 | 0.35 / 0.35 | 25.1 / 38.2 | 0.30 / 0.23 | 0.27 / 0.34 |
+//! | textured, per pixel (Mpx/s) | | 16.6 / 32.3 | 0.20 / 0.20 | 13.5 / 26.9 | 0.16 / 0.16 | 0.21 / 0.19 |
 //!
-//! (llvmpipe at 05:26: 1.99 / 2.41 M tri/s, 0.388 / 0.571 and 0.983 / 1.92 Gpx/s, 79.9 / 149
+//! (llvmpipe at 08:20: 1.62 / 2.26 M tri/s, 0.312 / 0.620 and 0.969 / 1.83 Gpx/s, 73.9 / 140
 //! Mpx/s; the machine's run-to-run spread is ±10–20%.) Where the time goes (callgrind through
 //! `crates/raster/reference/callgrind_draw.sh`, instructions per pixel inside `draw`): RGBA8
-//! fill + depth 16.7, over 13.4, f32 fill 19.8, over 21.4; the fixed8 textured quad 128 of
-//! which 75 in the texture lookup; 10-px triangles 4038 instructions each. `ConstantColor`
+//! fill + depth 15.76, over 12.84, f32 fill 18.16, over 14.35; the fixed8 textured quad 109 of
+//! which 57 in the texture lookup; 10-px triangles 2784 instructions each. `ConstantColor`
 //! declares its colour (`FragmentShader::constant_color`), so the flat workloads store it
 //! without a shader call, as llvmpipe's JIT folds its uniform.
 
