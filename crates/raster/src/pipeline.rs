@@ -199,8 +199,8 @@ pub fn draw<VS: VertexShader, FS: FragmentShader>(
         opaque_skip: state.blend.is_some_and(|b| b.opaque_passes_source()),
         over: state.blend.is_some_and(|b| b.is_over()),
         color: target.color_format(),
-        constant8: Constant::new(fs, state, target.color_format()).and_then(Constant::rgba8),
-        constant32: Constant::new(fs, state, target.color_format()).and_then(Constant::f32),
+        constant8: Constant8::new(fs, state, target.color_format()),
+        constant32: Constant32::new(fs, state, target.color_format()),
     };
 
     // Vertex stage: each vertex once, results by index.
@@ -1299,14 +1299,16 @@ fn full_block_depth(
     (mask, base)
 }
 
-/// A draw's constant colour (see [`FragmentShader::constant_color`]) prepared for its
-/// target, when the store needs no more than this holds: an RGBA8 or linear f32 target with
-/// no blending or the over operator (others, and shaders that write depth, take the general
-/// path).
-#[derive(Clone, Copy, Debug)]
-enum Constant {
-    Rgba8(Constant8),
-    F32(Constant32),
+/// The shader's constant colour (see [`FragmentShader::constant_color`]) for a target of
+/// format `color`, when the shader declares one, does not write depth, and `color` is the
+/// format `want` that the caller's prepared store serves ([`Constant8`], [`Constant32`]).
+fn constant_color<FS: FragmentShader>(
+    fs: &FS,
+    color: ColorFormat,
+    want: ColorFormat,
+) -> Option<Vec4> {
+    fs.constant_color()
+        .filter(|_| !fs.writes_depth() && color == want)
 }
 
 /// The constant colour on an RGBA8 target: its code stored as it is, or blended over the
@@ -1325,53 +1327,41 @@ enum Constant32 {
     Over(Vec4),
 }
 
-impl Constant {
-    /// The RGBA8 preparation, if this is one.
-    fn rgba8(self) -> Option<Constant8> {
-        match self {
-            Constant::Rgba8(k) => Some(k),
-            Constant::F32(_) => None,
-        }
-    }
-
-    /// The f32 preparation, if this is one.
-    fn f32(self) -> Option<Constant32> {
-        match self {
-            Constant::F32(k) => Some(k),
-            Constant::Rgba8(_) => None,
-        }
-    }
-
-    /// The preparation of `fs`'s constant colour for a draw of `state` into `color`.
+impl Constant8 {
+    /// The preparation of `fs`'s constant colour for a draw of `state` into an RGBA8
+    /// `color` target.
     fn new<FS: FragmentShader>(fs: &FS, state: &PipelineState, color: ColorFormat) -> Option<Self> {
-        let c = fs.constant_color().filter(|_| !fs.writes_depth())?;
-        match (color, state.blend) {
-            (ColorFormat::Rgba8Unorm, blend) => {
-                let code = crate::color::unorm8_encode4(c);
-                Some(Constant::Rgba8(match blend {
-                    None => Constant8::Store(code),
-                    // An opaque source is its own over result (`round(255·S/255) = S`).
-                    Some(b) if b.is_over() && code >> 24 == 255 => Constant8::Store(code),
-                    Some(b) if b.is_over() => Constant8::Over(crate::lanes::OverSource::new(code)),
-                    Some(_) => return None,
-                }))
-            }
-            (ColorFormat::Rgba32F, blend) => Some(Constant::F32(match blend {
-                None => Constant32::Store(c.to_array()),
-                // The general path's opaque skip (`blend_f32`): in f32 an opaque source is
-                // not its own over result when the destination is not finite (`d·0`).
-                Some(b) if b.is_over() && b.opaque_passes_source() && c.w == 1.0 => {
-                    Constant32::Store(c.to_array())
-                }
-                Some(b) if b.is_over() => Constant32::Over(c),
-                Some(_) => return None,
-            })),
-            _ => None,
+        let code =
+            crate::color::unorm8_encode4(constant_color(fs, color, ColorFormat::Rgba8Unorm)?);
+        match state.blend {
+            None => Some(Constant8::Store(code)),
+            // An opaque source is its own over result (`round(255·S/255) = S`).
+            Some(b) if b.is_over() && code >> 24 == 255 => Some(Constant8::Store(code)),
+            Some(b) if b.is_over() => Some(Constant8::Over(crate::lanes::OverSource::new(code))),
+            Some(_) => None,
         }
     }
 }
 
-/// A block of a shader with a constant colour (`k`, see [`Constant`]) whose pixels `cover`
+impl Constant32 {
+    /// The preparation of `fs`'s constant colour for a draw of `state` into a linear f32
+    /// `color` target.
+    fn new<FS: FragmentShader>(fs: &FS, state: &PipelineState, color: ColorFormat) -> Option<Self> {
+        let c = constant_color(fs, color, ColorFormat::Rgba32F)?;
+        match state.blend {
+            None => Some(Constant32::Store(c.to_array())),
+            // The general path's opaque skip (`blend_f32`): in f32 an opaque source is not
+            // its own over result when the destination is not finite (`d·0`).
+            Some(b) if b.is_over() && b.opaque_passes_source() && c.w == 1.0 => {
+                Some(Constant32::Store(c.to_array()))
+            }
+            Some(b) if b.is_over() => Some(Constant32::Over(c)),
+            Some(_) => None,
+        }
+    }
+}
+
+/// A block of a shader with a constant colour (`k`, a [`Constant8`] or [`Constant32`]) whose pixels `cover`
 /// are covered: the depth test of [`shade_full_block`] on all 16 pixels, masked by the
 /// coverage, then the colour stored or blended over the covered pixels that pass, with no
 /// shader call and no [`BlockOutput`]. The same bytes as shading each fragment and storing
